@@ -1,0 +1,120 @@
+//! Seeded, thread-independent parameter initialization.
+//!
+//! burn's CPU backends draw from one global RNG, so two models built at once on two threads
+//! would interleave their draws. We instead redraw every parameter from its own stream, seeded by
+//! `(seed, parameter path)`, with PyTorch's default schemes: Linear/Conv/ConvTranspose weights and
+//! biases `U(-1/√fan_in, 1/√fan_in)` (`fan_in` as PyTorch computes it from the weight), Embedding
+//! `N(0, 1)`, norms ones and zeros. The same seed gives the same weights on every target.
+
+use burn::module::{Module, ModuleMapper, Param};
+use burn::tensor::{Tensor, TensorData};
+
+/// SplitMix64: tiny, fast, and the same stream on every platform.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform integer in `lo..=hi`.
+    pub fn range(&mut self, lo: usize, hi: usize) -> usize {
+        lo + (self.next_u64() % (hi - lo + 1) as u64) as usize
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.uniform();
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
+    }
+}
+
+/// FNV-1a, to turn a parameter path into a stream seed.
+fn hash(seed: u64, path: &str) -> u64 {
+    path.bytes().fold(0xcbf2_9ce4_8422_2325 ^ seed, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+struct Reinit {
+    seed: u64,
+    path: Vec<String>,
+    containers: Vec<String>,
+    /// `fan_in` of the enclosing layer, found from its weight (visited before its bias).
+    fan_in: usize,
+}
+
+impl ModuleMapper for Reinit {
+    fn enter_module(&mut self, name: &str, container_type: &str) {
+        self.path.push(name.to_string());
+        self.containers.push(container_type.to_string());
+    }
+
+    fn exit_module(&mut self, _name: &str, _container_type: &str) {
+        self.path.pop();
+        self.containers.pop();
+    }
+
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        let tensor = param.val();
+        let dims = tensor.dims();
+        let n: usize = dims.iter().product();
+        let name = self.path.last().map(String::as_str).unwrap_or("");
+        // `containers[i]` is the type holding field `path[i]`: the layer owning this parameter.
+        let layer = self.containers.last().map(String::as_str).unwrap_or("");
+        let mut rng = Rng::new(hash(self.seed, &self.path.join(".")));
+        let values: Vec<f32> = match (layer, name) {
+            ("Struct:Embedding", _) => (0..n).map(|_| rng.normal() as f32).collect(),
+            ("Struct:LayerNorm" | "Struct:GroupNorm", "gamma") => vec![1.0; n],
+            ("Struct:LayerNorm" | "Struct:GroupNorm", "beta") => vec![0.0; n],
+            (_, "weight") => {
+                self.fan_in = match (layer, D) {
+                    ("Struct:Linear", _) => dims[0],
+                    // PyTorch takes fan_in from dim 1 for Conv (in/groups) and ConvTranspose (out/groups).
+                    (_, 4) => dims[1] * dims[2] * dims[3],
+                    _ => dims[D - 1],
+                };
+                uniform(&mut rng, n, self.fan_in)
+            }
+            _ => uniform(&mut rng, n, self.fan_in.max(1)),
+        };
+        let device = tensor.device();
+        let id = param.id;
+        param.transform_for_load(
+            Tensor::from_data(TensorData::new(values, dims), &device),
+            id,
+        )
+    }
+}
+
+fn uniform(rng: &mut Rng, n: usize, fan_in: usize) -> Vec<f32> {
+    let bound = 1.0 / (fan_in as f64).sqrt();
+    (0..n)
+        .map(|_| ((2.0 * rng.uniform() - 1.0) * bound) as f32)
+        .collect()
+}
+
+/// Redraws every float parameter of `module` from `seed` (see the module docs).
+pub fn reinit<M: Module>(module: M, seed: u64) -> M {
+    module.map(&mut Reinit {
+        seed,
+        path: vec![],
+        containers: vec![],
+        fan_in: 1,
+    })
+}

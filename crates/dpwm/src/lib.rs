@@ -1,0 +1,27 @@
+//! Direct Prediction World Models: `ô_{t+K} = D(g(E(o_t), φ(a_{t:t+K−1})))` in one forward
+//! pass (paper Eq. `eq:pipeline`), with the one-step and ADM baselines behind the same
+//! [`WorldModel`] trait and one self-describing weights file.
+//!
+//! The file tree follows the paper's Sec. 2.3: [`obs`] (`E`, `D`), [`action`] (`φ`),
+//! [`dynamics`] (`g`), [`model`] (the composition), [`baselines`], [`weights`].
+
+pub mod action;
+pub mod baselines;
+pub mod config;
+pub mod dynamics;
+pub mod error;
+pub mod init;
+pub mod input;
+pub mod model;
+pub mod obs;
+pub mod weights;
+pub mod world_model;
+
+pub use config::{
+    ActionSpace, AdmConfig, DpwmConfig, ModelConfig, ObsSpace, OneStepConfig, env_spaces,
+};
+pub use error::{Error, Result};
+pub use input::{ActionBatch, ActionValues, Normalizer};
+pub use model::Dpwm;
+pub use weights::{Metadata, Provenance};
+pub use world_model::{MAX_HORIZON, Model, Network, WorldModel};

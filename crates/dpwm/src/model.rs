@@ -1,0 +1,101 @@
+//! DPWM, the composition of Eq. (`eq:pipeline`): `ô_{t+K} = D(g(E(o_t), φ(a_{t:t+K−1})))`.
+
+use burn::module::Module;
+use burn::tensor::{Device, Tensor};
+
+use crate::action::ActionEncoder;
+use crate::config::{DpwmConfig, ObsSpace};
+use crate::dynamics::Dynamics;
+use crate::input::ActionBatch;
+use crate::obs::{Decoder, ObsEncoder};
+use crate::world_model::WorldModel;
+
+/// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores.
+const PREFIX_CHUNK: usize = 32;
+
+#[derive(Module, Debug)]
+pub struct Dpwm {
+    pub obs_encoder: ObsEncoder,
+    pub action_encoder: ActionEncoder,
+    pub dynamics: Dynamics,
+    /// `D`: present for pixels; for states the dynamics head already outputs the state.
+    pub decoder: Option<Decoder>,
+    /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
+    obs_channels: usize,
+    obs_height: usize,
+    obs_width: usize,
+}
+
+impl Dpwm {
+    /// Builds the modules with burn's initializers; use [`crate::init::reinit`] (as
+    /// [`crate::Model::new`] does) for seeded weights.
+    pub fn new(c: &DpwmConfig, device: &Device) -> Self {
+        let (d_out, [obs_channels, obs_height, obs_width]) = match c.obs {
+            ObsSpace::State { dim } => (dim, [dim, 1, 1]),
+            ObsSpace::Pixels {
+                channels,
+                height,
+                width,
+            } => (c.latent, [channels, height, width]),
+        };
+        Self {
+            obs_encoder: ObsEncoder::new(c, device),
+            action_encoder: ActionEncoder::new(&c.action_encoder, c.actions, device),
+            dynamics: Dynamics::new(
+                &c.dynamics,
+                c.latent + c.action_encoder.d_model,
+                d_out,
+                device,
+            ),
+            decoder: Decoder::new(c, device),
+            obs_channels,
+            obs_height,
+            obs_width,
+        }
+    }
+
+    fn obs_space(&self) -> ObsSpace {
+        match self.decoder {
+            Some(_) => ObsSpace::Pixels {
+                channels: self.obs_channels,
+                height: self.obs_height,
+                width: self.obs_width,
+            },
+            None => ObsSpace::State {
+                dim: self.obs_channels,
+            },
+        }
+    }
+}
+
+impl WorldModel for Dpwm {
+    /// One forward pass for every sample at its own `K` (the endpoint objective, Eq. `eq:k_step_loss`).
+    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        let space = self.obs_space();
+        let s = self.obs_encoder.forward(obs, &space);
+        let z = self.action_encoder.forward(actions);
+        let s_next = self.dynamics.forward(s, z);
+        match &self.decoder {
+            Some(decoder) => decoder.forward(s_next, &space),
+            None => s_next,
+        }
+    }
+
+    /// DPWM is not recursive: the long-horizon prediction is the direct one.
+    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.forward(obs, actions)
+    }
+
+    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong figure).
+    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        let t = actions.lengths[0];
+        let mut out = Vec::new();
+        for start in (1..=t).step_by(PREFIX_CHUNK) {
+            let end = (start + PREFIX_CHUNK - 1).min(t);
+            let n = end - start + 1;
+            let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
+            out.push(self.forward(obs.clone().repeat_dim(0, n), &chunk));
+        }
+        Tensor::cat(out, 0)
+    }
+}

@@ -1,0 +1,194 @@
+//! `E` and `D`, the observation encoder and decoder (paper Sec. 2.3, "Observation
+//! encoder/decoder", and App. `app:hyper`).
+
+use burn::module::Module;
+use burn::nn::conv::{Conv2d, Conv2dConfig, ConvTranspose2d, ConvTranspose2dConfig};
+use burn::nn::{GroupNorm, GroupNormConfig, Linear, LinearConfig, PaddingConfig2d};
+use burn::tensor::activation::{relu, sigmoid, silu};
+use burn::tensor::{Device, Tensor};
+
+use crate::config::{DpwmConfig, ObsSpace};
+
+/// One stride-2 block: Conv(k=4, s=2, p=1) → GroupNorm → SiLU, halving the frame.
+#[derive(Module, Debug)]
+pub struct ConvBlock {
+    pub conv: Conv2d,
+    pub norm: GroupNorm,
+}
+
+impl ConvBlock {
+    fn new(c_in: usize, c_out: usize, groups: usize, device: &Device) -> Self {
+        let conv = Conv2dConfig::new([c_in, c_out], [4, 4])
+            .with_stride([2, 2])
+            .with_padding(PaddingConfig2d::Explicit(1, 1, 1, 1))
+            .init(device);
+        Self {
+            conv,
+            norm: GroupNormConfig::new(groups, c_out).init(device),
+        }
+    }
+
+    fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        silu(self.norm.forward(self.conv.forward(x)))
+    }
+}
+
+/// `s_t = E(o_t)`.
+///
+/// - States: `layers` Linear layers of `width` with ReLU between them (not after the last),
+///   ending at the latent width (paper: 4 layers, width 256, latent 256).
+/// - Pixels: 5 [`ConvBlock`]s, 32-64-128-256-256 channels, 160×160 → 5×5, then flatten and
+///   Linear to the latent (paper: 256).
+#[derive(Module, Debug)]
+pub struct ObsEncoder {
+    pub mlp: Vec<Linear>,
+    pub convs: Vec<ConvBlock>,
+    pub proj: Option<Linear>,
+}
+
+impl ObsEncoder {
+    pub fn new(c: &DpwmConfig, device: &Device) -> Self {
+        match c.obs {
+            ObsSpace::State { dim } => {
+                let w = c.state_encoder.width;
+                let n = c.state_encoder.layers.max(1);
+                let mlp = (0..n)
+                    .map(|i| {
+                        let d_in = if i == 0 { dim } else { w };
+                        let d_out = if i + 1 == n { c.latent } else { w };
+                        LinearConfig::new(d_in, d_out).init(device)
+                    })
+                    .collect();
+                Self {
+                    mlp,
+                    convs: vec![],
+                    proj: None,
+                }
+            }
+            ObsSpace::Pixels {
+                channels,
+                height,
+                width,
+            } => {
+                let widths = &c.pixel_codec.channels;
+                let convs = widths
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &out)| {
+                        let c_in = if i == 0 { channels } else { widths[i - 1] };
+                        ConvBlock::new(c_in, out, c.pixel_codec.groups, device)
+                    })
+                    .collect();
+                let (h, w) = bottleneck(height, width, widths.len());
+                let flat = widths[widths.len() - 1] * h * w;
+                Self {
+                    mlp: vec![],
+                    convs,
+                    proj: Some(LinearConfig::new(flat, c.latent).init(device)),
+                }
+            }
+        }
+    }
+
+    /// `[B, D_obs]` (a state, or a flattened `C×H×W` frame) → `[B, latent]`.
+    pub fn forward(&self, obs: Tensor<2>, space: &ObsSpace) -> Tensor<2> {
+        match (*space, &self.proj) {
+            (
+                ObsSpace::Pixels {
+                    channels,
+                    height,
+                    width,
+                },
+                Some(proj),
+            ) => {
+                let [b, _] = obs.dims();
+                let mut x = obs.reshape([b, channels, height, width]);
+                for block in &self.convs {
+                    x = block.forward(x);
+                }
+                proj.forward(x.flatten(1, 3))
+            }
+            _ => {
+                let mut x = obs;
+                for (i, layer) in self.mlp.iter().enumerate() {
+                    x = layer.forward(x);
+                    if i + 1 < self.mlp.len() {
+                        x = relu(x);
+                    }
+                }
+                x
+            }
+        }
+    }
+}
+
+/// One stride-2 transposed block: ConvTranspose(k=4, s=2, p=1) → GroupNorm → SiLU, doubling the frame.
+#[derive(Module, Debug)]
+pub struct DeconvBlock {
+    pub deconv: ConvTranspose2d,
+    pub norm: GroupNorm,
+}
+
+fn deconv(c_in: usize, c_out: usize, device: &Device) -> ConvTranspose2d {
+    ConvTranspose2dConfig::new([c_in, c_out], [4, 4])
+        .with_stride([2, 2])
+        .with_padding([1, 1])
+        .init(device)
+}
+
+/// `ô = D(ŝ)` for pixels, the mirror of [`ObsEncoder`]: Linear latent → 256×5×5, then
+/// transposed blocks 256→256→128→64→32 (each GroupNorm + SiLU) and a last transposed conv
+/// 32→3 without norm, ending in a sigmoid so frames lie in `[0, 1]` (App. `app:hyper`).
+#[derive(Module, Debug)]
+pub struct Decoder {
+    pub proj: Linear,
+    pub deconvs: Vec<DeconvBlock>,
+    pub out: ConvTranspose2d,
+}
+
+impl Decoder {
+    pub fn new(c: &DpwmConfig, device: &Device) -> Option<Self> {
+        let ObsSpace::Pixels {
+            channels,
+            height,
+            width,
+        } = c.obs
+        else {
+            return None;
+        };
+        let widths: Vec<usize> = c.pixel_codec.channels.iter().rev().copied().collect();
+        let (h, w) = bottleneck(height, width, widths.len());
+        let proj = LinearConfig::new(c.latent, widths[0] * h * w).init(device);
+        let deconvs = (0..widths.len() - 1)
+            .map(|i| {
+                let c_out = widths[i + 1];
+                DeconvBlock {
+                    deconv: deconv(widths[i], c_out, device),
+                    norm: GroupNormConfig::new(c.pixel_codec.groups, c_out).init(device),
+                }
+            })
+            .collect();
+        let out = deconv(widths[widths.len() - 1], channels, device);
+        Some(Self { proj, deconvs, out })
+    }
+
+    /// `[B, latent]` → `[B, C·H·W]` in `[0, 1]`.
+    pub fn forward(&self, latent: Tensor<2>, space: &ObsSpace) -> Tensor<2> {
+        let ObsSpace::Pixels { height, width, .. } = *space else {
+            return latent;
+        };
+        let [b, _] = latent.dims();
+        let (h, w) = bottleneck(height, width, self.deconvs.len() + 1);
+        let c0 = self.proj.weight.dims()[1] / (h * w);
+        let mut x = self.proj.forward(latent).reshape([b, c0, h, w]);
+        for block in &self.deconvs {
+            x = silu(block.norm.forward(block.deconv.forward(x)));
+        }
+        sigmoid(self.out.forward(x)).flatten(1, 3)
+    }
+}
+
+/// Spatial size after `n` halvings.
+fn bottleneck(height: usize, width: usize, n: usize) -> (usize, usize) {
+    (height >> n, width >> n)
+}

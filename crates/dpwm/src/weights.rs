@@ -1,0 +1,344 @@
+//! One self-describing `.safetensors` file per model (see `docs/weights-format.md`).
+//!
+//! Tensors are named as the PyTorch `state_dict` of the same architecture: burn module paths
+//! joined by `.`, Linear weights stored `[out, in]`, LayerNorm/GroupNorm `gamma`/`beta` stored as
+//! `weight`/`bias`. The metadata key `dpwm` holds [`Metadata`] as JSON.
+
+use std::collections::{HashMap, HashSet};
+
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::tensor::{Device, Tensor, TensorData};
+use safetensors::{Dtype, SafeTensors, tensor::TensorView};
+use serde::{Deserialize, Serialize};
+
+use crate::config::{ActionSpace, ModelConfig, ObsSpace};
+use crate::error::{Error, Result};
+use crate::input::Normalizer;
+use crate::world_model::{Model, Network};
+
+/// Version of this layout; files of another version are refused.
+pub const FORMAT_VERSION: u32 = 1;
+/// Key of the JSON metadata in the safetensors header.
+pub const METADATA_KEY: &str = "dpwm";
+
+/// Everything but the tensors: enough to rebuild the model and to know where it came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metadata {
+    pub format_version: u32,
+    /// `dpwm`, `one_step` or `adm` (the same as `config.kind`).
+    pub kind: String,
+    /// Environment name, e.g. `cheetah-run` or `pong`.
+    pub env: String,
+    pub obs_space: ObsSpace,
+    pub action_space: ActionSpace,
+    pub config: ModelConfig,
+    /// State statistics (`None` for pixels, which stay in `[0, 1]`).
+    pub normalizer: Option<Normalizer>,
+    pub provenance: Provenance,
+}
+
+/// How the weights were made.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Provenance {
+    /// SHA-256 of the training dataset's manifest (empty for an untrained model).
+    pub dataset_hash: String,
+    /// Largest training horizon.
+    pub k_max: usize,
+    /// Optimizer steps taken.
+    pub steps: u64,
+    pub seed: u64,
+}
+
+impl Metadata {
+    pub fn new(
+        config: ModelConfig,
+        env: &str,
+        normalizer: Option<Normalizer>,
+        provenance: Provenance,
+    ) -> Self {
+        Self {
+            format_version: FORMAT_VERSION,
+            kind: config.kind().to_string(),
+            env: env.to_string(),
+            obs_space: config.obs(),
+            action_space: config.actions(),
+            config,
+            normalizer,
+            provenance,
+        }
+    }
+
+    fn check(&self) -> Result<()> {
+        if self.format_version != FORMAT_VERSION {
+            return Err(Error::Weights(format!(
+                "unknown format version {} (this build reads {FORMAT_VERSION})",
+                self.format_version
+            )));
+        }
+        self.config.validate()?;
+        if self.kind != self.config.kind()
+            || self.obs_space != self.config.obs()
+            || self.action_space != self.config.actions()
+        {
+            return Err(Error::Weights(
+                "metadata kind/obs_space/action_space disagree with its config".into(),
+            ));
+        }
+        match (&self.normalizer, self.config.obs()) {
+            (Some(n), ObsSpace::State { dim }) => n.check(dim),
+            (None, ObsSpace::Pixels { .. }) => Ok(()),
+            _ => Err(Error::Weights(
+                "state models need a normalizer, pixel models none".into(),
+            )),
+        }
+    }
+}
+
+/// The stored name of the parameter at `path` and whether it is stored transposed.
+/// (`containers[i]` is the type that holds field `path[i]`.)
+fn tensor_name(path: &[String], containers: &[String]) -> (String, bool) {
+    let layer = containers.last().map(String::as_str).unwrap_or("");
+    let last = path.last().map(String::as_str).unwrap_or("");
+    let is_norm = matches!(layer, "Struct:LayerNorm" | "Struct:GroupNorm");
+    let renamed = match (is_norm, last) {
+        (true, "gamma") => "weight",
+        (true, "beta") => "bias",
+        _ => last,
+    };
+    let mut parts = path[..path.len().saturating_sub(1)].to_vec();
+    parts.push(renamed.to_string());
+    (
+        parts.join("."),
+        layer == "Struct:Linear" && last == "weight",
+    )
+}
+
+#[derive(Default)]
+struct Collect {
+    path: Vec<String>,
+    containers: Vec<String>,
+    tensors: Vec<(String, Vec<usize>, Vec<u8>)>,
+}
+
+impl ModuleVisitor for Collect {
+    fn enter_module(&mut self, name: &str, container_type: &str) {
+        self.path.push(name.to_string());
+        self.containers.push(container_type.to_string());
+    }
+    fn exit_module(&mut self, _: &str, _: &str) {
+        self.path.pop();
+        self.containers.pop();
+    }
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let (name, transposed) = tensor_name(&self.path, &self.containers);
+        let mut tensor = param.val();
+        if transposed {
+            tensor = tensor.swap_dims(0, 1);
+        }
+        let shape = tensor.dims().to_vec();
+        let values = tensor
+            .into_data()
+            .try_into_vec::<f32>()
+            .expect("parameters are f32");
+        self.tensors.push((
+            name,
+            shape,
+            values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        ));
+    }
+}
+
+struct Load<'a> {
+    file: &'a SafeTensors<'a>,
+    path: Vec<String>,
+    containers: Vec<String>,
+    used: HashSet<String>,
+    errors: Vec<String>,
+}
+
+impl ModuleMapper for Load<'_> {
+    fn enter_module(&mut self, name: &str, container_type: &str) {
+        self.path.push(name.to_string());
+        self.containers.push(container_type.to_string());
+    }
+    fn exit_module(&mut self, _: &str, _: &str) {
+        self.path.pop();
+        self.containers.pop();
+    }
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        let (name, transposed) = tensor_name(&self.path, &self.containers);
+        let mut expected = param.val().dims();
+        if transposed {
+            expected.swap(0, 1);
+        }
+        let view = match self.file.tensor(&name) {
+            Ok(view) => view,
+            Err(_) => {
+                self.errors.push(format!(
+                    "missing tensor '{name}' (expected shape {expected:?})"
+                ));
+                return param;
+            }
+        };
+        self.used.insert(name.clone());
+        if view.dtype() != Dtype::F32 {
+            self.errors.push(format!(
+                "tensor '{name}' has dtype {:?}, expected F32",
+                view.dtype()
+            ));
+            return param;
+        }
+        if view.shape() != expected {
+            self.errors.push(format!(
+                "tensor '{name}' has shape {:?}, expected {expected:?}",
+                view.shape()
+            ));
+            return param;
+        }
+        let values: Vec<f32> = view
+            .data()
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            self.errors.push(format!(
+                "tensor '{name}' holds a non-finite value at index {i}"
+            ));
+            return param;
+        }
+        let device = param.lazy_device();
+        let mut tensor = Tensor::<D>::from_data(TensorData::new(values, expected), &device);
+        if transposed {
+            tensor = tensor.swap_dims(0, 1);
+        }
+        let id = param.id;
+        param.transform_for_load(tensor, id)
+    }
+}
+
+fn load_module<M: Module>(module: M, file: &SafeTensors) -> Result<M> {
+    let mut load = Load {
+        file,
+        path: vec![],
+        containers: vec![],
+        used: HashSet::new(),
+        errors: vec![],
+    };
+    let module = module.map(&mut load);
+    if let Some(first) = load.errors.first() {
+        let more = load.errors.len() - 1;
+        return Err(Error::Weights(if more > 0 {
+            format!("{first} (and {more} more problems)")
+        } else {
+            first.clone()
+        }));
+    }
+    let mut extra: Vec<&str> = file
+        .names()
+        .into_iter()
+        .filter(|n| !load.used.contains(*n))
+        .collect();
+    extra.sort();
+    match extra.first() {
+        Some(name) => Err(Error::Weights(format!(
+            "unexpected tensor '{name}' ({} not used by a {} model)",
+            extra.len(),
+            "this"
+        ))),
+        None => Ok(module),
+    }
+}
+
+impl Model {
+    fn collect(&self) -> Collect {
+        let mut collect = Collect::default();
+        match &self.network {
+            Network::Dpwm(m) => m.visit(&mut collect),
+            Network::OneStep(m) => m.visit(&mut collect),
+            Network::Adm(m) => m.visit(&mut collect),
+        }
+        collect
+    }
+
+    /// Stored name and shape of every tensor, in file order.
+    pub fn tensor_shapes(&self) -> Vec<(String, Vec<usize>)> {
+        self.collect()
+            .tensors
+            .into_iter()
+            .map(|(name, shape, _)| (name, shape))
+            .collect()
+    }
+
+    /// Serializes the model to safetensors bytes.
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let collected = self.collect();
+        let views = collected
+            .tensors
+            .iter()
+            .map(|(name, shape, bytes)| {
+                Ok((
+                    name.clone(),
+                    TensorView::new(Dtype::F32, shape.clone(), bytes)
+                        .map_err(|e| Error::Weights(e.to_string()))?,
+                ))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let json = serde_json::to_string(&self.meta).map_err(|e| Error::Weights(e.to_string()))?;
+        let header = HashMap::from([
+            (METADATA_KEY.to_string(), json),
+            ("format".to_string(), "pt".to_string()),
+        ]);
+        safetensors::serialize(views, Some(header)).map_err(|e| Error::Weights(e.to_string()))
+    }
+
+    /// Loads a model from safetensors bytes, refusing any file that does not match its metadata.
+    pub fn from_bytes(bytes: &[u8], device: &Device) -> Result<Self> {
+        let file = SafeTensors::deserialize(bytes).map_err(|e| {
+            Error::Weights(format!(
+                "not a readable safetensors file ({e}); is it truncated?"
+            ))
+        })?;
+        let (_, header) =
+            SafeTensors::read_metadata(bytes).map_err(|e| Error::Weights(e.to_string()))?;
+        let json = header
+            .metadata()
+            .as_ref()
+            .and_then(|m| m.get(METADATA_KEY))
+            .ok_or_else(|| {
+                Error::Weights(format!(
+                    "no '{METADATA_KEY}' metadata: not a dpwm weights file"
+                ))
+            })?;
+        let meta: Metadata = serde_json::from_str(json)
+            .map_err(|e| Error::Weights(format!("metadata does not parse: {e}")))?;
+        meta.check()?;
+        let network = match Network::new(&meta.config, 0, device)? {
+            Network::Dpwm(m) => Network::Dpwm(load_module(m, &file)?),
+            Network::OneStep(m) => Network::OneStep(load_module(m, &file)?),
+            Network::Adm(m) => Network::Adm(load_module(m, &file)?),
+        };
+        Ok(Self {
+            network,
+            meta,
+            device: device.clone(),
+        })
+    }
+
+    /// Writes the weights to `path` atomically (a temporary file, then a rename).
+    pub fn save(&self, path: &std::path::Path) -> Result<()> {
+        let bytes = self.to_bytes()?;
+        let tmp = path.with_extension("safetensors.tmp");
+        let io =
+            |e: std::io::Error| Error::Weights(format!("cannot write {}: {e}", path.display()));
+        std::fs::write(&tmp, bytes).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    /// Reads weights written by [`Model::save`].
+    pub fn load(path: &std::path::Path, device: &Device) -> Result<Self> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| Error::Weights(format!("cannot read {}: {e}", path.display())))?;
+        Self::from_bytes(&bytes, device)
+    }
+}

@@ -1,0 +1,160 @@
+//! The interface every model shares, and [`Model`]: a network with its metadata, taking and
+//! returning raw observations.
+
+use burn::tensor::{Device, Tensor, TensorData};
+
+use crate::baselines::{Adm, OneStep};
+use crate::config::{ModelConfig, ObsSpace};
+use crate::error::{Error, Result, check_finite, check_len};
+use crate::init::reinit;
+use crate::input::{ActionBatch, Normalizer};
+use crate::model::Dpwm;
+use crate::weights::{Metadata, Provenance};
+
+/// Longest action sequence a prediction accepts. Attention is computed densely under the local
+/// mask, so memory grows as `T²`; 1000 steps is 10× the paper's `K_max`.
+pub const MAX_HORIZON: usize = 1000;
+
+/// What a world model computes, on normalized observations (states) or `[0, 1]` frames.
+pub trait WorldModel {
+    /// One call of the network: the training forward pass. For DPWM and ADM this predicts each
+    /// sample's endpoint `ŝ_{t+K}` directly; for the one-step model it is its rollout.
+    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2>;
+    /// The model's own long-horizon prediction at each sample's `K`: direct for DPWM,
+    /// autoregressive for the one-step model, backtracking for ADM.
+    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2>;
+    /// For a one-sample batch of `T` actions, `[T, D]`: the prediction after every prefix `1..=T`.
+    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2>;
+}
+
+/// One of the networks this crate builds.
+// One value per model, never in a collection: the size difference does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(burn::module::Module, Debug)]
+pub enum Network {
+    Dpwm(Dpwm),
+    OneStep(OneStep),
+    Adm(Adm),
+}
+
+impl Network {
+    /// Builds the network for `config` with weights drawn from `seed`.
+    pub fn new(config: &ModelConfig, seed: u64, device: &Device) -> Result<Self> {
+        config.validate()?;
+        let net = match config {
+            ModelConfig::Dpwm(c) => Network::Dpwm(Dpwm::new(c, device)),
+            ModelConfig::OneStep(c) => Network::OneStep(OneStep::new(c, device)),
+            ModelConfig::Adm(c) => Network::Adm(Adm::new(c, device)),
+        };
+        Ok(reinit(net, seed))
+    }
+
+    fn inner(&self) -> &dyn WorldModel {
+        match self {
+            Network::Dpwm(m) => m,
+            Network::OneStep(m) => m,
+            Network::Adm(m) => m,
+        }
+    }
+}
+
+impl WorldModel for Network {
+    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().forward(obs, actions)
+    }
+    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().rollout(obs, actions)
+    }
+    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().prefixes(obs, actions)
+    }
+}
+
+/// A network with everything needed to use it on raw data: config, normalization, provenance.
+#[derive(Debug)]
+pub struct Model {
+    pub network: Network,
+    pub meta: Metadata,
+    pub device: Device,
+}
+
+impl Model {
+    /// A freshly initialized model (seeded), with identity normalization.
+    pub fn new(config: ModelConfig, env: &str, seed: u64, device: &Device) -> Result<Self> {
+        let network = Network::new(&config, seed, device)?;
+        let normalizer = match config.obs() {
+            ObsSpace::State { dim } => Some(Normalizer::identity(dim)),
+            ObsSpace::Pixels { .. } => None,
+        };
+        let provenance = Provenance {
+            seed,
+            ..Default::default()
+        };
+        let meta = Metadata::new(config, env, normalizer, provenance);
+        Ok(Self {
+            network,
+            meta,
+            device: device.clone(),
+        })
+    }
+
+    pub fn config(&self) -> &ModelConfig {
+        &self.meta.config
+    }
+
+    /// Values in one flattened observation.
+    pub fn obs_len(&self) -> usize {
+        self.config().obs().numel()
+    }
+
+    /// Endpoint predictions for a batch: `obs` holds `B` raw observations back to back (states,
+    /// or `C×H×W` frames in `[0, 1]`), `actions` one sequence of `K_b × step` values per sample
+    /// (discrete actions as whole numbers). Returns `B` raw predicted observations.
+    pub fn predict(&self, obs: &[f32], actions: &[&[f32]]) -> Result<Vec<f32>> {
+        let (obs, batch) = self.inputs(obs, actions)?;
+        let pred = self.network.rollout(obs, &batch);
+        Ok(self.outputs(pred))
+    }
+
+    /// For one observation and `T` actions, the `T` predictions after each prefix `1..=T`, back
+    /// to back; each is an independent query from `obs` for DPWM.
+    pub fn predict_prefixes(&self, obs: &[f32], actions: &[f32]) -> Result<Vec<f32>> {
+        let (obs, batch) = self.inputs(obs, &[actions])?;
+        let pred = self.network.prefixes(obs, &batch);
+        Ok(self.outputs(pred))
+    }
+
+    fn inputs(&self, obs: &[f32], actions: &[&[f32]]) -> Result<(Tensor<2>, ActionBatch)> {
+        let d = self.obs_len();
+        let b = actions.len();
+        check_len("observations", obs.len(), b * d)?;
+        check_finite("observations", obs)?;
+        let is_frame = matches!(self.config().obs(), ObsSpace::Pixels { .. });
+        if is_frame && let Some(i) = obs.iter().position(|v| !(0.0..=1.0).contains(v)) {
+            return Err(Error::Shape {
+                what: format!("frame value at index {i}"),
+                expected: "a value in [0, 1]".into(),
+                got: obs[i].to_string(),
+            });
+        }
+        let space = self.config().actions();
+        let batch = ActionBatch::new(space, actions, &self.device)?;
+        batch.check(space, MAX_HORIZON)?;
+        let x = Tensor::from_data(TensorData::new(obs.to_vec(), [b, d]), &self.device);
+        let x = match &self.meta.normalizer {
+            Some(n) => n.normalize(x),
+            None => x,
+        };
+        Ok((x, batch))
+    }
+
+    fn outputs(&self, pred: Tensor<2>) -> Vec<f32> {
+        let pred = match &self.meta.normalizer {
+            Some(n) => n.denormalize(pred),
+            None => pred,
+        };
+        pred.into_data()
+            .try_into_vec::<f32>()
+            .expect("model outputs are f32")
+    }
+}
