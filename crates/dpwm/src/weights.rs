@@ -207,14 +207,30 @@ impl ModuleMapper for Load<'_> {
             ));
             return param;
         }
-        let device = param.lazy_device();
-        let mut tensor = Tensor::<D>::from_data(TensorData::new(values, expected), &device);
-        if transposed {
-            tensor = tensor.swap_dims(0, 1);
-        }
+        // Transpose on the host: a transposed view would change the matmul's summation order,
+        // and a loaded model must predict bit-identically to the saved one.
+        let (values, dims) = match transposed {
+            true => (
+                transpose(&values, expected[0], expected[1]),
+                param.val().dims(),
+            ),
+            false => (values, expected),
+        };
+        let tensor = Tensor::<D>::from_data(TensorData::new(values, dims), &param.lazy_device());
         let id = param.id;
         param.transform_for_load(tensor, id)
     }
+}
+
+/// `[rows, cols]` → `[cols, rows]`, row-major.
+fn transpose(values: &[f32], rows: usize, cols: usize) -> Vec<f32> {
+    let mut out = vec![0.0; values.len()];
+    for r in 0..rows {
+        for c in 0..cols {
+            out[c * rows + r] = values[r * cols + c];
+        }
+    }
+    out
 }
 
 fn load_module<M: Module>(module: M, file: &SafeTensors) -> Result<M> {
@@ -285,10 +301,9 @@ impl Model {
             })
             .collect::<Result<Vec<_>>>()?;
         let json = serde_json::to_string(&self.meta).map_err(|e| Error::Weights(e.to_string()))?;
-        let header = HashMap::from([
-            (METADATA_KEY.to_string(), json),
-            ("format".to_string(), "pt".to_string()),
-        ]);
+        // One header entry only: safetensors writes its map in hash order, so a second key would
+        // make the bytes of the same model differ from run to run.
+        let header = HashMap::from([(METADATA_KEY.to_string(), json)]);
         safetensors::serialize(views, Some(header)).map_err(|e| Error::Weights(e.to_string()))
     }
 

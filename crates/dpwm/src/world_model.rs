@@ -127,6 +127,13 @@ impl Model {
     fn inputs(&self, obs: &[f32], actions: &[&[f32]]) -> Result<(Tensor<2>, ActionBatch)> {
         let d = self.obs_len();
         let b = actions.len();
+        if b == 0 {
+            return Err(Error::Shape {
+                what: "action batch".into(),
+                expected: "at least one sequence".into(),
+                got: "0".into(),
+            });
+        }
         check_len("observations", obs.len(), b * d)?;
         check_finite("observations", obs)?;
         let is_frame = matches!(self.config().obs(), ObsSpace::Pixels { .. });
