@@ -264,3 +264,31 @@ impl Normalizer {
         x * std + mean
     }
 }
+
+/// An `H×W×C` u8 frame (as stored in datasets and given by browsers) → the model's `C×H×W`
+/// values in `[0, 1]`.
+pub fn frame_to_chw(hwc: &[u8], channels: usize, height: usize, width: usize) -> Result<Vec<f32>> {
+    check_len("frame", hwc.len(), channels * height * width)?;
+    let mut out = vec![0f32; hwc.len()];
+    for (i, px) in hwc.chunks_exact(channels).enumerate() {
+        for (c, &v) in px.iter().enumerate() {
+            out[c * height * width + i] = v as f32 / 255.0;
+        }
+    }
+    Ok(out)
+}
+
+/// The model's `C×H×W` values in `[0, 1]` → an `H×W×4` RGBA u8 image (alpha 255), ready for a
+/// browser's `ImageData`. Channels beyond the first three are dropped; one channel is grey.
+pub fn chw_to_rgba(chw: &[f32], channels: usize, height: usize, width: usize) -> Result<Vec<u8>> {
+    check_len("frame", chw.len(), channels * height * width)?;
+    let plane = height * width;
+    let mut out = vec![255u8; plane * 4];
+    for i in 0..plane {
+        for c in 0..3 {
+            let v = chw[c.min(channels - 1) * plane + i];
+            out[i * 4 + c] = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+        }
+    }
+    Ok(out)
+}

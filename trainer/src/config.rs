@@ -1,0 +1,184 @@
+//! A run's TOML config: dataset, model, training and evaluation settings. Unknown keys are
+//! errors; every default is the paper's (Tab. `tab:hparams`) except the step budget.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use dpwm::{AdmConfig, ModelConfig};
+use serde::{Deserialize, Serialize};
+
+use crate::data::Dataset;
+use crate::windows::HorizonDist;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// Run name; the run directory defaults to `runs/<name>`.
+    pub name: String,
+    /// Dataset directory (docs/data-format.md), relative to the working directory.
+    pub data: PathBuf,
+    pub model: ModelSpec,
+    #[serde(default)]
+    pub train: TrainConfig,
+    #[serde(default)]
+    pub eval: EvalConfig,
+}
+
+/// `kind` and `preset` build the model for the dataset's environment; `config` (a full
+/// `dpwm::ModelConfig`) replaces the preset when given.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    pub kind: String,
+    #[serde(default = "paper")]
+    pub preset: String,
+    pub config: Option<ModelConfig>,
+}
+
+fn paper() -> String {
+    "paper".into()
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    /// Optimizer steps (the paper's 3600 epochs × 2000 updates do not fit 2 CPU cores).
+    pub steps: u64,
+    pub batch: usize,
+    pub lr: f64,
+    /// End of the cosine schedule.
+    pub lr_min: f64,
+    /// Largest training horizon: 100 for DPWM, 1 for the one-step model, `m` for ADM.
+    pub k_max: usize,
+    pub horizon: HorizonDist,
+    /// Global gradient-norm clipping.
+    pub clip: f64,
+    pub seed: u64,
+    pub checkpoint_every: u64,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            steps: 2000,
+            batch: 256,
+            lr: 3e-4,
+            lr_min: 1e-10,
+            k_max: 100,
+            horizon: HorizonDist::Uniform,
+            clip: 1.0,
+            seed: 0,
+            checkpoint_every: 200,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EvalConfig {
+    /// Horizons of the table (paper Tab. 1).
+    pub horizons: Vec<usize>,
+    /// Horizons of the MSE-vs-K curve.
+    pub curve: Vec<usize>,
+    /// Windows per horizon, from the evaluation split.
+    pub windows: usize,
+    pub seed: u64,
+    pub batch: usize,
+}
+
+impl Default for EvalConfig {
+    fn default() -> Self {
+        let curve = [1, 2, 4, 8, 16, 25, 35, 50, 70, 100, 125, 150, 175, 200].to_vec();
+        Self {
+            horizons: vec![1, 16, 100, 200],
+            curve,
+            windows: 256,
+            seed: 0,
+            batch: 64,
+        }
+    }
+}
+
+impl EvalConfig {
+    /// The table's horizons and the curve's, sorted, each once.
+    pub fn all_horizons(&self) -> Vec<usize> {
+        let mut h: Vec<usize> = self.horizons.iter().chain(&self.curve).copied().collect();
+        h.sort_unstable();
+        h.dedup();
+        h
+    }
+}
+
+impl RunConfig {
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read config {}", path.display()))?;
+        let c: Self =
+            toml::from_str(&text).with_context(|| format!("config {}", path.display()))?;
+        c.check()?;
+        Ok(c)
+    }
+
+    fn check(&self) -> Result<()> {
+        let t = &self.train;
+        if t.k_max < 1 {
+            bail!("train.k_max must be at least 1 (got {})", t.k_max);
+        }
+        if t.batch == 0 || t.steps == 0 {
+            bail!("train.batch and train.steps must be positive");
+        }
+        if !(t.lr > 0.0 && t.lr_min >= 0.0 && t.lr_min <= t.lr) {
+            bail!("train.lr must be positive and train.lr_min in [0, lr]");
+        }
+        if self.eval.horizons.is_empty()
+            || self.eval.horizons.contains(&0)
+            || self.eval.windows == 0
+        {
+            bail!("eval.horizons must be positive horizons and eval.windows positive");
+        }
+        if self.model.kind == "one_step" && t.k_max != 1 {
+            bail!(
+                "train.k_max must be 1 for the one-step model (got {}): it is trained on Eq. 1_step_loss",
+                t.k_max
+            );
+        }
+        Ok(())
+    }
+
+    /// The model config for `data`: the preset for its environment (or the given config), with
+    /// ADM's backtracking length `m` set to `train.k_max`, checked against the dataset's spaces.
+    pub fn model_config(&self, data: &Dataset) -> Result<ModelConfig> {
+        let mut c = match &self.model.config {
+            Some(c) => c.clone(),
+            None => ModelConfig::preset(&self.model.kind, &self.model.preset, &data.meta.env)?,
+        };
+        if let ModelConfig::Adm(AdmConfig { m, .. }) = &mut c {
+            *m = self.train.k_max;
+        }
+        c.validate()?;
+        if c.kind() != self.model.kind {
+            bail!(
+                "model.kind is {} but model.config is a {}",
+                self.model.kind,
+                c.kind()
+            );
+        }
+        if c.obs() != data.obs_space {
+            bail!(
+                "model.config.obs {:?} does not match the dataset's observations {:?} ({})",
+                c.obs(),
+                data.obs_space,
+                data.dir.display()
+            );
+        }
+        if c.actions() != data.action_space {
+            bail!(
+                "model.config.actions {:?} does not match the dataset's actions {:?} ({})",
+                c.actions(),
+                data.action_space,
+                data.dir.display()
+            );
+        }
+        Ok(c)
+    }
+}

@@ -1,0 +1,12 @@
+//! The dpwm trainer: datasets, training, evaluation and reports for the models of `dpwm`.
+
+pub mod checkpoint;
+pub mod config;
+pub mod data;
+pub mod eval;
+pub mod optim;
+pub mod python;
+pub mod report;
+pub mod repro;
+pub mod train;
+pub mod windows;

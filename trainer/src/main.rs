@@ -1,0 +1,174 @@
+//! `dpwm`: collect data, train, evaluate and compare world models (see the README).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use burn::tensor::Device;
+use clap::{Parser, Subcommand};
+use dpwm::Model;
+use dpwm_trainer::config::RunConfig;
+use dpwm_trainer::data::Dataset;
+use dpwm_trainer::{eval, python, report, repro, train};
+
+#[derive(Parser)]
+#[command(
+    name = "dpwm",
+    version,
+    about = "Direct Prediction World Models: collect, train, evaluate, report"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the Python collectors: `dpwm collect dmc --task cheetah-run --policy random --episodes 100 --out DIR`.
+    Collect {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, required = true)]
+        args: Vec<String>,
+    },
+    /// Train one model from a TOML config (then evaluate it on the dataset's evaluation split).
+    Train {
+        #[arg(long)]
+        config: PathBuf,
+        /// Run directory (default: runs/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Continue from the run directory's last checkpoint.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Endpoint MSE of a weights file on a dataset's evaluation split.
+    Eval {
+        #[arg(long)]
+        weights: PathBuf,
+        #[arg(long)]
+        data: PathBuf,
+        #[arg(long, value_delimiter = ',', default_value = "1,16,100,200")]
+        horizons: Vec<usize>,
+        #[arg(long, default_value_t = 256)]
+        windows: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Where to write eval.json (default: beside the weights).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// One Markdown table and one plot for several runs.
+    Report {
+        runs: Vec<PathBuf>,
+        #[arg(long, value_delimiter = ',', default_value = "1,16,100,200")]
+        horizons: Vec<usize>,
+        /// Stem of report.md / report.png / report.svg (default: the first run's parent).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The newcomer's main job: collect cheetah-run, train DPWM, one-step and ADM, compare.
+    Repro {
+        #[arg(long)]
+        quick: bool,
+        #[arg(long, default_value = "runs/quick")]
+        out: PathBuf,
+    },
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Collect { args } => {
+            python::check()?;
+            let out_at = args
+                .iter()
+                .position(|a| a == "--out")
+                .context("collect needs --out DIR")?;
+            let out = PathBuf::from(args.get(out_at + 1).context("--out needs a directory")?);
+            let rest: Vec<&str> = args
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != out_at && *i != out_at + 1)
+                .map(|(_, a)| a.as_str())
+                .collect();
+            let status = python::collect_command(&rest, &out).status()?;
+            if !status.success() {
+                bail!("the collector failed ({status})");
+            }
+        }
+        Command::Train {
+            config,
+            out,
+            resume,
+        } => {
+            let c = RunConfig::from_file(&config)?;
+            let data = Dataset::load(&c.data)?;
+            let dir = out.unwrap_or_else(|| Path::new("runs").join(&c.name));
+            let trained = train::train(&c, &data, &dir, resume, None)?;
+            let result = eval::evaluate(
+                &trained.model,
+                &c.name,
+                &data,
+                &c.eval.all_horizons(),
+                &c.eval,
+            )?;
+            eval::write(&dir, &result, "eval.json")?;
+            println!("{}", report::table(&[result], &c.eval.horizons));
+            println!(
+                "trained in {:.0} s; weights, metrics and eval.json in {}",
+                trained.seconds,
+                dir.display()
+            );
+        }
+        Command::Eval {
+            weights,
+            data,
+            horizons,
+            windows,
+            seed,
+            out,
+        } => {
+            let model = Model::load(&weights, &Device::flex())?;
+            let data = Dataset::load(&data)?;
+            if model.config().obs() != data.obs_space
+                || model.config().actions() != data.action_space
+            {
+                bail!(
+                    "{} expects {:?} / {:?}, the dataset has {:?} / {:?}",
+                    weights.display(),
+                    model.config().obs(),
+                    model.config().actions(),
+                    data.obs_space,
+                    data.action_space
+                );
+            }
+            let c = dpwm_trainer::config::EvalConfig {
+                windows,
+                seed,
+                ..Default::default()
+            };
+            let name = weights
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_default();
+            let result = eval::evaluate(&model, &name, &data, &horizons, &c)?;
+            let dir =
+                out.unwrap_or_else(|| weights.parent().unwrap_or(Path::new(".")).to_path_buf());
+            std::fs::create_dir_all(&dir)?;
+            eval::write(&dir, &result, "eval.json")?;
+            println!("{}", report::table(&[result], &horizons));
+        }
+        Command::Report {
+            runs,
+            horizons,
+            out,
+        } => {
+            let results = report::load(&runs)?;
+            let stem =
+                out.unwrap_or_else(|| runs[0].parent().unwrap_or(Path::new(".")).join("report"));
+            let md = report::table(&results, &horizons);
+            std::fs::write(stem.with_extension("md"), &md)?;
+            report::plot(&results, &stem)?;
+            println!("{md}\nplot: {}", stem.with_extension("png").display());
+        }
+        Command::Repro { quick, out } => repro::run(quick, &out)?,
+    }
+    Ok(())
+}

@@ -1,0 +1,167 @@
+//! `dpwm report`: one Markdown table (the layout of paper Tab. 1) and one plot of endpoint MSE
+//! against K (log y, one line per model) for several runs side by side.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use plotters::prelude::*;
+
+use crate::eval::EvalResult;
+
+const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+/// The table: one row per horizon, one column per model, raw and normalized MSE.
+pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
+    let mut s = String::new();
+    let names: Vec<String> = results
+        .iter()
+        .map(|r| format!("{} ({}, {} steps)", r.model, r.kind, r.train_steps))
+        .collect();
+    let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
+    for (title, pick) in [("raw state-space", 0), ("normalized", 1)] {
+        let _ = writeln!(
+            s,
+            "\n**{env}: endpoint MSE, {title}** (lower is better; best in bold)\n"
+        );
+        let _ = writeln!(s, "| K | {} |", names.join(" | "));
+        let _ = writeln!(s, "|---:|{}", "---:|".repeat(names.len()));
+        for &k in horizons {
+            let cells: Vec<Option<(f64, usize)>> = results
+                .iter()
+                .map(|r| {
+                    r.scores.iter().find(|x| x.k == k).map(|x| {
+                        (
+                            if pick == 0 {
+                                x.mse_raw
+                            } else {
+                                x.mse_normalized
+                            },
+                            x.non_finite,
+                        )
+                    })
+                })
+                .collect();
+            let best = cells
+                .iter()
+                .flatten()
+                .map(|c| c.0)
+                .filter(|v| v.is_finite())
+                .fold(f64::INFINITY, f64::min);
+            let row: Vec<String> = cells
+                .iter()
+                .map(|c| match c {
+                    None => "–".into(),
+                    Some((v, _)) if !v.is_finite() => "N/A".into(),
+                    Some((v, bad)) => {
+                        let mut t = if *v == best {
+                            format!("**{v:.4}**")
+                        } else {
+                            format!("{v:.4}")
+                        };
+                        if *bad > 0 {
+                            t += &format!(" ({bad} N/A)");
+                        }
+                        t
+                    }
+                })
+                .collect();
+            let _ = writeln!(s, "| {k} | {} |", row.join(" | "));
+        }
+    }
+    s
+}
+
+/// Writes `stem.png` and `stem.svg`: normalized endpoint MSE against K, log y.
+pub fn plot(results: &[EvalResult], stem: &Path) -> Result<()> {
+    let font = std::fs::read(FONT)
+        .with_context(|| format!("plot labels need {FONT} (apt-get install fonts-dejavu-core)"))?;
+    let font: &'static [u8] = Box::leak(font.into_boxed_slice());
+    plotters::style::register_font("sans-serif", FontStyle::Normal, font)
+        .map_err(|_| anyhow::anyhow!("{FONT} is not a usable font"))?;
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    draw(
+        BitMapBackend::new(&png, (900, 560)).into_drawing_area(),
+        results,
+    )?;
+    draw(
+        SVGBackend::new(&svg, (900, 560)).into_drawing_area(),
+        results,
+    )?;
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    results: &[EvalResult],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let points = |r: &EvalResult| -> Vec<(f64, f64)> {
+        r.scores
+            .iter()
+            .filter(|s| s.mse_normalized.is_finite() && s.mse_normalized > 0.0)
+            .map(|s| (s.k as f64, s.mse_normalized))
+            .collect()
+    };
+    let all: Vec<(f64, f64)> = results.iter().flat_map(points).collect();
+    if all.is_empty() {
+        bail!("nothing to plot: no finite scores");
+    }
+    let k_max = all.iter().map(|p| p.0).fold(1.0, f64::max);
+    let (lo, hi) = all.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| {
+        (lo.min(p.1), hi.max(p.1))
+    });
+    area.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
+    let mut chart = ChartBuilder::on(&area)
+        .caption(
+            format!("{env}: endpoint MSE (normalized) vs horizon K"),
+            ("sans-serif", 22),
+        )
+        .margin(16)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(1f64..k_max, (lo / 1.5..hi * 1.5).log_scale())
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    chart
+        .configure_mesh()
+        .x_desc("K")
+        .y_desc("MSE")
+        .draw()
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    for (i, r) in results.iter().enumerate() {
+        let color = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(points(r), color.stroke_width(2)))
+            .map_err(|e| anyhow::anyhow!("{e:?}"))?
+            .label(format!("{} ({})", r.model, r.kind))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    area.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    Ok(())
+}
+
+/// Reads `eval.json` of every run directory.
+pub fn load(dirs: &[impl AsRef<Path>]) -> Result<Vec<EvalResult>> {
+    dirs.iter()
+        .map(|d| {
+            let path = d.as_ref().join("eval.json");
+            let bytes = std::fs::read(&path).with_context(|| {
+                format!("cannot read {} (run `dpwm eval` first)", path.display())
+            })?;
+            serde_json::from_slice(&bytes)
+                .with_context(|| format!("{} does not parse", path.display()))
+        })
+        .collect()
+}

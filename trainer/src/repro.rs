@@ -1,0 +1,77 @@
+//! `dpwm repro --quick`: the newcomer's main job. Collects a small real cheetah-run random
+//! dataset, trains DPWM_{K=100}, the one-step model and ADM_{K=3} at the cpu-small preset with
+//! the embedded configs (`trainer/configs/quick/`), evaluates them on the same windows and writes
+//! one table and one plot.
+
+use std::path::Path;
+
+use anyhow::{Result, bail};
+
+use crate::config::RunConfig;
+use crate::data::Dataset;
+use crate::{eval, python, report, train};
+
+const CONFIGS: [(&str, &str); 3] = [
+    ("dpwm", include_str!("../configs/quick/dpwm.toml")),
+    ("one_step", include_str!("../configs/quick/one_step.toml")),
+    ("adm", include_str!("../configs/quick/adm.toml")),
+];
+
+pub fn run(quick: bool, out: &Path) -> Result<()> {
+    if !quick {
+        bail!(
+            "only `dpwm repro --quick` exists so far; the full reproduction is in docs/results.md"
+        );
+    }
+    let configs: Vec<RunConfig> = CONFIGS
+        .iter()
+        .map(|(_, text)| Ok(toml::from_str(text)?))
+        .collect::<Result<_>>()?;
+    let data_dir = configs[0].data.clone();
+    if !data_dir.join("meta.json").exists() {
+        python::check()?;
+        let args = [
+            "dmc",
+            "--task",
+            "cheetah-run",
+            "--policy",
+            "random",
+            "--episodes",
+            "30",
+            "--eval-episodes",
+            "5",
+            "--seed",
+            "0",
+        ];
+        let status = python::collect_command(&args, &data_dir).status()?;
+        if !status.success() {
+            bail!("collecting {} failed", data_dir.display());
+        }
+    }
+    let data = Dataset::load(&data_dir)?;
+    let mut results = Vec::new();
+    for c in &configs {
+        let dir = out.join(&c.name);
+        let trained = train::train(c, &data, &dir, true, None)?;
+        let result = eval::evaluate(
+            &trained.model,
+            &c.name,
+            &data,
+            &c.eval.all_horizons(),
+            &c.eval,
+        )?;
+        eval::write(&dir, &result, "eval.json")?;
+        println!("{}: trained in {:.0} s", c.name, trained.seconds);
+        results.push(result);
+    }
+    let stem = out.join("report");
+    let md = report::table(&results, &configs[0].eval.horizons);
+    std::fs::write(stem.with_extension("md"), &md)?;
+    report::plot(&results, &stem)?;
+    println!(
+        "{md}\ntable: {}\nplot: {}",
+        stem.with_extension("md").display(),
+        stem.with_extension("png").display()
+    );
+    Ok(())
+}

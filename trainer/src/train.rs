@@ -1,0 +1,153 @@
+//! `dpwm train`: the endpoint objective (paper Eq. `eq:k_step_loss`) for every model kind, with
+//! exact resume.
+//!
+//! Each step's randomness (windows, K, dropout) is drawn from `(seed, step)` alone, so a run
+//! resumed from a checkpoint (weights, Adam moments, step) continues bit for bit.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use burn::module::Module;
+use burn::tensor::Device;
+use dpwm::init::Rng;
+use dpwm::{Metadata, Model, Network, Provenance, WorldModel};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::checkpoint;
+use crate::config::RunConfig;
+use crate::data::Dataset;
+use crate::optim::{Adam, cosine_lr};
+use crate::windows::{batch, sample_k, sample_window};
+
+/// A stream seed for `(seed, step)`.
+pub fn step_seed(seed: u64, step: u64) -> u64 {
+    Rng::new(seed ^ step.wrapping_mul(0xA24B_AED4_963E_E407)).next_u64()
+}
+
+pub struct Trained {
+    pub model: Model,
+    pub dir: PathBuf,
+    pub seconds: f64,
+}
+
+/// Trains `config` into `dir` (`metrics.csv`, checkpoints, `model.safetensors`). With `resume`,
+/// continues from the checkpoint in `dir` if there is one. `stop_after` ends the run early at
+/// that step, as an interruption would (tests).
+pub fn train(
+    config: &RunConfig,
+    data: &Dataset,
+    dir: &Path,
+    resume: bool,
+    stop_after: Option<u64>,
+) -> Result<Trained> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create run directory {}", dir.display()))?;
+    let model_config = config.model_config(data)?;
+    let t = &config.train;
+    let device = Device::flex().autodiff();
+    let normalizer = data.normalizer()?;
+    let provenance = Provenance {
+        dataset_hash: data.hash.clone(),
+        k_max: t.k_max,
+        steps: 0,
+        seed: t.seed,
+    };
+    let meta = Metadata::new(
+        model_config.clone(),
+        &data.meta.env,
+        normalizer.clone(),
+        provenance,
+    );
+    std::fs::write(dir.join("config.toml"), toml::to_string(config)?)?;
+
+    let (mut net, mut adam, start) = match resume
+        .then(|| checkpoint::load(dir, &device))
+        .transpose()?
+        .flatten()
+    {
+        Some((model, adam, step)) => (model.network, adam, step),
+        None => (
+            Network::new(&model_config, t.seed, &device)?,
+            Adam::default(),
+            0,
+        ),
+    };
+    let mut metrics = checkpoint::metrics_file(dir, start)?;
+    let end = stop_after.unwrap_or(t.steps).min(t.steps);
+    let bar = ProgressBar::new(t.steps).with_position(start);
+    bar.set_style(ProgressStyle::with_template(
+        "{prefix} {bar:30} {pos}/{len} [{elapsed} < {eta}] {msg}",
+    )?);
+    bar.set_prefix(config.name.clone());
+    let clock = Instant::now();
+    for step in start..end {
+        let seed = step_seed(t.seed, step);
+        device.seed(seed); // dropout
+        let mut rng = Rng::new(seed);
+        let windows: Vec<_> = (0..t.batch)
+            .map(|_| {
+                let k = sample_k(&mut rng, t.horizon, t.k_max);
+                sample_window(&mut rng, &data.train, k)
+                    .with_context(|| format!("no training episode is longer than K = {k} steps"))
+            })
+            .collect::<Result<_>>()?;
+        let b = batch(
+            &data.train,
+            &windows,
+            data.obs_space,
+            data.action_space,
+            &device,
+        );
+        let (obs, target) = match &normalizer {
+            Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
+            None => (b.obs, b.target),
+        };
+        let pred = net.forward(obs, &b.actions);
+        let loss = (pred - target).powi_scalar(2).mean();
+        let grads = loss.backward();
+        let lr = cosine_lr(step, t.steps, t.lr, t.lr_min);
+        let (updated, grad_norm) = adam.step(net, &grads, lr, t.clip);
+        net = updated;
+        let loss = loss.into_scalar::<f32>();
+        let rate = ((step - start + 1) as usize * t.batch) as f64 / clock.elapsed().as_secs_f64();
+        writeln!(metrics, "{},{loss},{lr},{grad_norm},{rate:.1}", step + 1)?;
+        bar.set_position(step + 1);
+        bar.set_message(format!("loss {loss:.4} | {rate:.0} samples/s"));
+        if !loss.is_finite() {
+            anyhow::bail!("loss became {loss} at step {}", step + 1);
+        }
+        if (step + 1) % t.checkpoint_every == 0 || step + 1 == end {
+            metrics.flush()?;
+            let mut m = meta.clone();
+            m.provenance.steps = step + 1;
+            checkpoint::save(
+                dir,
+                &Model {
+                    network: net.clone(),
+                    meta: m,
+                    device: device.clone(),
+                },
+                &adam,
+                step + 1,
+            )?;
+        }
+    }
+    bar.finish();
+    let mut m = meta;
+    m.provenance.steps = end;
+    let model = Model {
+        network: net.valid(),
+        meta: m,
+        device: device.clone().inner(),
+    };
+    if end == t.steps {
+        model.save(&dir.join("model.safetensors"))?;
+    }
+    Ok(Trained {
+        model,
+        dir: dir.to_path_buf(),
+        seconds: clock.elapsed().as_secs_f64(),
+    })
+}
