@@ -3,8 +3,12 @@
 import argparse
 import os
 import sys
+import warnings
 
 from . import common
+
+# dm_control imports its renderer, which warns on a headless machine; we never render.
+warnings.filterwarnings("ignore", message=".*DISPLAY.*")
 
 EXAMPLES = """examples:
   python -m collect dmc --task cheetah-run --policy random --episodes 100 --seed 0 --out data/dmc/cheetah-run/random

@@ -198,6 +198,13 @@ fn open<'a>(
         .with_context(|| format!("episode {name}: no array '{key}'"))
 }
 
+fn dtype_str(d: &npyz::DType) -> String {
+    match d {
+        npyz::DType::Plain(t) => t.to_string(),
+        other => format!("{other:?}"),
+    }
+}
+
 fn check_shape(name: &str, key: &str, got: &[u64], expected: &[usize]) -> Result<()> {
     let got: Vec<usize> = got.iter().map(|&d| d as usize).collect();
     if got != expected {
@@ -219,7 +226,7 @@ fn check_finite(name: &str, key: &str, values: &[f32], row: usize) -> Result<()>
 
 fn read_obs(npz: &mut Npz, name: &str, steps: usize, space: ObsSpace) -> Result<Frames> {
     let file = open(npz, name, "obs")?;
-    let dtype = file.dtype().descr();
+    let dtype = dtype_str(&file.dtype());
     let shape = file.shape().to_vec();
     let read_err = || format!("episode {name}: 'obs' data is unreadable (truncated?)");
     match space {
@@ -248,7 +255,7 @@ fn read_obs(npz: &mut Npz, name: &str, steps: usize, space: ObsSpace) -> Result<
 
 fn read_actions(npz: &mut Npz, name: &str, steps: usize, space: ActionSpace) -> Result<Vec<f32>> {
     let file = open(npz, name, "actions")?;
-    let dtype = file.dtype().descr();
+    let dtype = dtype_str(&file.dtype());
     let shape = file.shape().to_vec();
     let read_err = || format!("episode {name}: 'actions' data is unreadable (truncated?)");
     match space {

@@ -1,0 +1,204 @@
+//! Training through the library API: exact resume, determinism, config errors, learning.
+
+use std::path::PathBuf;
+
+use dpwm::config::{ActionEncoderConfig, DynamicsConfig, StateEncoderConfig};
+use dpwm::{DpwmConfig, ModelConfig};
+use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
+use dpwm_trainer::data::Dataset;
+use dpwm_trainer::{eval, python, train};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dpwm-train-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn dataset(name: &str) -> Dataset {
+    let out = tmp(name);
+    let args = [
+        "dmc",
+        "--task",
+        "hopper-hop",
+        "--policy",
+        "random",
+        "--episodes",
+        "2",
+        "--eval-episodes",
+        "1",
+        "--max-steps",
+        "120",
+    ];
+    assert!(
+        python::collect_command(&args, &out)
+            .status()
+            .unwrap()
+            .success()
+    );
+    Dataset::load(&out).unwrap()
+}
+
+fn tiny(data: &Dataset, kind: &str, k_max: usize, steps: u64) -> RunConfig {
+    let config = match kind {
+        "dpwm" => {
+            let mut c = DpwmConfig::new(data.obs_space, data.action_space);
+            c.latent = 32;
+            c.state_encoder = StateEncoderConfig {
+                width: 32,
+                layers: 2,
+            };
+            c.action_encoder = ActionEncoderConfig {
+                d_model: 32,
+                layers: 1,
+                heads: 2,
+                ..Default::default()
+            };
+            c.dynamics = DynamicsConfig {
+                hidden: 32,
+                blocks: 2,
+            };
+            Some(ModelConfig::Dpwm(c))
+        }
+        _ => None,
+    };
+    RunConfig {
+        name: kind.into(),
+        data: data.dir.clone(),
+        model: ModelSpec {
+            kind: kind.into(),
+            preset: "cpu-small".into(),
+            config,
+        },
+        train: TrainConfig {
+            steps,
+            batch: 8,
+            k_max,
+            checkpoint_every: 3,
+            lr: 1e-3,
+            ..Default::default()
+        },
+        eval: EvalConfig {
+            horizons: vec![1, 10, 50],
+            curve: vec![],
+            windows: 16,
+            ..Default::default()
+        },
+    }
+}
+
+#[test]
+fn resumed_run_matches_uninterrupted_run_bit_for_bit() {
+    let data = dataset("resume");
+    let c = tiny(&data, "dpwm", 50, 8);
+    let (a, b) = (tmp("run-a"), tmp("run-b"));
+    let straight = train::train(&c, &data, &a, false, None).unwrap();
+    let stopped = train::train(&c, &data, &b, false, Some(5)).unwrap();
+    assert_eq!(stopped.model.meta.provenance.steps, 5);
+    assert!(
+        !b.join("model.safetensors").exists(),
+        "an interrupted run has no final weights"
+    );
+    let resumed = train::train(&c, &data, &b, true, None).unwrap();
+    assert_eq!(
+        resumed.model.to_bytes().unwrap(),
+        straight.model.to_bytes().unwrap()
+    );
+    assert_eq!(
+        std::fs::read(a.join("model.safetensors")).unwrap(),
+        std::fs::read(b.join("model.safetensors")).unwrap()
+    );
+    let rows = |d: &PathBuf| {
+        std::fs::read_to_string(d.join("metrics.csv"))
+            .unwrap()
+            .lines()
+            .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        rows(&a),
+        rows(&b),
+        "same losses, learning rates and gradient norms"
+    );
+    for d in [a, b, data.dir] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn baselines_train_and_evaluate() {
+    let data = dataset("baselines");
+    for (kind, k_max) in [("one_step", 1), ("adm", 3)] {
+        let c = tiny(&data, kind, k_max, 4);
+        let dir = tmp(kind);
+        let trained = train::train(&c, &data, &dir, false, None).unwrap();
+        let result = eval::evaluate(&trained.model, kind, &data, &[1, 10, 50], &c.eval).unwrap();
+        assert_eq!(result.scores.len(), 3);
+        assert!(
+            result
+                .scores
+                .iter()
+                .all(|s| s.windows == 16 && s.mse_raw.is_finite()),
+            "{kind}: {:?}",
+            result.scores
+        );
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+    std::fs::remove_dir_all(data.dir).unwrap();
+}
+
+#[test]
+fn training_lowers_the_endpoint_loss() {
+    let data = dataset("learn");
+    let c = RunConfig {
+        train: TrainConfig {
+            steps: 60,
+            batch: 16,
+            k_max: 10,
+            lr: 1e-3,
+            checkpoint_every: 60,
+            ..Default::default()
+        },
+        ..tiny(&data, "dpwm", 10, 60)
+    };
+    let dir = tmp("learn-run");
+    train::train(&c, &data, &dir, false, None).unwrap();
+    let losses: Vec<f64> = std::fs::read_to_string(dir.join("metrics.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let first: f64 = losses[..10].iter().sum::<f64>() / 10.0;
+    let last: f64 = losses[losses.len() - 10..].iter().sum::<f64>() / 10.0;
+    assert!(last < 0.7 * first, "loss {first:.3} → {last:.3}");
+    for d in [dir, data.dir] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn bad_configs_name_the_field() {
+    let write = |text: &str| {
+        let p = tmp("cfg").with_extension("toml");
+        std::fs::write(&p, text).unwrap();
+        let e = format!("{:#}", RunConfig::from_file(&p).unwrap_err());
+        std::fs::remove_file(p).unwrap();
+        e
+    };
+    let base = "name = \"x\"\ndata = \"d\"\n[model]\nkind = \"dpwm\"\n";
+    assert!(write(&format!("{base}[train]\nk_max = 0\n")).contains("train.k_max"));
+    assert!(write(&format!("{base}[train]\nstepz = 3\n")).contains("unknown field `stepz`"));
+    assert!(
+        write("name = \"x\"\ndata = \"d\"\n[model]\nkind = \"one_step\"\n")
+            .contains("train.k_max must be 1")
+    );
+    let data = dataset("mismatch");
+    let mut c = tiny(&data, "dpwm", 10, 1);
+    c.model.config = Some(ModelConfig::preset("dpwm", "cpu-small", "cheetah-run").unwrap());
+    let e = format!("{:#}", c.model_config(&data).unwrap_err());
+    assert!(
+        e.contains("model.config.obs") && e.contains("does not match the dataset"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(data.dir).unwrap();
+}
