@@ -1,5 +1,6 @@
 //! The dpwm trainer: datasets, training, evaluation and reports for the models of `dpwm`.
 
+pub mod backend;
 pub mod checkpoint;
 pub mod config;
 pub mod data;

@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 use dpwm::Model;
 use dpwm_trainer::config::RunConfig;
 use dpwm_trainer::data::Dataset;
-use dpwm_trainer::{eval, python, report, repro, train};
+use dpwm_trainer::{backend, eval, python, report, repro, train};
 
 #[derive(Parser)]
 #[command(
@@ -38,6 +38,9 @@ enum Command {
         /// Continue from the run directory's last checkpoint.
         #[arg(long)]
         resume: bool,
+        /// Compute backend: flex (default), or ndarray / wgpu / cuda when built with that feature.
+        #[arg(long, default_value = "flex")]
+        backend: String,
     },
     /// Endpoint MSE of a weights file on a dataset's evaluation split.
     Eval {
@@ -97,11 +100,12 @@ fn main() -> Result<()> {
             config,
             out,
             resume,
+            backend: name,
         } => {
             let c = RunConfig::from_file(&config)?;
             let data = Dataset::load(&c.data)?;
             let dir = out.unwrap_or_else(|| Path::new("runs").join(&c.name));
-            let trained = train::train(&c, &data, &dir, resume, None)?;
+            let trained = train::train(&c, &data, &dir, &backend::device(&name)?, resume, None)?;
             let result = eval::evaluate(
                 &trained.model,
                 &c.name,

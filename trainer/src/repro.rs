@@ -52,7 +52,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let mut results = Vec::new();
     for c in &configs {
         let dir = out.join(&c.name);
-        let trained = train::train(c, &data, &dir, true, None)?;
+        let trained = train::train(c, &data, &dir, &burn::tensor::Device::flex(), true, None)?;
         let result = eval::evaluate(
             &trained.model,
             &c.name,

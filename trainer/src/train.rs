@@ -10,9 +10,9 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use burn::module::Module;
-use burn::tensor::Device;
+use burn::tensor::{Device, Tensor};
 use dpwm::init::Rng;
-use dpwm::{Metadata, Model, Network, Provenance, WorldModel};
+use dpwm::{ActionBatch, Metadata, Model, Network, Provenance, WorldModel};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::checkpoint;
@@ -24,6 +24,23 @@ use crate::windows::{batch, sample_k, sample_window};
 /// A stream seed for `(seed, step)`.
 pub fn step_seed(seed: u64, step: u64) -> u64 {
     Rng::new(seed ^ step.wrapping_mul(0xA24B_AED4_963E_E407)).next_u64()
+}
+
+/// One optimizer step on the endpoint MSE (Eq. `eq:k_step_loss`, in normalized space): returns
+/// the updated network, the loss and the gradient norm before clipping.
+pub fn train_step(
+    net: Network,
+    adam: &mut Adam,
+    obs: Tensor<2>,
+    actions: &ActionBatch,
+    target: Tensor<2>,
+    lr: f64,
+    clip: f64,
+) -> (Network, f32, f64) {
+    let loss = (net.forward(obs, actions) - target).powi_scalar(2).mean();
+    let grads = loss.backward();
+    let (net, grad_norm) = adam.step(net, &grads, lr, clip);
+    (net, loss.into_scalar::<f32>(), grad_norm)
 }
 
 pub struct Trained {
@@ -39,6 +56,7 @@ pub fn train(
     config: &RunConfig,
     data: &Dataset,
     dir: &Path,
+    device: &Device,
     resume: bool,
     stop_after: Option<u64>,
 ) -> Result<Trained> {
@@ -46,7 +64,7 @@ pub fn train(
         .with_context(|| format!("cannot create run directory {}", dir.display()))?;
     let model_config = config.model_config(data)?;
     let t = &config.train;
-    let device = Device::flex().autodiff();
+    let device = device.clone().autodiff();
     let normalizer = data.normalizer()?;
     let provenance = Provenance {
         dataset_hash: data.hash.clone(),
@@ -104,13 +122,10 @@ pub fn train(
             Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
             None => (b.obs, b.target),
         };
-        let pred = net.forward(obs, &b.actions);
-        let loss = (pred - target).powi_scalar(2).mean();
-        let grads = loss.backward();
         let lr = cosine_lr(step, t.steps, t.lr, t.lr_min);
-        let (updated, grad_norm) = adam.step(net, &grads, lr, t.clip);
+        let (updated, loss, grad_norm) =
+            train_step(net, &mut adam, obs, &b.actions, target, lr, t.clip);
         net = updated;
-        let loss = loss.into_scalar::<f32>();
         let rate = ((step - start + 1) as usize * t.batch) as f64 / clock.elapsed().as_secs_f64();
         writeln!(metrics, "{},{loss},{lr},{grad_norm},{rate:.1}", step + 1)?;
         bar.set_position(step + 1);

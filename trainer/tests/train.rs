@@ -8,6 +8,10 @@ use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::{eval, python, train};
 
+fn flex() -> burn::tensor::Device {
+    burn::tensor::Device::flex()
+}
+
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("dpwm-train-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -91,14 +95,14 @@ fn resumed_run_matches_uninterrupted_run_bit_for_bit() {
     let data = dataset("resume");
     let c = tiny(&data, "dpwm", 50, 8);
     let (a, b) = (tmp("run-a"), tmp("run-b"));
-    let straight = train::train(&c, &data, &a, false, None).unwrap();
-    let stopped = train::train(&c, &data, &b, false, Some(5)).unwrap();
+    let straight = train::train(&c, &data, &a, &flex(), false, None).unwrap();
+    let stopped = train::train(&c, &data, &b, &flex(), false, Some(5)).unwrap();
     assert_eq!(stopped.model.meta.provenance.steps, 5);
     assert!(
         !b.join("model.safetensors").exists(),
         "an interrupted run has no final weights"
     );
-    let resumed = train::train(&c, &data, &b, true, None).unwrap();
+    let resumed = train::train(&c, &data, &b, &flex(), true, None).unwrap();
     assert_eq!(
         resumed.model.to_bytes().unwrap(),
         straight.model.to_bytes().unwrap()
@@ -130,7 +134,7 @@ fn baselines_train_and_evaluate() {
     for (kind, k_max) in [("one_step", 1), ("adm", 3)] {
         let c = tiny(&data, kind, k_max, 4);
         let dir = tmp(kind);
-        let trained = train::train(&c, &data, &dir, false, None).unwrap();
+        let trained = train::train(&c, &data, &dir, &flex(), false, None).unwrap();
         let result = eval::evaluate(&trained.model, kind, &data, &[1, 10, 50], &c.eval).unwrap();
         assert_eq!(result.scores.len(), 3);
         assert!(
@@ -161,7 +165,7 @@ fn training_lowers_the_endpoint_loss() {
         ..tiny(&data, "dpwm", 10, 60)
     };
     let dir = tmp("learn-run");
-    train::train(&c, &data, &dir, false, None).unwrap();
+    train::train(&c, &data, &dir, &flex(), false, None).unwrap();
     let losses: Vec<f64> = std::fs::read_to_string(dir.join("metrics.csv"))
         .unwrap()
         .lines()
