@@ -7,24 +7,35 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dpwm::init::Rng;
 use dpwm::{ActionBatch, ActionSpace, ModelConfig, Network};
 use dpwm_trainer::optim::Adam;
-use dpwm_trainer::train::train_step;
+use dpwm_trainer::train::{Part, train_step};
 
-fn inputs(device: &Device, batch: usize) -> (Tensor<2>, ActionBatch, Tensor<2>) {
-    let mut rng = Rng::new(0);
-    let mut v = |n: usize| (0..n).map(|_| rng.normal() as f32).collect::<Vec<_>>();
-    let obs = Tensor::from_data(TensorData::new(v(batch * 18), [batch, 18]), device);
-    let target = Tensor::from_data(TensorData::new(v(batch * 18), [batch, 18]), device);
+/// A batch in the trainer's 4 parts of similar K (as `train::parts` cuts it).
+fn inputs(device: &Device, batch: usize) -> Vec<Part> {
     let mut rng = Rng::new(1);
-    let seqs: Vec<Vec<f32>> = (0..batch)
+    let mut seqs: Vec<Vec<f32>> = (0..batch)
         .map(|_| {
             (0..rng.range(1, 100) * 6)
                 .map(|_| (2.0 * rng.uniform() - 1.0) as f32)
                 .collect()
         })
         .collect();
-    let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
-    let actions = ActionBatch::new(ActionSpace::Continuous { dim: 6 }, &refs, device).unwrap();
-    (obs, actions, target)
+    seqs.sort_by_key(Vec::len);
+    let mut values = |n: usize| {
+        let v: Vec<f32> = (0..n * 18).map(|_| rng.normal() as f32).collect();
+        Tensor::from_data(TensorData::new(v, [n, 18]), device)
+    };
+    seqs.chunks(batch.div_ceil(4))
+        .map(|chunk| {
+            let refs: Vec<&[f32]> = chunk.iter().map(Vec::as_slice).collect();
+            let actions =
+                ActionBatch::new(ActionSpace::Continuous { dim: 6 }, &refs, device).unwrap();
+            Part {
+                obs: values(chunk.len()),
+                actions,
+                target: values(chunk.len()),
+            }
+        })
+        .collect()
 }
 
 fn bench(c: &mut Criterion) {
@@ -41,19 +52,12 @@ fn bench(c: &mut Criterion) {
             let config = ModelConfig::preset("dpwm", preset, "cheetah-run").unwrap();
             let mut net = Some(Network::new(&config, 0, &device).unwrap());
             let mut adam = Adam::default();
-            let (obs, actions, target) = inputs(&device, batch);
+            let parts = inputs(&device, batch);
             group.throughput(Throughput::Elements(batch as u64));
             group.bench_function(format!("{backend}/{preset}/batch{batch}"), |b| {
                 b.iter(|| {
-                    let (n, loss, _) = train_step(
-                        net.take().unwrap(),
-                        &mut adam,
-                        obs.clone(),
-                        &actions,
-                        target.clone(),
-                        3e-4,
-                        1.0,
-                    );
+                    let (n, loss, _) =
+                        train_step(net.take().unwrap(), &mut adam, &parts, 3e-4, 1.0);
                     net = Some(n);
                     loss
                 })

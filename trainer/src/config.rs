@@ -55,6 +55,8 @@ pub struct TrainConfig {
     pub clip: f64,
     pub seed: u64,
     pub checkpoint_every: u64,
+    /// Parts of similar K a batch is cut into (padding saving only; the loss is unchanged).
+    pub buckets: usize,
 }
 
 impl Default for TrainConfig {
@@ -69,6 +71,7 @@ impl Default for TrainConfig {
             clip: 1.0,
             seed: 0,
             checkpoint_every: 200,
+            buckets: 4,
         }
     }
 }

@@ -12,14 +12,14 @@ use anyhow::{Context, Result};
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use dpwm::init::Rng;
-use dpwm::{ActionBatch, Metadata, Model, Network, Provenance, WorldModel};
+use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, WorldModel};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::checkpoint;
 use crate::config::RunConfig;
 use crate::data::Dataset;
 use crate::optim::{Adam, cosine_lr};
-use crate::windows::{batch, sample_k, sample_window};
+use crate::windows::{Window, batch, sample_k, sample_window};
 
 /// A stream seed for `(seed, step)`.
 pub fn step_seed(seed: u64, step: u64) -> u64 {
@@ -28,19 +28,74 @@ pub fn step_seed(seed: u64, step: u64) -> u64 {
 
 /// One optimizer step on the endpoint MSE (Eq. `eq:k_step_loss`, in normalized space): returns
 /// the updated network, the loss and the gradient norm before clipping.
+///
+/// The batch comes in parts of similar `K` (see [`parts`]): each part is padded only to its own
+/// longest sequence, and the loss is the mean over all parts, so the result is the full batch's.
 pub fn train_step(
     net: Network,
     adam: &mut Adam,
-    obs: Tensor<2>,
-    actions: &ActionBatch,
-    target: Tensor<2>,
+    parts: &[Part],
     lr: f64,
     clip: f64,
 ) -> (Network, f32, f64) {
-    let loss = (net.forward(obs, actions) - target).powi_scalar(2).mean();
+    let n: usize = parts
+        .iter()
+        .map(|p| p.target.dims().iter().product::<usize>())
+        .sum();
+    let loss = parts
+        .iter()
+        .map(|p| {
+            (net.forward(p.obs.clone(), &p.actions) - p.target.clone())
+                .powi_scalar(2)
+                .sum()
+        })
+        .reduce(|a, b| a + b)
+        .expect("a batch has at least one part")
+        / n as f64;
     let grads = loss.backward();
     let (net, grad_norm) = adam.step(net, &grads, lr, clip);
     (net, loss.into_scalar::<f32>(), grad_norm)
+}
+
+/// Normalized start observations, actions and normalized endpoint targets of some samples.
+pub struct Part {
+    pub obs: Tensor<2>,
+    pub actions: ActionBatch,
+    pub target: Tensor<2>,
+}
+
+/// Sorts `windows` by `K` and cuts them into `buckets` parts of similar length, so that short
+/// sequences are not padded to the batch's longest (same loss, less compute).
+pub fn parts(
+    data: &Dataset,
+    mut windows: Vec<Window>,
+    buckets: usize,
+    normalizer: Option<&Normalizer>,
+    device: &Device,
+) -> Vec<Part> {
+    windows.sort_by_key(|w| w.k);
+    let size = windows.len().div_ceil(buckets.max(1));
+    windows
+        .chunks(size)
+        .map(|chunk| {
+            let b = batch(
+                &data.train,
+                chunk,
+                data.obs_space,
+                data.action_space,
+                device,
+            );
+            let (obs, target) = match normalizer {
+                Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
+                None => (b.obs, b.target),
+            };
+            Part {
+                obs,
+                actions: b.actions,
+                target,
+            }
+        })
+        .collect()
 }
 
 pub struct Trained {
@@ -104,27 +159,16 @@ pub fn train(
         let seed = step_seed(t.seed, step);
         device.seed(seed); // dropout
         let mut rng = Rng::new(seed);
-        let windows: Vec<_> = (0..t.batch)
+        let windows: Vec<Window> = (0..t.batch)
             .map(|_| {
                 let k = sample_k(&mut rng, t.horizon, t.k_max);
                 sample_window(&mut rng, &data.train, k)
                     .with_context(|| format!("no training episode is longer than K = {k} steps"))
             })
             .collect::<Result<_>>()?;
-        let b = batch(
-            &data.train,
-            &windows,
-            data.obs_space,
-            data.action_space,
-            &device,
-        );
-        let (obs, target) = match &normalizer {
-            Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
-            None => (b.obs, b.target),
-        };
+        let parts = parts(data, windows, t.buckets, normalizer.as_ref(), &device);
         let lr = cosine_lr(step, t.steps, t.lr, t.lr_min);
-        let (updated, loss, grad_norm) =
-            train_step(net, &mut adam, obs, &b.actions, target, lr, t.clip);
+        let (updated, loss, grad_norm) = train_step(net, &mut adam, &parts, lr, t.clip);
         net = updated;
         let rate = ((step - start + 1) as usize * t.batch) as f64 / clock.elapsed().as_secs_f64();
         writeln!(metrics, "{},{loss},{lr},{grad_norm},{rate:.1}", step + 1)?;

@@ -10,6 +10,7 @@ pub mod baselines;
 pub mod config;
 pub mod dynamics;
 pub mod error;
+pub mod host;
 pub mod init;
 pub mod input;
 pub mod model;
@@ -21,6 +22,7 @@ pub use config::{
     ActionSpace, AdmConfig, DpwmConfig, ModelConfig, ObsSpace, OneStepConfig, env_spaces,
 };
 pub use error::{Error, Result};
+pub use host::Observation;
 pub use input::{ActionBatch, ActionValues, Normalizer};
 pub use model::Dpwm;
 pub use weights::{Metadata, Provenance};
