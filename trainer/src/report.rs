@@ -54,11 +54,14 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
                     None => "–".into(),
                     Some((v, _)) if !v.is_finite() => "N/A".into(),
                     Some((v, bad)) => {
-                        let mut t = if *v == best {
-                            format!("**{v:.4}**")
+                        let mut t = if *v >= 1e4 {
+                            format!("{v:.2e}")
                         } else {
                             format!("{v:.4}")
                         };
+                        if *v == best {
+                            t = format!("**{t}**");
+                        }
                         if *bad > 0 {
                             t += &format!(" ({bad} N/A)");
                         }
@@ -114,6 +117,9 @@ where
     let (lo, hi) = all.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| {
         (lo.min(p.1), hi.max(p.1))
     });
+    // A diverged rollout would flatten every other line: clip the axis at 1e3 (a normalized MSE
+    // far above the 1.0 of predicting the mean) and say so in the legend.
+    let top = (hi * 1.5).min(1e3);
     area.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
     let mut chart = ChartBuilder::on(&area)
@@ -124,20 +130,33 @@ where
         .margin(16)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(1f64..k_max, (lo / 1.5..hi * 1.5).log_scale())
+        .build_cartesian_2d(1f64..k_max, (lo / 1.5..top).log_scale())
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     chart
         .configure_mesh()
         .x_desc("K")
         .y_desc("MSE")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y:.0e}"))
         .draw()
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     for (i, r) in results.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
+        let pts = points(r);
+        let clipped = pts
+            .iter()
+            .find(|p| p.1 > top)
+            .map(|p| format!(", above the axis from K = {}", p.0));
+        let pts: Vec<(f64, f64)> = pts.into_iter().map(|(k, v)| (k, v.min(top))).collect();
         chart
-            .draw_series(LineSeries::new(points(r), color.stroke_width(2)))
+            .draw_series(LineSeries::new(pts, color.stroke_width(2)))
             .map_err(|e| anyhow::anyhow!("{e:?}"))?
-            .label(format!("{} ({})", r.model, r.kind))
+            .label(format!(
+                "{} ({}{})",
+                r.model,
+                r.kind,
+                clipped.unwrap_or_default()
+            ))
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });

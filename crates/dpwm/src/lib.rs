@@ -5,6 +5,11 @@
 //! The file tree follows the paper's Sec. 2.3: [`obs`] (`E`, `D`), [`action`] (`φ`),
 //! [`dynamics`] (`g`), [`model`] (the composition), [`baselines`], [`weights`].
 
+// The README's Rust example is compiled and run as a doc test.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 pub mod action;
 pub mod baselines;
 pub mod config;
