@@ -1,8 +1,6 @@
 //! `dpwm eval`: endpoint MSE on fixed evaluation windows, in raw state space (paper Tab. 1),
 //! normalized space (Tab. 2), or on `[0, 1]` pixels (Tab. 5).
 
-use std::path::Path;
-
 use anyhow::Result;
 use dpwm::{Model, Normalizer, WorldModel};
 use indicatif::ProgressBar;
@@ -21,6 +19,9 @@ pub struct HorizonScore {
     pub mse_normalized: f64,
     /// Predictions that were not finite (the paper's N/A); excluded from the means.
     pub non_finite: usize,
+    /// The trivial reference on the same windows: predict `o_{t+K} = o_t` (copy the start).
+    pub copy_mse_raw: f64,
+    pub copy_mse_normalized: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -62,6 +63,18 @@ pub fn evaluate(
     })
 }
 
+/// Raw and normalized squared error of one prediction, per dimension.
+fn errors(p: &[f32], t: &[f32], std: &[f32]) -> (f64, f64) {
+    let d = p.len() as f64;
+    let (mut raw, mut norm) = (0f64, 0f64);
+    for ((&p, &t), &s) in p.iter().zip(t).zip(std) {
+        let e = (p - t) as f64;
+        raw += e * e;
+        norm += e * e / (s as f64 * s as f64);
+    }
+    (raw / d, norm / d)
+}
+
 fn score(
     model: &Model,
     data: &Dataset,
@@ -70,7 +83,8 @@ fn score(
     chunk: usize,
     bar: &ProgressBar,
 ) -> HorizonScore {
-    let (mut raw, mut norm, mut n, mut bad) = (0f64, 0f64, 0usize, 0usize);
+    let (mut raw, mut norm, mut copy_raw, mut copy_norm, mut n, mut bad) =
+        (0f64, 0f64, 0f64, 0f64, 0usize, 0usize);
     let d = data.obs_len();
     let identity = Normalizer::identity(d);
     let normalizer = model.meta.normalizer.as_ref().unwrap_or(&identity);
@@ -82,6 +96,7 @@ fn score(
             data.action_space,
             &model.device,
         );
+        let obs = b.obs.to_data().try_to_vec::<f32>().expect("f32");
         let pred = normalizer.denormalize(
             model
                 .network
@@ -89,39 +104,29 @@ fn score(
         );
         let pred = pred.into_data().try_to_vec::<f32>().expect("f32");
         let target = b.target.into_data().try_to_vec::<f32>().expect("f32");
-        for (p, t) in pred.chunks(d).zip(target.chunks(d)) {
+        for ((p, t), o) in pred.chunks(d).zip(target.chunks(d)).zip(obs.chunks(d)) {
+            let (cr, cn) = errors(o, t, &normalizer.std);
+            copy_raw += cr;
+            copy_norm += cn;
             if p.iter().any(|v| !v.is_finite()) {
                 bad += 1;
                 continue;
             }
-            let (mut r, mut s) = (0f64, 0f64);
-            for i in 0..d {
-                let e = (p[i] - t[i]) as f64;
-                r += e * e;
-                let std = normalizer.std[i] as f64;
-                s += e * e / (std * std);
-            }
-            raw += r / d as f64;
-            norm += s / d as f64;
+            let (r, s) = errors(p, t, &normalizer.std);
+            raw += r;
+            norm += s;
             n += 1;
         }
         bar.inc(part.len() as u64);
     }
-    let mean = |x: f64| if n > 0 { x / n as f64 } else { f64::NAN };
+    let mean = |x: f64, n: usize| if n > 0 { x / n as f64 } else { f64::NAN };
     HorizonScore {
         k,
         windows: n + bad,
-        mse_raw: mean(raw),
-        mse_normalized: mean(norm),
+        mse_raw: mean(raw, n),
+        mse_normalized: mean(norm, n),
         non_finite: bad,
+        copy_mse_raw: mean(copy_raw, n + bad),
+        copy_mse_normalized: mean(copy_norm, n + bad),
     }
-}
-
-/// Writes `eval.json` into `dir` (atomically).
-pub fn write(dir: &Path, result: &EvalResult, file: &str) -> Result<()> {
-    let path = dir.join(file);
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, serde_json::to_string_pretty(result)?)?;
-    std::fs::rename(tmp, path)?;
-    Ok(())
 }

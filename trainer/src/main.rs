@@ -28,6 +28,8 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, required = true)]
         args: Vec<String>,
     },
+    /// Load and check a dataset directory; print its summary.
+    Data { dir: PathBuf },
     /// Train one model from a TOML config (then evaluate it on the dataset's evaluation split).
     Train {
         #[arg(long)]
@@ -113,10 +115,9 @@ fn main() -> Result<()> {
                 &c.eval.all_horizons(),
                 &c.eval,
             )?;
-            eval::write(&dir, &result, "eval.json")?;
-            println!("{}", report::table(&[result], &c.eval.horizons));
+            println!("{}", report::write_run(&dir, &result, &c.eval.horizons)?);
             println!(
-                "trained in {:.0} s; weights, metrics and eval.json in {}",
+                "trained in {:.0} s; weights, metrics, eval.json/md/png in {}",
                 trained.seconds,
                 dir.display()
             );
@@ -156,8 +157,7 @@ fn main() -> Result<()> {
             let dir =
                 out.unwrap_or_else(|| weights.parent().unwrap_or(Path::new(".")).to_path_buf());
             std::fs::create_dir_all(&dir)?;
-            eval::write(&dir, &result, "eval.json")?;
-            println!("{}", report::table(&[result], &horizons));
+            println!("{}", report::write_run(&dir, &result, &horizons)?);
         }
         Command::Report {
             runs,
@@ -171,6 +171,30 @@ fn main() -> Result<()> {
             std::fs::write(stem.with_extension("md"), &md)?;
             report::plot(&results, &stem)?;
             println!("{md}\nplot: {}", stem.with_extension("png").display());
+        }
+        Command::Data { dir } => {
+            let d = Dataset::load(&dir)?;
+            let steps =
+                |eps: &[dpwm_trainer::data::Episode]| eps.iter().map(|e| e.steps).sum::<usize>();
+            println!("{}: {} ({})", dir.display(), d.meta.env, d.hash);
+            println!(
+                "observations {:?}, actions {:?}",
+                d.obs_space, d.action_space
+            );
+            println!(
+                "train: {} episodes, {} steps; eval: {} episodes, {} steps",
+                d.train.len(),
+                steps(&d.train),
+                d.eval.len(),
+                steps(&d.eval)
+            );
+            if let Some(n) = d.normalizer()? {
+                println!(
+                    "state mean {:?}
+state std  {:?}",
+                    n.mean, n.std
+                );
+            }
         }
         Command::Repro { quick, out } => repro::run(quick, &out)?,
     }

@@ -22,10 +22,10 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
     for (title, pick) in [("raw state-space", 0), ("normalized", 1)] {
         let _ = writeln!(
             s,
-            "\n**{env}: endpoint MSE, {title}** (lower is better; best in bold)\n"
+            "\n**{env}: endpoint MSE, {title}** (lower is better; best model in bold; `copy o_t` predicts no change)\n"
         );
-        let _ = writeln!(s, "| K | {} |", names.join(" | "));
-        let _ = writeln!(s, "|---:|{}", "---:|".repeat(names.len()));
+        let _ = writeln!(s, "| K | {} | copy o_t |", names.join(" | "));
+        let _ = writeln!(s, "|---:|{}---:|", "---:|".repeat(names.len()));
         for &k in horizons {
             let cells: Vec<Option<(f64, usize)>> = results
                 .iter()
@@ -69,7 +69,22 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
                     }
                 })
                 .collect();
-            let _ = writeln!(s, "| {k} | {} |", row.join(" | "));
+            // The trivial reference, on the first run's windows (the same for every run scored
+            // on one dataset with one evaluation seed).
+            let copy = results
+                .first()
+                .and_then(|r| r.scores.iter().find(|x| x.k == k));
+            let copy = copy.map_or("–".to_string(), |x| {
+                format!(
+                    "{:.4}",
+                    if pick == 0 {
+                        x.copy_mse_raw
+                    } else {
+                        x.copy_mse_normalized
+                    }
+                )
+            });
+            let _ = writeln!(s, "| {k} | {} | {copy} |", row.join(" | "));
         }
     }
     s
@@ -169,6 +184,19 @@ where
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     area.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
     Ok(())
+}
+
+/// Writes one run's `eval.json`, `eval.md` (the table at `horizons`) and `eval.png`/`eval.svg`
+/// into `dir`, and returns the table.
+pub fn write_run(dir: &Path, result: &EvalResult, horizons: &[usize]) -> Result<String> {
+    let json = dir.join("eval.json");
+    let tmp = json.with_extension("json.tmp");
+    std::fs::write(&tmp, serde_json::to_string_pretty(result)?)?;
+    std::fs::rename(tmp, json)?;
+    let md = table(std::slice::from_ref(result), horizons);
+    std::fs::write(dir.join("eval.md"), &md)?;
+    plot(std::slice::from_ref(result), &dir.join("eval"))?;
+    Ok(md)
 }
 
 /// Reads `eval.json` of every run directory.

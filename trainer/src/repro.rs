@@ -60,7 +60,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
             &c.eval.all_horizons(),
             &c.eval,
         )?;
-        eval::write(&dir, &result, "eval.json")?;
+        report::write_run(&dir, &result, &c.eval.horizons)?;
         println!("{}: trained in {:.0} s", c.name, trained.seconds);
         results.push(result);
     }
