@@ -22,7 +22,9 @@ pub fn available() -> Vec<&'static str> {
 pub fn device(name: &str) -> Result<Device> {
     Ok(match name {
         "flex" => Device::flex(),
+        // Deprecated in burn 0.22, kept to measure it against flex (docs/benchmarks.md).
         #[cfg(feature = "ndarray")]
+        #[allow(deprecated)]
         "ndarray" => Device::ndarray(),
         #[cfg(feature = "wgpu")]
         "wgpu" => Device::wgpu(burn::tensor::DeviceKind::DefaultDevice),
