@@ -224,18 +224,47 @@ fn check_finite(name: &str, key: &str, values: &[f32], row: usize) -> Result<()>
     Ok(())
 }
 
+/// The array's data as stored (C order, little-endian), read in one go: decoding element by
+/// element took minutes for a Pong dataset.
+fn raw(
+    file: npyz::NpyFile<impl std::io::Read>,
+    name: &str,
+    key: &str,
+    bytes: usize,
+) -> Result<Vec<u8>> {
+    if file.order() != npyz::Order::C {
+        bail!("episode {name}: '{key}' is stored in Fortran order, expected C order");
+    }
+    let mut v = Vec::with_capacity(bytes);
+    std::io::Read::read_to_end(&mut file.into_inner(), &mut v)
+        .with_context(|| format!("episode {name}: '{key}' data is unreadable (truncated?)"))?;
+    if v.len() != bytes {
+        bail!(
+            "episode {name}: '{key}' holds {} bytes, expected {bytes} (truncated?)",
+            v.len()
+        );
+    }
+    Ok(v)
+}
+
+fn f32s(bytes: Vec<u8>) -> Vec<f32> {
+    bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect()
+}
+
 fn read_obs(npz: &mut Npz, name: &str, steps: usize, space: ObsSpace) -> Result<Frames> {
     let file = open(npz, name, "obs")?;
     let dtype = dtype_str(&file.dtype());
     let shape = file.shape().to_vec();
-    let read_err = || format!("episode {name}: 'obs' data is unreadable (truncated?)");
     match space {
         ObsSpace::State { dim } => {
             check_shape(name, "obs", &shape, &[steps + 1, dim])?;
             if dtype != "<f4" {
                 bail!("episode {name}: 'obs' has dtype {dtype}, expected float32 (<f4)");
             }
-            let v: Vec<f32> = file.into_vec().with_context(read_err)?;
+            let v = f32s(raw(file, name, "obs", (steps + 1) * dim * 4)?);
             check_finite(name, "obs", &v, dim)?;
             Ok(Frames::F32(v))
         }
@@ -248,7 +277,8 @@ fn read_obs(npz: &mut Npz, name: &str, steps: usize, space: ObsSpace) -> Result<
             if dtype != "|u1" {
                 bail!("episode {name}: 'obs' has dtype {dtype}, expected uint8 (|u1)");
             }
-            Ok(Frames::U8(file.into_vec().with_context(read_err)?))
+            let n = (steps + 1) * height * width * channels;
+            Ok(Frames::U8(raw(file, name, "obs", n)?))
         }
     }
 }
@@ -257,14 +287,13 @@ fn read_actions(npz: &mut Npz, name: &str, steps: usize, space: ActionSpace) -> 
     let file = open(npz, name, "actions")?;
     let dtype = dtype_str(&file.dtype());
     let shape = file.shape().to_vec();
-    let read_err = || format!("episode {name}: 'actions' data is unreadable (truncated?)");
     match space {
         ActionSpace::Continuous { dim } => {
             check_shape(name, "actions", &shape, &[steps, dim])?;
             if dtype != "<f4" {
                 bail!("episode {name}: 'actions' has dtype {dtype}, expected float32 (<f4)");
             }
-            let v: Vec<f32> = file.into_vec().with_context(read_err)?;
+            let v = f32s(raw(file, name, "actions", steps * dim * 4)?);
             check_finite(name, "actions", &v, dim)?;
             Ok(v)
         }
@@ -273,7 +302,7 @@ fn read_actions(npz: &mut Npz, name: &str, steps: usize, space: ActionSpace) -> 
             if dtype != "|u1" {
                 bail!("episode {name}: 'actions' has dtype {dtype}, expected uint8 (|u1)");
             }
-            let v: Vec<u8> = file.into_vec().with_context(read_err)?;
+            let v = raw(file, name, "actions", steps)?;
             if let Some(t) = v.iter().position(|&a| a as usize >= n) {
                 bail!(
                     "episode {name}: action {} at step {t} is not one of 0..{n}",
