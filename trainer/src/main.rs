@@ -59,6 +59,9 @@ enum Command {
         /// Where to write eval.json (default: beside the weights).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// The model's name in tables (default: the run directory's name).
+        #[arg(long)]
+        name: Option<String>,
     },
     /// One Markdown table and one plot for several runs.
     Report {
@@ -129,6 +132,7 @@ fn main() -> Result<()> {
             windows,
             seed,
             out,
+            name,
         } => {
             let model = Model::load(&weights, &Device::flex())?;
             let data = Dataset::load(&data)?;
@@ -149,10 +153,11 @@ fn main() -> Result<()> {
                 seed,
                 ..Default::default()
             };
-            let name = weights
-                .file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_default();
+            let dir_name = std::path::absolute(&weights)?
+                .parent()
+                .and_then(|d| d.file_name())
+                .map(|s| s.to_string_lossy().to_string());
+            let name = name.or(dir_name).unwrap_or_else(|| "model".into());
             let result = eval::evaluate(&model, &name, &data, &horizons, &c)?;
             let dir =
                 out.unwrap_or_else(|| weights.parent().unwrap_or(Path::new(".")).to_path_buf());
