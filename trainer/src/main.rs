@@ -110,18 +110,11 @@ fn main() -> Result<()> {
             let c = RunConfig::from_file(&config)?;
             let data = Dataset::load(&c.data)?;
             let dir = out.unwrap_or_else(|| Path::new("runs").join(&c.name));
-            let trained = train::train(&c, &data, &dir, &backend::device(&name)?, resume, None)?;
-            let result = eval::evaluate(
-                &trained.model,
-                &c.name,
-                &data,
-                &c.eval.all_horizons(),
-                &c.eval,
-            )?;
-            println!("{}", report::write_run(&dir, &result, &c.eval.horizons)?);
+            let (_, table, seconds) =
+                train::train_and_evaluate(&c, &data, &dir, &backend::device(&name)?, resume)?;
+            println!("{table}");
             println!(
-                "trained in {:.0} s; weights, metrics, eval.json/md/png in {}",
-                trained.seconds,
+                "trained in {seconds:.0} s; weights, metrics, eval.json/md/png in {}",
                 dir.display()
             );
         }
@@ -172,9 +165,7 @@ fn main() -> Result<()> {
             let results = report::load(&runs)?;
             let stem =
                 out.unwrap_or_else(|| runs[0].parent().unwrap_or(Path::new(".")).join("report"));
-            let md = report::table(&results, &horizons);
-            std::fs::write(stem.with_extension("md"), &md)?;
-            report::plot(&results, &stem)?;
+            let md = report::write_report(&results, &horizons, &stem)?;
             println!("{md}\nplot: {}", stem.with_extension("png").display());
         }
         Command::Data { dir } => {

@@ -199,6 +199,15 @@ pub fn write_run(dir: &Path, result: &EvalResult, horizons: &[usize]) -> Result<
     Ok(md)
 }
 
+/// Writes the table of several runs to `stem.md` and their plot to `stem.png`/`stem.svg`;
+/// returns the table.
+pub fn write_report(results: &[EvalResult], horizons: &[usize], stem: &Path) -> Result<String> {
+    let md = table(results, horizons);
+    std::fs::write(stem.with_extension("md"), &md)?;
+    plot(results, stem)?;
+    Ok(md)
+}
+
 /// Reads `eval.json` of every run directory.
 pub fn load(dirs: &[impl AsRef<Path>]) -> Result<Vec<EvalResult>> {
     dirs.iter()

@@ -9,7 +9,7 @@ use anyhow::{Result, bail};
 
 use crate::config::RunConfig;
 use crate::data::Dataset;
-use crate::{eval, python, report, train};
+use crate::{python, report, train};
 
 const CONFIGS: [(&str, &str); 3] = [
     ("dpwm", include_str!("../configs/quick/dpwm.toml")),
@@ -52,22 +52,13 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let mut results = Vec::new();
     for c in &configs {
         let dir = out.join(&c.name);
-        let trained = train::train(c, &data, &dir, &burn::tensor::Device::flex(), true, None)?;
-        let result = eval::evaluate(
-            &trained.model,
-            &c.name,
-            &data,
-            &c.eval.all_horizons(),
-            &c.eval,
-        )?;
-        report::write_run(&dir, &result, &c.eval.horizons)?;
-        println!("{}: trained in {:.0} s", c.name, trained.seconds);
+        let (result, _, seconds) =
+            train::train_and_evaluate(c, &data, &dir, &burn::tensor::Device::flex(), true)?;
+        println!("{}: trained in {seconds:.0} s", c.name);
         results.push(result);
     }
     let stem = out.join("report");
-    let md = report::table(&results, &configs[0].eval.horizons);
-    std::fs::write(stem.with_extension("md"), &md)?;
-    report::plot(&results, &stem)?;
+    let md = report::write_report(&results, &configs[0].eval.horizons, &stem)?;
     println!(
         "{md}\ntable: {}\nplot: {}",
         stem.with_extension("md").display(),

@@ -18,7 +18,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use crate::checkpoint;
 use crate::config::RunConfig;
 use crate::data::Dataset;
+use crate::eval::{EvalResult, evaluate};
 use crate::optim::{Adam, cosine_lr};
+use crate::report::write_run;
 use crate::windows::{Window, batch, sample_k, sample_window};
 
 /// A stream seed for `(seed, step)`.
@@ -209,4 +211,26 @@ pub fn train(
         dir: dir.to_path_buf(),
         seconds: clock.elapsed().as_secs_f64(),
     })
+}
+
+/// Trains `config` into `dir`, evaluates the result on the dataset's evaluation split at the
+/// table's and the curve's horizons, and writes eval.json/md/png/svg there. Returns the
+/// evaluation, the table and the training seconds.
+pub fn train_and_evaluate(
+    config: &RunConfig,
+    data: &Dataset,
+    dir: &Path,
+    device: &Device,
+    resume: bool,
+) -> Result<(EvalResult, String, f64)> {
+    let trained = train(config, data, dir, device, resume, None)?;
+    let result = evaluate(
+        &trained.model,
+        &config.name,
+        data,
+        &config.eval.all_horizons(),
+        &config.eval,
+    )?;
+    let table = write_run(dir, &result, &config.eval.horizons)?;
+    Ok((result, table, trained.seconds))
 }
