@@ -107,3 +107,50 @@ fn configs_parse_and_validate() {
     odd.action_encoder.heads = 3;
     assert!(ModelConfig::Dpwm(odd).validate().is_err());
 }
+
+#[test]
+fn frames_in_user_layouts() {
+    use dpwm::Observation;
+    let m = model("dpwm", "cpu-small", "pong", 0);
+    let (h, w) = (160, 160);
+    // A frame with a distinct value per channel: R = 255, G = 0, B = 51.
+    let rgb: Vec<u8> = (0..h * w).flat_map(|_| [255u8, 0, 51]).collect();
+    let chw = m.observation(Observation::U8(&rgb)).unwrap();
+    assert_eq!(chw.len(), 3 * h * w);
+    assert_eq!(
+        (chw[0], chw[h * w], chw[2 * h * w]),
+        (1.0, 0.0, 0.2),
+        "channel-first, in [0, 1]"
+    );
+    let rgba: Vec<u8> = (0..h * w).flat_map(|_| [255u8, 0, 51, 255]).collect();
+    assert_eq!(
+        m.observation(Observation::U8(&rgba)).unwrap(),
+        chw,
+        "alpha is dropped"
+    );
+    let floats: Vec<f32> = rgb.iter().map(|&v| v as f32 / 255.0).collect();
+    assert_eq!(m.observation(Observation::F32(&floats)).unwrap(), chw);
+    assert!(
+        m.observation(Observation::U8(&rgb[..100]))
+            .unwrap_err()
+            .to_string()
+            .contains("160×160×3")
+    );
+    let mut bad = floats.clone();
+    bad[3] = 2.0;
+    assert!(
+        m.observation(Observation::F32(&bad))
+            .unwrap_err()
+            .to_string()
+            .contains("index 3")
+    );
+    // Predicted frames come back as RGBA bytes, one 160×160×4 image per prediction.
+    let pred = m.predict_prefixes(&chw, &[0.0, 2.0, 3.0]).unwrap();
+    let rgba_out = m.frames_rgba(&pred).unwrap();
+    assert_eq!(rgba_out.len(), 3 * h * w * 4);
+    assert!(rgba_out.chunks(4).all(|px| px[3] == 255));
+    assert_eq!(rgba_out[0], (pred[0] * 255.0).round() as u8);
+    let state = model("dpwm", "cpu-small", "cheetah-run", 0);
+    assert!(state.observation(Observation::U8(&[1, 2])).is_err());
+    assert!(state.frames_rgba(&[0.0; 18]).is_err());
+}
