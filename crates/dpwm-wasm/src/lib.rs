@@ -2,6 +2,7 @@
 //! predict. This layer only converts JS values and errors; every model computation and every
 //! check lives in the `dpwm` crate, the same code as native.
 
+use burn::module::Module;
 use burn::tensor::Device;
 use dpwm::{ActionSpace, Model, ObsSpace, Observation};
 use js_sys::{Float32Array, Uint8Array, Uint8ClampedArray};
@@ -98,12 +99,7 @@ impl WorldModel {
             action_space: m.action_space,
             k_max: m.provenance.k_max,
             max_horizon: dpwm::MAX_HORIZON,
-            parameters: self
-                .model
-                .tensor_shapes()
-                .iter()
-                .map(|(_, s)| s.iter().product::<usize>())
-                .sum(),
+            parameters: self.model.network.num_params(),
             config: &m.config,
             provenance: &m.provenance,
         };

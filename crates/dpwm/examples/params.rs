@@ -1,6 +1,7 @@
 //! Parameter count of every model kind and preset: `cargo run -p dpwm --example params`
 //! (`-- --names ENV KIND PRESET` lists the stored tensor names and shapes).
 
+use burn::module::Module;
 use burn::tensor::Device;
 use dpwm::{Model, ModelConfig};
 
@@ -32,11 +33,7 @@ fn main() -> dpwm::Result<()> {
                     continue; // the baselines take states only
                 }
                 let model = Model::new(config, env, 0, &device)?;
-                let n: usize = model
-                    .tensor_shapes()
-                    .iter()
-                    .map(|(_, s)| s.iter().product::<usize>())
-                    .sum();
+                let n: usize = model.network.num_params();
                 println!("| {env} | {kind} | {preset} | {n} |");
             }
         }
