@@ -2,7 +2,9 @@
 //! exact resume.
 //!
 //! Each step's randomness (windows, K, dropout) is drawn from `(seed, step)` alone, so a run
-//! resumed from a checkpoint (weights, Adam moments, step) continues bit for bit.
+//! resumed from a checkpoint (weights, Adam moments, step) continues bit for bit. Dropout draws
+//! from burn's CPU RNG, which is global to the process: this holds for one training at a time
+//! per process (as `dpwm train` runs), not for two trainings on two threads.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -3,13 +3,14 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use dpwm_trainer::python;
+mod common;
+use common::{collect, tmp};
 
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dpwm-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh, existing directory.
+fn dir(name: &str) -> PathBuf {
+    let d = tmp(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
 }
 
 fn dpwm(args: &[&str]) -> (bool, String) {
@@ -29,7 +30,7 @@ fn dpwm(args: &[&str]) -> (bool, String) {
 
 #[test]
 fn train_eval_report() {
-    let root = tmp("e2e");
+    let root = dir("e2e");
     let data = root.join("data");
     let args = [
         "dmc",
@@ -44,12 +45,7 @@ fn train_eval_report() {
         "--max-steps",
         "60",
     ];
-    assert!(
-        python::collect_command(&args, &data)
-            .status()
-            .unwrap()
-            .success()
-    );
+    collect(&args, &data);
     for (kind, k_max) in [("one_step", 1), ("adm", 3)] {
         let config = root.join(format!("{kind}.toml"));
         std::fs::write(
@@ -123,7 +119,7 @@ fn train_eval_report() {
 
 #[test]
 fn errors_name_the_problem() {
-    let root = tmp("errors");
+    let root = dir("errors");
     let (ok, out) = dpwm(&[
         "eval",
         "--weights",

@@ -1,6 +1,6 @@
 //! The collectors run for real (small sizes) and the loader reads, checks and samples them.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use dpwm::init::Rng;
@@ -9,18 +9,8 @@ use dpwm_trainer::data::{Dataset, Frames};
 use dpwm_trainer::python;
 use dpwm_trainer::windows::{HorizonDist, batch, eval_windows, sample_k, sample_window};
 
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dpwm-data-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn collect(args: &[&str], out: &Path) {
-    let status = python::collect_command(args, out)
-        .status()
-        .expect("python runs");
-    assert!(status.success(), "collector failed: {args:?}");
-}
+mod common;
+use common::{collect, tmp};
 
 fn py(code: &str) -> String {
     let out = Command::new(python::interpreter())

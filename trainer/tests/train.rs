@@ -6,17 +6,14 @@ use dpwm::config::{ActionEncoderConfig, DynamicsConfig, StateEncoderConfig};
 use dpwm::{DpwmConfig, ModelConfig};
 use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
 use dpwm_trainer::data::Dataset;
-use dpwm_trainer::{eval, python, train};
+use dpwm_trainer::{eval, train};
 
 fn flex() -> burn::tensor::Device {
     burn::tensor::Device::flex()
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dpwm-train-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+mod common;
+use common::{collect, tmp, training_lock};
 
 fn dataset(name: &str) -> Dataset {
     let out = tmp(name);
@@ -33,12 +30,7 @@ fn dataset(name: &str) -> Dataset {
         "--max-steps",
         "120",
     ];
-    assert!(
-        python::collect_command(&args, &out)
-            .status()
-            .unwrap()
-            .success()
-    );
+    collect(&args, &out);
     Dataset::load(&out).unwrap()
 }
 
@@ -92,6 +84,7 @@ fn tiny(data: &Dataset, kind: &str, k_max: usize, steps: u64) -> RunConfig {
 
 #[test]
 fn resumed_run_matches_uninterrupted_run_bit_for_bit() {
+    let _lock = training_lock();
     let data = dataset("resume");
     let c = tiny(&data, "dpwm", 50, 8);
     let (a, b) = (tmp("run-a"), tmp("run-b"));
@@ -130,6 +123,7 @@ fn resumed_run_matches_uninterrupted_run_bit_for_bit() {
 
 #[test]
 fn baselines_train_and_evaluate() {
+    let _lock = training_lock();
     let data = dataset("baselines");
     for (kind, k_max) in [("one_step", 1), ("adm", 3)] {
         let c = tiny(&data, kind, k_max, 4);
@@ -152,6 +146,7 @@ fn baselines_train_and_evaluate() {
 
 #[test]
 fn training_lowers_the_endpoint_loss() {
+    let _lock = training_lock();
     let data = dataset("learn");
     let c = RunConfig {
         train: TrainConfig {

@@ -1,0 +1,28 @@
+//! Helpers shared by the trainer's integration tests.
+#![allow(dead_code)] // each test binary uses a subset
+
+use std::path::{Path, PathBuf};
+
+use dpwm_trainer::python;
+
+/// A fresh path under the temp dir, unique to this test process (nothing is created).
+pub fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dpwm-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Runs the Python collector (`python -m collect ARGS --out OUT`) for real and asserts success.
+pub fn collect(args: &[&str], out: &Path) {
+    let status = python::collect_command(args, out)
+        .status()
+        .expect("python runs");
+    assert!(status.success(), "collector failed: {args:?}");
+}
+
+/// Held by every test that trains: dropout draws from burn's one global CPU RNG (seeded per step
+/// by the trainer), so two trainings on two threads of one process would interleave their draws.
+pub fn training_lock() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
