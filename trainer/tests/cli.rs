@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 mod common;
-use common::{collect, tmp};
+use common::{collect_random, tmp};
 
 /// A fresh, existing directory.
 fn dir(name: &str) -> PathBuf {
@@ -32,20 +32,7 @@ fn dpwm(args: &[&str]) -> (bool, String) {
 fn train_eval_report() {
     let root = dir("e2e");
     let data = root.join("data");
-    let args = [
-        "dmc",
-        "--task",
-        "walker-run",
-        "--policy",
-        "random",
-        "--episodes",
-        "2",
-        "--eval-episodes",
-        "1",
-        "--max-steps",
-        "60",
-    ];
-    collect(&args, &data);
+    collect_random("walker-run", 2, 1, 60, &data);
     for (kind, k_max) in [("one_step", 1), ("adm", 3)] {
         let config = root.join(format!("{kind}.toml"));
         std::fs::write(

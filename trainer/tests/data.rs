@@ -10,7 +10,7 @@ use dpwm_trainer::python;
 use dpwm_trainer::windows::{HorizonDist, batch, eval_windows, sample_k, sample_window};
 
 mod common;
-use common::{collect, tmp};
+use common::{collect, collect_random, tmp};
 
 fn py(code: &str) -> String {
     let out = Command::new(python::interpreter())
@@ -35,22 +35,7 @@ fn dmc_collect_load_and_sample() {
         ("walker-run", 18, 6),
     ] {
         let out = tmp(task);
-        collect(
-            &[
-                "dmc",
-                "--task",
-                task,
-                "--policy",
-                "random",
-                "--episodes",
-                "2",
-                "--eval-episodes",
-                "1",
-                "--max-steps",
-                "60",
-            ],
-            &out,
-        );
+        collect_random(task, 2, 1, 60, &out);
         let data = Dataset::load(&out).unwrap();
         assert_eq!(data.obs_space, ObsSpace::State { dim }, "{task}");
         assert_eq!(data.action_space, ActionSpace::Continuous { dim: adim });

@@ -13,24 +13,11 @@ fn flex() -> burn::tensor::Device {
 }
 
 mod common;
-use common::{collect, tmp, training_lock};
+use common::{collect_random, tmp, training_lock};
 
 fn dataset(name: &str) -> Dataset {
     let out = tmp(name);
-    let args = [
-        "dmc",
-        "--task",
-        "hopper-hop",
-        "--policy",
-        "random",
-        "--episodes",
-        "2",
-        "--eval-episodes",
-        "1",
-        "--max-steps",
-        "120",
-    ];
-    collect(&args, &out);
+    collect_random("hopper-hop", 2, 1, 120, &out);
     Dataset::load(&out).unwrap()
 }
 

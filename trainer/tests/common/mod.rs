@@ -26,3 +26,22 @@ pub fn training_lock() -> std::sync::MutexGuard<'static, ()> {
     static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
     LOCK.lock().unwrap_or_else(|e| e.into_inner())
 }
+
+/// A small real DeepMind Control dataset: `train` + `eval` random-action episodes of `steps`.
+pub fn collect_random(task: &str, train: usize, eval: usize, steps: usize, out: &Path) {
+    let (train, eval, steps) = (train.to_string(), eval.to_string(), steps.to_string());
+    let args = [
+        "dmc",
+        "--task",
+        task,
+        "--policy",
+        "random",
+        "--episodes",
+        &train,
+        "--eval-episodes",
+        &eval,
+        "--max-steps",
+        &steps,
+    ];
+    collect(&args, out);
+}
