@@ -1,0 +1,189 @@
+//! Cross-target golden fixtures (`tests/golden/`, format in `tests/fixtures.rs`): small seeded
+//! models, fixed inputs and the native outputs, which the wasm test and the Node test must
+//! reproduce. Missing fixtures are written; `DPWM_BLESS=1` rewrites them all. Existing ones are
+//! checked: the seeded weights must regenerate byte for byte, and the outputs must agree.
+
+#[path = "../../../tests/fixtures.rs"]
+mod fixtures;
+
+use std::path::{Path, PathBuf};
+
+use burn::tensor::Device;
+use dpwm::init::Rng;
+use dpwm::{ActionSpace, Model, ModelConfig, Normalizer, ObsSpace, Observation};
+use fixtures::{HORIZONS, Io, NAMES, Values};
+
+/// Steps of the `predict_prefixes` input: past the window for states, a short clip for frames.
+fn prefix_len(model: &Model) -> usize {
+    match model.config().obs() {
+        ObsSpace::State { .. } => 30,
+        ObsSpace::Pixels { .. } => 3,
+    }
+}
+
+fn dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden")
+}
+
+/// The fixture model `name`, freshly initialized from its seed, with a non-trivial normalizer.
+fn build(name: &str) -> Model {
+    let (kind, env) = match name {
+        "state-dpwm" => ("dpwm", "cheetah-run"),
+        "pixel-dpwm" => ("dpwm", "pong"),
+        "adm" => ("adm", "cheetah-run"),
+        "one-step" => ("one_step", "cheetah-run"),
+        other => panic!("unknown fixture {other}"),
+    };
+    let mut config = ModelConfig::preset(kind, "cpu-small", env).unwrap();
+    match &mut config {
+        ModelConfig::Dpwm(c) => {
+            c.latent = 32;
+            c.state_encoder.width = 32;
+            c.pixel_codec.channels = vec![8; 5];
+            c.pixel_codec.groups = 4;
+            c.action_encoder.d_model = 32;
+            c.dynamics.hidden = 64;
+            c.dynamics.blocks = 2;
+        }
+        ModelConfig::Adm(c) => c.hidden = 32,
+        ModelConfig::OneStep(c) => c.width = 32,
+    }
+    let seed = NAMES.iter().position(|n| *n == name).unwrap() as u64;
+    let mut model = Model::new(config, env, seed, &Device::flex()).unwrap();
+    if let ObsSpace::State { dim } = model.config().obs() {
+        let mut rng = Rng::new(100 + seed);
+        model.meta.normalizer = Some(Normalizer {
+            mean: (0..dim).map(|_| rng.normal() as f32).collect(),
+            std: (0..dim).map(|_| 0.5 + rng.uniform() as f32).collect(),
+        });
+    }
+    model.meta.provenance.k_max = 100;
+    model
+}
+
+/// Seeded inputs: a state from N(0, 1) or a frame of random bytes, and actions per horizon.
+fn inputs(model: &Model, seed: u64) -> Io {
+    let mut rng = Rng::new(1000 + seed);
+    let mut io = Io::new();
+    let obs = match model.config().obs() {
+        ObsSpace::State { dim } => Values::F32((0..dim).map(|_| rng.normal() as f32).collect()),
+        space @ ObsSpace::Pixels { .. } => Values::U8(
+            (0..space.numel())
+                .map(|_| rng.range(0, 255) as u8)
+                .collect(),
+        ),
+    };
+    io.insert("obs".into(), obs);
+    let mut actions = |k: usize| -> Values {
+        Values::F32(match model.config().actions() {
+            ActionSpace::Continuous { dim } => (0..k * dim)
+                .map(|_| (2.0 * rng.uniform() - 1.0) as f32)
+                .collect(),
+            ActionSpace::Discrete { n } => (0..k).map(|_| rng.range(0, n - 1) as f32).collect(),
+        })
+    };
+    for k in HORIZONS {
+        io.insert(format!("actions.K{k}"), actions(k));
+    }
+    io.insert("actions.prefix".into(), actions(prefix_len(model)));
+    io
+}
+
+/// The native outputs for the inputs in `io`, added to it.
+fn run(model: &Model, io: &mut Io) {
+    let obs = match &io["obs"] {
+        Values::F32(v) => model.observation(Observation::F32(v)),
+        Values::U8(v) => model.observation(Observation::U8(v)),
+    }
+    .unwrap();
+    let frames = matches!(model.config().obs(), ObsSpace::Pixels { .. });
+    for k in HORIZONS {
+        let pred = model.predict(&obs, &[io[&format!("actions.K{k}")].f32()]);
+        let pred = pred.unwrap();
+        if frames {
+            let rgba = model.frames_rgba(&pred).unwrap();
+            io.insert(format!("rgba.K{k}"), Values::U8(rgba));
+        }
+        io.insert(format!("pred.K{k}"), Values::F32(pred));
+    }
+    let pred = model.predict_prefixes(&obs, io["actions.prefix"].f32());
+    let pred = pred.unwrap();
+    if frames {
+        let rgba = model.frames_rgba(&pred).unwrap();
+        io.insert("rgba.prefix".into(), Values::U8(rgba));
+    }
+    io.insert("pred.prefix".into(), Values::F32(pred));
+}
+
+/// Every output of `got` against `golden` (another x86 CPU may pick another gemm kernel, AVX2
+/// or AVX-512, which changes rounding): the largest scaled difference, and bytes flipped.
+fn compare(fixture: &str, golden: &Io, got: &Io, plane: usize) -> (f32, usize) {
+    let (mut worst, mut flips) = (0.0f32, 0);
+    for (name, want) in golden {
+        let Some((kind, key)) = name.split_once('.').filter(|(k, _)| *k != "actions") else {
+            continue;
+        };
+        match (want, &got[name]) {
+            (Values::F32(a), Values::F32(b)) => {
+                let d = fixtures::scaled_diff(a, b);
+                let tol = fixtures::tolerance(fixture, fixtures::steps(golden, key));
+                assert!(d <= tol, "{fixture} {name}: moved by {d:e} > {tol:e}");
+                worst = worst.max(d);
+            }
+            (Values::U8(a), Values::U8(b)) => {
+                let chw = golden[&format!("pred.{key}")].f32();
+                let n = fixtures::frame_flips(chw, a, b, plane);
+                flips += n.unwrap_or_else(|e| panic!("{fixture} {kind}.{key}: {e}"));
+            }
+            _ => panic!("{name}: dtype changed"),
+        }
+    }
+    (worst, flips)
+}
+
+#[test]
+fn golden_fixtures_match_native_outputs() {
+    let bless = std::env::var_os("DPWM_BLESS").is_some();
+    std::fs::create_dir_all(dir()).unwrap();
+    for (seed, name) in NAMES.iter().enumerate() {
+        let weights_path = dir().join(format!("{name}.safetensors"));
+        let io_path = dir().join(format!("{name}.io.safetensors"));
+        let model = build(name);
+        let bytes = model.to_bytes().unwrap();
+        if bless || !weights_path.exists() || !io_path.exists() {
+            let mut io = inputs(&model, seed as u64);
+            run(&model, &mut io);
+            model.save(&weights_path).unwrap();
+            write_atomic(&io_path, &fixtures::serialize(&io));
+            eprintln!("{name}: wrote fixture ({} weight bytes)", bytes.len());
+            continue;
+        }
+        let stored = std::fs::read(&weights_path).unwrap();
+        assert!(
+            stored == bytes,
+            "{name}: seeded weights no longer regenerate"
+        );
+        let golden = fixtures::parse(&std::fs::read(&io_path).unwrap());
+        let model = Model::from_bytes(&stored, &Device::flex()).unwrap();
+        let mut got: Io = golden
+            .iter()
+            .filter(|(n, _)| *n == "obs" || n.starts_with("actions."))
+            .map(|(n, v)| (n.clone(), v.clone()))
+            .collect();
+        run(&model, &mut got);
+        let plane = match model.config().obs() {
+            ObsSpace::Pixels { height, width, .. } => height * width,
+            ObsSpace::State { .. } => 0,
+        };
+        let (worst, flips) = compare(name, &golden, &got, plane);
+        eprintln!(
+            "{name}: max scaled |Δ| {worst:e}, frame bytes flipped at a rounding edge {flips}"
+        );
+    }
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes).unwrap();
+    std::fs::rename(tmp, path).unwrap();
+}
