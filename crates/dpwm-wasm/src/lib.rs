@@ -135,6 +135,30 @@ impl WorldModel {
         self.output(pred)
     }
 
+    /// `B` endpoint predictions in one batched pass (e.g. candidate plans): `obs` is one
+    /// observation shared by every sequence or `B` of them back to back, `sequences` an array of
+    /// `B` action sequences (lengths may differ). Returns the `B` predictions back to back.
+    #[wasm_bindgen(js_name = predictBatch)]
+    pub fn predict_batch(
+        &self,
+        obs: JsValue,
+        sequences: js_sys::Array,
+    ) -> Result<JsValue, JsError> {
+        let space = self.model.config().actions();
+        let seqs = sequences
+            .iter()
+            .map(|v| actions_from_js(&v, space))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut obs = self.input(&obs)?;
+        let d = self.model.obs_len();
+        if obs.len() == d {
+            obs = obs.repeat(seqs.len());
+        }
+        let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
+        let pred = self.model.predict(&obs, &refs).map_err(js_err)?;
+        self.output(pred)
+    }
+
     /// Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
     /// back to back (`T` states, or `T` RGBA frames).
     #[wasm_bindgen(js_name = predictPrefixes)]

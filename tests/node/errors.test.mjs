@@ -1,0 +1,72 @@
+// Every bad input becomes a JS Error that names the problem, and the model stays usable.
+import { readFileSync } from "node:fs";
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { WorldModel } from "./setup.mjs";
+import { fixture, scaledDiff } from "./fixtures.mjs";
+
+const state = await fixture("state-dpwm");
+const pixel = await fixture("pixel-dpwm");
+const stateModel = WorldModel.fromBytes(state.weights);
+const pixelModel = WorldModel.fromBytes(pixel.weights);
+const obs = state.io.obs;
+const a7 = state.io["actions.K7"];
+
+/** `f` throws an Error whose message matches `pattern`. */
+function rejects(f, pattern) {
+  assert.throws(f, (e) => {
+    assert.ok(e instanceof Error, `not an Error: ${e}`);
+    assert.match(e.message, pattern);
+    return true;
+  });
+}
+
+test("weights files: truncated, foreign, empty", () => {
+  const truncated = /weights file: not a readable safetensors file .*truncated/;
+  rejects(() => WorldModel.fromBytes(state.weights.subarray(0, 1000)), truncated);
+  rejects(() => WorldModel.fromBytes(state.weights.subarray(0, state.weights.length - 10)), truncated);
+  rejects(() => WorldModel.fromBytes(new Uint8Array(0)), truncated);
+  rejects(() => WorldModel.fromBytes(new TextEncoder().encode("not a model")), truncated);
+  // A valid safetensors file that is not a model: the fixture's inputs and outputs.
+  const io = new Uint8Array(readFileSync(new URL("../golden/state-dpwm.io.safetensors", import.meta.url)));
+  rejects(() => WorldModel.fromBytes(io), /no 'dpwm' metadata: not a dpwm weights file/);
+});
+
+test("observations: wrong length, NaN, Inf, wrong type, frame values", () => {
+  rejects(() => stateModel.predict(obs.subarray(1), a7), /observations: expected 18 values, got 17/);
+  const nan = Float32Array.from(obs);
+  nan[3] = NaN;
+  rejects(() => stateModel.predict(nan, a7), /observations: value NaN at index 3 is not finite/);
+  const inf = Float32Array.from(obs);
+  inf[0] = -Infinity;
+  rejects(() => stateModel.predict(inf, a7), /observations: value -inf at index 0 is not finite/);
+  rejects(() => stateModel.predict([...obs], a7), /obs must be a Float32Array/);
+  rejects(() => stateModel.predict(new Uint8Array(18), a7), /expected a Float32Array state of 18 values, got bytes/);
+  rejects(() => pixelModel.predict(new Uint8Array(100), new Uint8Array([1])), /frame: expected 160×160×3 values \(or ×4 RGBA\), got 100/);
+  const bright = new Float32Array(160 * 160 * 3).fill(2);
+  rejects(() => pixelModel.predict(bright, new Uint8Array([1])), /frame value at index 0: expected a value in \[0, 1\], got 2/);
+});
+
+test("actions: empty, ragged, NaN, out of range, over the horizon limit, wrong type", () => {
+  const multiple = (n) => new RegExp(`action sequence 0: expected a positive multiple of 6 values \\(K steps × 6\\), got ${n}`);
+  rejects(() => stateModel.predict(obs, new Float32Array(0)), multiple(0));
+  rejects(() => stateModel.predict(obs, new Float32Array(7 * 6 + 1)), multiple(43));
+  const nan = Float32Array.from(a7);
+  nan[5] = NaN;
+  rejects(() => stateModel.predict(obs, nan), /action sequence 0: value NaN at index 5 is not finite/);
+  const max = stateModel.info.maxHorizon;
+  assert.equal(max, 1000);
+  rejects(() => stateModel.predict(obs, new Float32Array((max + 1) * 6)), /horizon 1001 is outside the supported range 1..=1000/);
+  rejects(() => stateModel.predict(obs, new Uint8Array(6)), /actions must be a Float32Array of K × action_dim values/);
+  const frame = pixel.io.obs;
+  rejects(() => pixelModel.predict(frame, new Uint8Array([0, 1, 9])), /step 2: 9 is not a discrete action of this model \(0..4\)/);
+  rejects(() => pixelModel.predict(frame, new Float32Array([0.5])), /step 0: 0.5 is not a discrete action/);
+  rejects(() => pixelModel.predict(frame, "up"), /actions must be a Uint8Array of K discrete actions/);
+  rejects(() => stateModel.predictBatch(obs, []), /action batch: expected at least one sequence, got 0/);
+});
+
+test("the model still predicts after every error", () => {
+  const out = stateModel.predict(obs, a7);
+  assert.ok(scaledDiff(state.io["pred.K7"], out) <= 1e-6);
+  assert.ok(pixelModel.predict(pixel.io.obs, Uint8Array.from(pixel.io["actions.K7"])).length === 160 * 160 * 4);
+});

@@ -1,0 +1,59 @@
+// The golden fixtures of tests/golden/ (format: tests/fixtures.rs), read from JS, and the same
+// agreement rules as the Rust tests.
+import { readFile } from "node:fs/promises";
+
+export const HORIZONS = [1, 7, 20, 100];
+export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step"];
+const dir = new URL("../golden/", import.meta.url);
+
+/** The named arrays of a safetensors file (F32 → Float32Array, U8 → Uint8Array). */
+export function parseSafetensors(buf) {
+  const n = Number(new DataView(buf.buffer, buf.byteOffset, 8).getBigUint64(0, true));
+  const header = JSON.parse(new TextDecoder().decode(buf.subarray(8, 8 + n)));
+  const out = {};
+  for (const [name, t] of Object.entries(header)) {
+    if (name === "__metadata__") continue;
+    const bytes = new Uint8Array(buf.subarray(8 + n + t.data_offsets[0], 8 + n + t.data_offsets[1]));
+    out[name] = t.dtype === "F32" ? new Float32Array(bytes.buffer) : bytes;
+  }
+  return out;
+}
+
+export async function fixture(name) {
+  const weights = new Uint8Array(await readFile(new URL(`${name}.safetensors`, dir)));
+  const io = parseSafetensors(await readFile(new URL(`${name}.io.safetensors`, dir)));
+  return { weights, io };
+}
+
+/** As `tolerance` in tests/fixtures.rs: 1e-6 for DPWM, 1e-6 per step for rollout models. */
+export function tolerance(name, steps) {
+  return name.endsWith("dpwm") ? 1e-6 : 1e-6 * steps;
+}
+
+/** Largest |a − b| / max(1, |a|), `a` the native reference. */
+export function scaledDiff(a, b) {
+  if (a.length !== b.length) throw new Error(`lengths ${a.length} ≠ ${b.length}`);
+  let worst = 0;
+  for (let i = 0; i < a.length; i++) worst = Math.max(worst, Math.abs(a[i] - b[i]) / Math.max(1, Math.abs(a[i])));
+  return worst;
+}
+
+/** As `frame_flips` in tests/fixtures.rs: bytes may differ only by one, at a rounding edge. */
+export const EDGE = 1e-3;
+export function frameFlips(chw, native, other, plane) {
+  if (native.length !== other.length) throw new Error(`frame lengths ${native.length} ≠ ${other.length}`);
+  let flips = 0;
+  for (let j = 0; j < native.length; j++) {
+    if (native[j] === other[j]) continue;
+    const pixel = Math.floor(j / 4), c = j % 4;
+    const frame = Math.floor(pixel / plane), i = pixel % plane;
+    // Math.fround: the same float32 product the Rust check computes.
+    const v = Math.fround(255 * chw[frame * 3 * plane + c * plane + i]);
+    const edge = Math.abs(v - Math.floor(v) - 0.5);
+    if (c === 3 || Math.abs(native[j] - other[j]) !== 1 || edge > EDGE) {
+      throw new Error(`byte ${j}: native ${native[j]}, wasm ${other[j]} (255·v = ${v})`);
+    }
+    flips++;
+  }
+  return flips;
+}
