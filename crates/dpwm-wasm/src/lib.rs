@@ -10,6 +10,17 @@ use serde::Serialize;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
+/// The compute backend: burn-flex (its convolutions are ~40× faster than burn-ndarray's).
+#[cfg(not(feature = "ndarray"))]
+fn device() -> Device {
+    Device::flex()
+}
+#[cfg(feature = "ndarray")]
+#[allow(deprecated)]
+fn device() -> Device {
+    Device::ndarray()
+}
+
 fn js_err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
@@ -83,7 +94,7 @@ impl WorldModel {
     /// Loads a `.safetensors` weights file written by `dpwm train`.
     #[wasm_bindgen(js_name = fromBytes)]
     pub fn from_bytes(bytes: &[u8]) -> Result<WorldModel, JsError> {
-        Model::from_bytes(bytes, &Device::flex())
+        Model::from_bytes(bytes, &device())
             .map(|model| WorldModel { model })
             .map_err(js_err)
     }
