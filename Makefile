@@ -1,6 +1,6 @@
-# The README's two commands: `make repro` (the main job) and `make test` (every test).
+# The README's two commands: `make demo` (the main job) and `make test` (every test).
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg
+.PHONY: test repro venv params pkg demo www/pkg
 
 venv: $(PY)
 $(PY): trainer/collect/requirements.txt
@@ -8,16 +8,25 @@ $(PY): trainer/collect/requirements.txt
 	$(PY) -m pip install --quiet -r trainer/collect/requirements.txt
 	touch $(PY)
 
-# Native tests (incl. the golden fixtures), the same fixtures in wasm, then the npm package in
-# Node, imported as a user would.
-test: venv pkg
+# Native tests (incl. the golden fixtures), the same fixtures in wasm, the npm package in Node
+# (imported as a user would), and the Pong demo in headless Chromium.
+test: venv www/pkg
 	cargo test --workspace
 	wasm-pack test --node --release crates/dpwm-wasm
 	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test
+	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && node --test
 
 # The npm package `dpwm` in pkg/ (wasm-pack, release, simd128).
 pkg:
 	bash scripts/build-pkg.sh
+
+# The Pong demo: the package beside the page, then a static server on http://127.0.0.1:8080.
+www/pkg: pkg
+	rm -rf www/pkg.tmp && cp -r pkg www/pkg.tmp && rm -rf www/pkg && mv www/pkg.tmp www/pkg
+
+demo: www/pkg
+	@echo "Pong demo on http://127.0.0.1:8080 (Ctrl-C stops)"
+	python3 -m http.server 8080 --bind 127.0.0.1 --directory www
 
 repro: venv
 	cargo run --release -p dpwm-trainer --bin dpwm -- repro --quick

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::EvalConfig;
 use crate::data::Dataset;
-use crate::windows::{Window, batch, eval_windows};
+use crate::windows::{Window, batch, eval_windows, observation};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HorizonScore {
@@ -22,6 +22,11 @@ pub struct HorizonScore {
     /// The trivial reference on the same windows: predict `o_{t+K} = o_t` (copy the start).
     pub copy_mse_raw: f64,
     pub copy_mse_normalized: f64,
+    /// The second trivial reference: predict the mean training observation, whatever `K`.
+    #[serde(default)]
+    pub mean_mse_raw: f64,
+    #[serde(default)]
+    pub mean_mse_normalized: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -45,10 +50,11 @@ pub fn evaluate(
     c: &EvalConfig,
 ) -> Result<EvalResult> {
     let sets = eval_windows(&data.eval, horizons, c.windows, c.seed);
+    let mean = mean_observation(data);
     let bar = ProgressBar::new(sets.iter().map(|(_, w)| w.len() as u64).sum());
     let scores = sets
         .iter()
-        .map(|(k, windows)| score(model, data, *k, windows, c.batch, &bar))
+        .map(|(k, windows)| score(model, data, &mean, *k, windows, c.batch, &bar))
         .collect();
     bar.finish_and_clear();
     Ok(EvalResult {
@@ -61,6 +67,23 @@ pub fn evaluate(
         k_max: model.meta.provenance.k_max,
         scores,
     })
+}
+
+/// The mean of every training observation, in the model's layout.
+fn mean_observation(data: &Dataset) -> Vec<f32> {
+    let mut sum = vec![0f64; data.obs_len()];
+    let mut n = 0usize;
+    for e in &data.train {
+        for t in 0..=e.steps {
+            for (s, v) in sum.iter_mut().zip(observation(e, t, data.obs_space)) {
+                *s += v as f64;
+            }
+            n += 1;
+        }
+    }
+    sum.into_iter()
+        .map(|s| (s / n.max(1) as f64) as f32)
+        .collect()
 }
 
 /// Raw and normalized squared error of one prediction, per dimension.
@@ -78,13 +101,14 @@ fn errors(p: &[f32], t: &[f32], std: &[f32]) -> (f64, f64) {
 fn score(
     model: &Model,
     data: &Dataset,
+    mean_obs: &[f32],
     k: usize,
     windows: &[Window],
     chunk: usize,
     bar: &ProgressBar,
 ) -> HorizonScore {
-    let (mut raw, mut norm, mut copy_raw, mut copy_norm, mut n, mut bad) =
-        (0f64, 0f64, 0f64, 0f64, 0usize, 0usize);
+    let (mut raw, mut norm, mut n, mut bad) = (0f64, 0f64, 0usize, 0usize);
+    let (mut copy_raw, mut copy_norm, mut mean_raw, mut mean_norm) = (0f64, 0f64, 0f64, 0f64);
     let d = data.obs_len();
     let identity = Normalizer::identity(d);
     let normalizer = model.meta.normalizer.as_ref().unwrap_or(&identity);
@@ -108,6 +132,9 @@ fn score(
             let (cr, cn) = errors(o, t, &normalizer.std);
             copy_raw += cr;
             copy_norm += cn;
+            let (mr, mn) = errors(mean_obs, t, &normalizer.std);
+            mean_raw += mr;
+            mean_norm += mn;
             if p.iter().any(|v| !v.is_finite()) {
                 bad += 1;
                 continue;
@@ -128,5 +155,7 @@ fn score(
         non_finite: bad,
         copy_mse_raw: mean(copy_raw, n + bad),
         copy_mse_normalized: mean(copy_norm, n + bad),
+        mean_mse_raw: mean(mean_raw, n + bad),
+        mean_mse_normalized: mean(mean_norm, n + bad),
     }
 }

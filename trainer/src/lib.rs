@@ -4,6 +4,7 @@ pub mod backend;
 pub mod checkpoint;
 pub mod config;
 pub mod data;
+pub mod episode;
 pub mod eval;
 pub mod optim;
 pub mod python;

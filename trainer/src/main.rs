@@ -63,6 +63,22 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
     },
+    /// Export a held-out episode slice for the browser demo: frames, actions, native MSE per t.
+    Episode {
+        #[arg(long)]
+        weights: PathBuf,
+        #[arg(long)]
+        data: PathBuf,
+        /// Index of the evaluation episode.
+        #[arg(long, default_value_t = 0)]
+        episode: usize,
+        #[arg(long, default_value_t = 0)]
+        start: usize,
+        #[arg(long, default_value_t = 400)]
+        steps: usize,
+        #[arg(long, default_value = "www/assets")]
+        out: PathBuf,
+    },
     /// One Markdown table and one plot for several runs.
     Report {
         runs: Vec<PathBuf>,
@@ -117,6 +133,24 @@ fn main() -> Result<()> {
                 "trained in {seconds:.0} s; weights, metrics, eval.json/md/png in {}",
                 dir.display()
             );
+        }
+        Command::Episode {
+            weights,
+            data,
+            episode,
+            start,
+            steps,
+            out,
+        } => {
+            let model = Model::load(&weights, &Device::flex())?;
+            let data = Dataset::load(&data)?;
+            let slice = dpwm_trainer::episode::export(&model, &data, episode, start, steps, &out)?;
+            println!("t | native MSE | copy o_0 MSE");
+            for t in [1, 16, 100, 200, 400].into_iter().filter(|&t| t <= steps) {
+                let (m, c) = (slice.native_mse[t - 1], slice.copy_mse[t - 1]);
+                println!("{t} | {m:.3e} | {c:.3e}");
+            }
+            println!("wrote {}/episode.json and frames.rgb.gz", out.display());
         }
         Command::Eval {
             weights,

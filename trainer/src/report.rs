@@ -19,27 +19,30 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
         .map(|r| format!("{} ({}, {} steps)", r.model, r.kind, r.train_steps))
         .collect();
     let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
-    for (title, pick) in [("raw state-space", 0), ("normalized", 1)] {
+    // Frames have no normalization: one table of pixel MSE.
+    let pixels = matches!(
+        dpwm::env_spaces(env),
+        Ok((dpwm::ObsSpace::Pixels { .. }, _))
+    );
+    let spaces: &[(&str, bool)] = if pixels {
+        &[("pixels in [0, 1]", false)]
+    } else {
+        &[("raw state-space", false), ("normalized", true)]
+    };
+    for &(title, normalized) in spaces {
+        let pick = |raw: f64, norm: f64| if normalized { norm } else { raw };
         let _ = writeln!(
             s,
-            "\n**{env}: endpoint MSE, {title}** (lower is better; best model in bold; `copy o_t` predicts no change)\n"
+            "\n**{env}: endpoint MSE, {title}** (lower is better; best model in bold; references: `copy o_t` predicts no change, `mean o` the mean training observation)\n"
         );
-        let _ = writeln!(s, "| K | {} | copy o_t |", names.join(" | "));
-        let _ = writeln!(s, "|---:|{}---:|", "---:|".repeat(names.len()));
+        let _ = writeln!(s, "| K | {} | copy o_t | mean o |", names.join(" | "));
+        let _ = writeln!(s, "|---:|{}---:|---:|", "---:|".repeat(names.len()));
         for &k in horizons {
             let cells: Vec<Option<(f64, usize)>> = results
                 .iter()
                 .map(|r| {
-                    r.scores.iter().find(|x| x.k == k).map(|x| {
-                        (
-                            if pick == 0 {
-                                x.mse_raw
-                            } else {
-                                x.mse_normalized
-                            },
-                            x.non_finite,
-                        )
-                    })
+                    let x = r.scores.iter().find(|x| x.k == k)?;
+                    Some((pick(x.mse_raw, x.mse_normalized), x.non_finite))
                 })
                 .collect();
             let best = cells
@@ -54,11 +57,7 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
                     None => "–".into(),
                     Some((v, _)) if !v.is_finite() => "N/A".into(),
                     Some((v, bad)) => {
-                        let mut t = if *v >= 1e4 {
-                            format!("{v:.2e}")
-                        } else {
-                            format!("{v:.4}")
-                        };
+                        let mut t = number(*v);
                         if *v == best {
                             t = format!("**{t}**");
                         }
@@ -69,25 +68,29 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
                     }
                 })
                 .collect();
-            // The trivial reference, on the first run's windows (the same for every run scored
+            // The trivial references, on the first run's windows (the same for every run scored
             // on one dataset with one evaluation seed).
-            let copy = results
+            let first = results
                 .first()
                 .and_then(|r| r.scores.iter().find(|x| x.k == k));
-            let copy = copy.map_or("–".to_string(), |x| {
-                format!(
-                    "{:.4}",
-                    if pick == 0 {
-                        x.copy_mse_raw
-                    } else {
-                        x.copy_mse_normalized
-                    }
-                )
-            });
-            let _ = writeln!(s, "| {k} | {} | {copy} |", row.join(" | "));
+            let [copy, mean] = [
+                first.map(|x| pick(x.copy_mse_raw, x.copy_mse_normalized)),
+                first.map(|x| pick(x.mean_mse_raw, x.mean_mse_normalized)),
+            ]
+            .map(|v| v.map_or("–".to_string(), number));
+            let _ = writeln!(s, "| {k} | {} | {copy} | {mean} |", row.join(" | "));
         }
     }
     s
+}
+
+/// Four significant digits, in scientific notation when very large or small.
+fn number(v: f64) -> String {
+    if v != 0.0 && !(1e-2..1e4).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.4}")
+    }
 }
 
 /// Writes `stem.png` and `stem.svg`: normalized endpoint MSE against K, log y.
@@ -189,10 +192,8 @@ where
 /// Writes one run's `eval.json`, `eval.md` (the table at `horizons`) and `eval.png`/`eval.svg`
 /// into `dir`, and returns the table.
 pub fn write_run(dir: &Path, result: &EvalResult, horizons: &[usize]) -> Result<String> {
-    let json = dir.join("eval.json");
-    let tmp = json.with_extension("json.tmp");
-    std::fs::write(&tmp, serde_json::to_string_pretty(result)?)?;
-    std::fs::rename(tmp, json)?;
+    let json = serde_json::to_string_pretty(result)?;
+    crate::checkpoint::write_atomic(&dir.join("eval.json"), json.as_bytes())?;
     let md = table(std::slice::from_ref(result), horizons);
     std::fs::write(dir.join("eval.md"), &md)?;
     plot(std::slice::from_ref(result), &dir.join("eval"))?;
