@@ -1,17 +1,31 @@
-// The package README's Node example, run as written (against a fixture model in its folder).
+// The READMEs' Node examples, run as written: the package's (against a fixture model in its
+// folder) and the repository's (from the repository root, on the demo's Pong model).
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 
-test("README Node example runs as written", () => {
-  const readme = readFileSync(new URL("../../pkg/README.md", import.meta.url), "utf8");
-  const node = readme.split("## Node 20")[1];
-  const code = node.match(/```js\n([\s\S]*?)```/)[1];
-  const dir = new URL("./.readme/", import.meta.url);
+const dir = new URL("./.readme/", import.meta.url);
+
+/** The first ```js block after `heading` in `readme`, written to .readme/`name`. */
+function example(readme, heading, name) {
+  const text = readFileSync(new URL(readme, import.meta.url), "utf8");
+  const code = text.split(heading)[1].match(/```js\n([\s\S]*?)```/)[1];
   mkdirSync(dir, { recursive: true });
-  writeFileSync(new URL("example.mjs", dir), code);
+  writeFileSync(new URL(name, dir), code);
+  return new URL(name, dir).pathname;
+}
+
+test("the package README's Node example runs as written", () => {
+  example("../../pkg/README.md", "## Node 20", "example.mjs");
   copyFileSync(new URL("../golden/state-dpwm.safetensors", import.meta.url), new URL("cheetah.safetensors", dir));
   const out = execFileSync(process.execPath, ["example.mjs"], { cwd: dir, encoding: "utf8" });
   assert.equal(out.trim(), "dpwm 100 18 100");
+});
+
+test("the repository README's JS example runs as written", () => {
+  const script = example("../../README.md", "## Use from JavaScript", "root.mjs");
+  const root = new URL("../../", import.meta.url);
+  const out = execFileSync(process.execPath, [script], { cwd: root, encoding: "utf8" });
+  assert.equal(out.trim(), "dpwm 102400");
 });

@@ -1,0 +1,99 @@
+// The Pong demo (www/, served as `make demo` serves it) in headless Chromium: the page loads
+// the model, its pixel MSE at t = 16 and t = 100 matches the native prediction
+// (www/assets/episode.json, written by `dpwm episode`), and a broken weights file gives a clear
+// message. Saves a screenshot and reports the predicted frames per second.
+// Needs Debian's /usr/bin/chromium (or $CHROMIUM) and www/pkg (`make www/pkg`).
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { mkdirSync, readFileSync } from "node:fs";
+import { chromium } from "playwright-core";
+
+const root = new URL("../../", import.meta.url);
+const www = new URL("www/", root);
+const port = Number(process.env.DEMO_TEST_PORT ?? 8181);
+const url = `http://127.0.0.1:${port}/`;
+const episode = JSON.parse(readFileSync(new URL("assets/episode.json", www), "utf8"));
+const shots = new URL("target/browser/", root);
+
+let server, browser;
+before(async () => {
+  server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", www.pathname], {
+    stdio: "ignore",
+  });
+  // Fresh profile (playwright's default), no sandbox (CI runs as root).
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+    args: ["--no-sandbox"],
+  });
+  for (let i = 0; i < 50; i++) {
+    try {
+      if ((await fetch(url)).ok) return;
+    } catch {}
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`no server on ${url}`);
+});
+after(async () => {
+  await browser?.close();
+  server?.kill();
+});
+
+async function open(page) {
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(e.message));
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready]", { timeout: 120_000 });
+  return errors;
+}
+
+test("the page predicts like native at t = 16 and t = 100", async (t) => {
+  const page = await browser.newPage();
+  const errors = await open(page);
+  assert.equal(await page.getAttribute("body", "data-ready"), "true", await page.textContent("#status"));
+  for (const step of [16, 100]) {
+    await page.evaluate((s) => {
+      const slider = document.getElementById("t");
+      slider.value = String(s);
+      slider.dispatchEvent(new Event("input"));
+    }, step);
+    await page.waitForSelector(`body[data-shown-t="${step}"]`);
+    const mse = Number(await page.getAttribute("#mse", "data-value"));
+    const native = episode.native_mse[step - 1];
+    t.diagnostic(`t=${step}: page MSE ${mse.toExponential(4)}, native ${native.toExponential(4)}, copy o_0 ${episode.copy_mse[step - 1].toExponential(4)}`);
+    // A few bytes may flip at rounding edges between native and wasm (docs/numerics.md).
+    assert.ok(Math.abs(mse - native) <= 1e-7 + 1e-4 * native, `t=${step}: page ${mse} vs native ${native}`);
+  }
+  mkdirSync(shots, { recursive: true });
+  await page.screenshot({ path: new URL("demo.png", shots).pathname, fullPage: true });
+
+  // Replay: frames per second while playing.
+  await page.click("#play");
+  await page.waitForTimeout(4000);
+  const fps = Number(await page.textContent("#fps"));
+  await page.click("#play");
+  // Play mode: hold "up" and let the model imagine.
+  await page.click("#game-toggle");
+  await page.keyboard.down("ArrowUp");
+  await page.waitForTimeout(3000);
+  await page.keyboard.up("ArrowUp");
+  const gameFps = Number(await page.textContent("#game-fps"));
+  const steps = Number(await page.textContent("#game-t"));
+  await page.click("#game-toggle");
+  t.diagnostic(`replay ${fps.toFixed(1)} predicted frames/s; play mode ${gameFps.toFixed(1)} frames/s over ${steps} steps`);
+  assert.ok(fps > 0 && gameFps > 0 && steps > 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("a broken weights file gives a clear message", async () => {
+  const page = await browser.newPage();
+  const weights = readFileSync(new URL("assets/pong.safetensors", www));
+  await page.route("**/assets/pong.safetensors", (route) =>
+    route.fulfill({ status: 200, body: weights.subarray(0, 5000), contentType: "application/octet-stream" }),
+  );
+  await open(page);
+  assert.equal(await page.getAttribute("body", "data-ready"), "error");
+  assert.match(await page.textContent("#status"), /Could not load the model: weights file: .*truncated/);
+  await page.close();
+});

@@ -1,0 +1,183 @@
+// The Pong demo: loads the npm package (./pkg, built by `make demo`), the trained weights and a
+// held-out episode slice (./assets), then replays and plays the episode inside the model.
+import init, { WorldModel } from "./pkg/dpwm.js";
+
+const $ = (id) => document.getElementById(id);
+
+async function bytes(url) {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
+  return new Uint8Array(await res.arrayBuffer());
+}
+
+async function gunzip(url) {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
+  const stream = res.body.pipeThrough(new DecompressionStream("gzip"));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+/** RGB bytes → RGBA for ImageData. */
+function rgba(rgb) {
+  const out = new Uint8ClampedArray((rgb.length / 3) * 4);
+  for (let i = 0, j = 0; i < rgb.length; i += 3, j += 4) {
+    out[j] = rgb[i];
+    out[j + 1] = rgb[i + 1];
+    out[j + 2] = rgb[i + 2];
+    out[j + 3] = 255;
+  }
+  return out;
+}
+
+/** Pixel MSE over H×W×3 in [0, 1], as `dpwm episode` computes it natively. */
+function mse(truthRgb, predRgba) {
+  let sum = 0;
+  for (let i = 0, j = 0; i < truthRgb.length; i += 3, j += 4) {
+    for (let c = 0; c < 3; c++) {
+      const d = (truthRgb[i + c] - predRgba[j + c]) / 255;
+      sum += d * d;
+    }
+  }
+  return sum / truthRgb.length;
+}
+
+function draw(canvas, pixels, width, height) {
+  canvas.getContext("2d").putImageData(new ImageData(pixels, width, height), 0, 0);
+}
+
+/** Frames per second over the last `n` completed predictions. */
+function rate(n = 30) {
+  const stamps = [];
+  return () => {
+    stamps.push(performance.now());
+    if (stamps.length > n) stamps.shift();
+    return stamps.length < 2 ? 0 : ((stamps.length - 1) * 1000) / (stamps.at(-1) - stamps[0]);
+  };
+}
+
+async function main() {
+  await init();
+  const [weights, episode, frames] = await Promise.all([
+    bytes("assets/pong.safetensors"),
+    fetch("assets/episode.json").then((r) => {
+      if (!r.ok) throw new Error(`assets/episode.json: HTTP ${r.status}`);
+      return r.json();
+    }),
+    gunzip("assets/frames.rgb.gz"),
+  ]);
+  const model = WorldModel.fromBytes(weights);
+  const { height: h, width: w } = episode;
+  const actions = Uint8Array.from(episode.actions);
+  const n = h * w * 3;
+  const frame = (t) => frames.subarray(t * n, (t + 1) * n);
+  const o0 = frame(0);
+  showMeta(model.info, episode);
+
+  // Replay: frame t is predict(o_0, a_{0:t}).
+  const slider = $("t");
+  slider.max = String(actions.length);
+  const tick = rate();
+  function show(t) {
+    const start = performance.now();
+    const pred = model.predict(o0, actions.subarray(0, t));
+    const ms = performance.now() - start;
+    draw($("pred"), pred, w, h);
+    draw($("truth"), rgba(frame(t)), w, h);
+    const err = mse(frame(t), pred);
+    $("t-value").textContent = t;
+    $("mse").textContent = err.toExponential(3);
+    $("mse").dataset.value = String(err);
+    $("copy-mse").textContent = episode.copy_mse[t - 1].toExponential(3);
+    $("ms").textContent = ms.toFixed(1);
+    $("fps").textContent = tick().toFixed(1);
+    document.body.dataset.shownT = String(t);
+  }
+  slider.addEventListener("input", () => show(Number(slider.value)));
+  let playing = false;
+  $("play").addEventListener("click", () => {
+    playing = !playing;
+    $("play").textContent = playing ? "pause" : "play";
+    if (playing) requestAnimationFrame(step);
+  });
+  function step() {
+    if (!playing) return;
+    const t = Number(slider.value) >= actions.length ? 1 : Number(slider.value) + 1;
+    slider.value = String(t);
+    show(t);
+    requestAnimationFrame(step);
+  }
+  show(1);
+
+  // Play: the held action is appended every frame; the model imagines from o_0.
+  const played = [];
+  let held = 0, running = false;
+  const gameTick = rate();
+  const limit = model.info.maxHorizon;
+  const keys = { ArrowUp: 2, ArrowDown: 3, " ": 1 };
+  document.addEventListener("keydown", (e) => {
+    if (e.key in keys) { held = keys[e.key]; e.preventDefault(); }
+  });
+  document.addEventListener("keyup", (e) => { if (keys[e.key] === held) held = 0; });
+  for (const b of document.querySelectorAll("button[data-action]")) {
+    const a = Number(b.dataset.action);
+    b.addEventListener("pointerdown", () => { held = a; b.classList.add("held"); });
+    for (const ev of ["pointerup", "pointerleave"]) {
+      b.addEventListener(ev, () => { if (held === a) held = 0; b.classList.remove("held"); });
+    }
+  }
+  function gameStep() {
+    if (!running) return;
+    if (played.length >= limit) played.length = 0;
+    played.push(held);
+    const start = performance.now();
+    const pred = model.predict(o0, Uint8Array.from(played));
+    $("game-ms").textContent = (performance.now() - start).toFixed(1);
+    draw($("dream"), pred, w, h);
+    $("game-t").textContent = played.length;
+    $("game-fps").textContent = gameTick().toFixed(1);
+    requestAnimationFrame(gameStep);
+  }
+  $("game-toggle").addEventListener("click", () => {
+    running = !running;
+    $("game-toggle").textContent = running ? "pause" : "start";
+    if (running) requestAnimationFrame(gameStep);
+  });
+  $("game-reset").addEventListener("click", () => {
+    played.length = 0;
+    $("game-t").textContent = "0";
+    draw($("dream"), rgba(o0), w, h);
+  });
+  draw($("dream"), rgba(o0), w, h);
+
+  for (const id of ["replay", "game", "about"]) $(id).hidden = false;
+  $("status").textContent = "Model loaded.";
+  document.body.dataset.ready = "true";
+}
+
+function showMeta(info, episode) {
+  const rows = {
+    kind: info.kind,
+    environment: info.env,
+    parameters: `${(info.parameters / 1e6).toFixed(2)} M`,
+    "K_max (training)": info.kMax,
+    "training steps": info.provenance.steps,
+    "longest query": `${info.maxHorizon} actions`,
+    episode: `${episode.source}, steps ${episode.start}…${episode.start + episode.actions.length} (held out)`,
+  };
+  $("meta").replaceChildren(
+    ...Object.entries(rows).flatMap(([k, v]) => {
+      const dt = document.createElement("dt");
+      const dd = document.createElement("dd");
+      dt.textContent = k;
+      dd.textContent = String(v);
+      return [dt, dd];
+    }),
+  );
+}
+
+main().catch((e) => {
+  $("status").textContent = `Could not load the model: ${e.message}`;
+  $("status").className = "error";
+  document.body.dataset.ready = "error";
+  console.error(e);
+});
