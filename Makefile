@@ -1,6 +1,6 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test).
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg
+.PHONY: test repro venv params pkg demo www/pkg reference
 
 venv: $(PY)
 $(PY): trainer/collect/requirements.txt
@@ -33,3 +33,14 @@ repro: venv
 
 params:
 	cargo run --release -p dpwm --example params
+
+# The PyTorch reference (tests/reference/) against the native golden outputs. Not in `make test`:
+# PyPI's torch is the ~4 GB CUDA build.
+REF := .venv-ref/bin/python
+$(REF): tests/reference/requirements.txt
+	python3 -m venv .venv-ref
+	$(REF) -m pip install --quiet -r tests/reference/requirements.txt
+	touch $(REF)
+
+reference: $(REF)
+	$(REF) tests/reference/parity.py
