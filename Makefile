@@ -1,6 +1,6 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test).
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg reference
+.PHONY: test repro venv params pkg demo www/pkg reference bench-torch
 
 venv: $(PY)
 $(PY): trainer/collect/requirements.txt
@@ -44,3 +44,7 @@ $(REF): tests/reference/requirements.txt
 
 reference: $(REF)
 	$(REF) tests/reference/parity.py
+
+# PyTorch's training throughput on the step `cargo bench -p dpwm-trainer --bench train_step` times.
+bench-torch: $(REF)
+	$(REF) tests/reference/train_speed.py --threads 1,2

@@ -33,11 +33,12 @@ def rope(x, theta):
 
 
 class LocalAttention(nn.Module):
-    def __init__(self, d, heads, theta):
+    def __init__(self, d, heads, theta, dropout):
         super().__init__()
         self.q_proj, self.k_proj = nn.Linear(d, d), nn.Linear(d, d)
         self.v_proj, self.out_proj = nn.Linear(d, d), nn.Linear(d, d)
         self.heads, self.theta = heads, theta
+        self.dropout = nn.Dropout(dropout)
 
     def forward(self, x, allowed):
         b, t, d = x.shape
@@ -47,17 +48,18 @@ class LocalAttention(nn.Module):
         v = split(self.v_proj(x))
         scores = q @ k.transpose(2, 3) / math.sqrt(d // self.heads)
         scores = scores.masked_fill(~allowed, -1.0e9)
-        y = (scores.softmax(-1) @ v).transpose(1, 2).reshape(b, t, d)
+        y = (self.dropout(scores.softmax(-1)) @ v).transpose(1, 2).reshape(b, t, d)
         return self.out_proj(y)
 
 
 class FeedForward(nn.Module):
-    def __init__(self, d, mult):
+    def __init__(self, d, mult, dropout):
         super().__init__()
         self.fc1, self.fc2 = nn.Linear(d, d * mult), nn.Linear(d * mult, d)
+        self.dropout = nn.Dropout(dropout)
 
     def forward(self, x):
-        return self.fc2(F.gelu(self.fc1(x)))  # exact (erf) GELU
+        return self.fc2(self.dropout(F.gelu(self.fc1(x))))  # exact (erf) GELU
 
 
 class EncoderLayer(nn.Module):
@@ -65,12 +67,13 @@ class EncoderLayer(nn.Module):
         super().__init__()
         d = c["d_model"]
         self.norm1, self.norm2 = nn.LayerNorm(d), nn.LayerNorm(d)
-        self.attn = LocalAttention(d, c["heads"], c["rope_theta"])
-        self.ffn = FeedForward(d, c["ffn_mult"])
+        self.attn = LocalAttention(d, c["heads"], c["rope_theta"], c["dropout"])
+        self.ffn = FeedForward(d, c["ffn_mult"], c["dropout"])
+        self.dropout = nn.Dropout(c["dropout"])  # on both residual branches (training only)
 
     def forward(self, x, allowed):
-        x = x + self.attn(self.norm1(x), allowed)
-        return x + self.ffn(self.norm2(x))
+        x = x + self.dropout(self.attn(self.norm1(x), allowed))
+        return x + self.dropout(self.ffn(self.norm2(x)))
 
 
 class ActionEncoder(nn.Module):
@@ -85,15 +88,20 @@ class ActionEncoder(nn.Module):
         self.norm = nn.LayerNorm(d)
         self.window = c["window"]
 
-    def forward(self, actions):
-        """actions: (1, K, A) floats or (1, K) int64 indices; one unpadded sequence."""
+    def forward(self, actions, lengths=None):
+        """actions: (B, T, A) floats or (B, T) int64 indices; `lengths` (B,) real steps
+        (default: all T). The mean of the final-LayerNorm tokens of the real steps."""
         x = self.proj(actions) if hasattr(self, "proj") else self.embed(actions)
-        t = x.shape[1]
+        b, t = x.shape[:2]
+        lengths = torch.full((b,), t) if lengths is None else lengths
         pos = torch.arange(t)
-        allowed = (pos[:, None] - pos[None, :]).abs() <= self.window // 2
+        real = pos[None, :] < lengths[:, None]  # (B, T)
+        band = (pos[:, None] - pos[None, :]).abs() <= self.window // 2
+        allowed = (band[None] & real[:, None, :])[:, None]  # (B, 1, T, T)
         for layer in self.layers:
             x = layer(x, allowed)
-        return self.norm(x).mean(1)
+        w = real[..., None].float()
+        return (self.norm(x) * w).sum(1) / w.sum(1)
 
 
 class FilmBlock(nn.Module):
@@ -199,8 +207,8 @@ class Dpwm(nn.Module):
         if pixels:
             self.decoder = Decoder(c)
 
-    def forward(self, obs, actions):
-        s = self.dynamics(self.obs_encoder(obs), self.action_encoder(actions))
+    def forward(self, obs, actions, lengths=None):
+        s = self.dynamics(self.obs_encoder(obs), self.action_encoder(actions, lengths))
         return self.decoder(s) if hasattr(self, "decoder") else s
 
 

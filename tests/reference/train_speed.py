@@ -1,0 +1,95 @@
+"""Training throughput of the PyTorch reference: the step `cargo bench -p dpwm-trainer --bench
+train_step` times, in PyTorch CPU eager mode.
+
+DPWM state model on cheetah-run shapes (18-d state, 6-d actions), K ~ U{1..100}, the batch cut
+into 4 parts of similar K, each padded to its own longest (as the trainer does); forward,
+backward, global gradient clipping at 1.0, Adam; dropout on. Prints the median samples/s of
+`--steps` timed steps after 2 warm-up steps, per preset and thread count.
+Usage: python tests/reference/train_speed.py [--threads 1,2] [--steps 10]  (`make bench-torch`)
+"""
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).parent))
+from dpwm_ref import Dpwm  # noqa: E402
+
+CONFIGS = {  # crates/dpwm/src/config.rs presets, cheetah-run shapes
+    "paper": dict(latent=256, width=256, d_model=256, layers=5, hidden=512, blocks=10, batch=256),
+    "cpu-small": dict(latent=128, width=128, d_model=128, layers=2, hidden=256, blocks=4, batch=64),
+}
+
+
+def config(p):
+    return {
+        "obs": {"type": "state", "dim": 18},
+        "actions": {"type": "continuous", "dim": 6},
+        "latent": p["latent"],
+        "state_encoder": {"width": p["width"], "layers": 4},
+        "action_encoder": {
+            "d_model": p["d_model"], "layers": p["layers"], "heads": 4, "ffn_mult": 4,
+            "dropout": 0.1, "window": 20, "rope_theta": 10000.0,
+        },
+        "dynamics": {"hidden": p["hidden"], "blocks": p["blocks"]},
+    }
+
+
+def parts(batch, gen):
+    """4 parts of similar K: (obs, padded actions, lengths, target)."""
+    ks = sorted(torch.randint(1, 101, (batch,), generator=gen).tolist())
+    size = -(-batch // 4)
+    out = []
+    for chunk in (ks[i : i + size] for i in range(0, batch, size)):
+        n, t = len(chunk), max(chunk)
+        out.append((
+            torch.randn(n, 18, generator=gen),
+            torch.rand(n, t, 6, generator=gen) * 2 - 1,
+            torch.tensor(chunk),
+            torch.randn(n, 18, generator=gen),
+        ))
+    return out
+
+
+def step(model, opt, batch_parts):
+    n = sum(target.numel() for *_, target in batch_parts)
+    loss = sum(((model(o, a, l) - y) ** 2).sum() for o, a, l, y in batch_parts) / n
+    opt.zero_grad()
+    loss.backward()
+    torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+    opt.step()
+    return loss.item()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--steps", type=int, default=10)
+    args = ap.parse_args()
+    print("| preset | batch | threads | samples/s (median) | min–max |\n|---|---:|---:|---:|---|")
+    for name, p in CONFIGS.items():
+        for threads in map(int, args.threads.split(",")):
+            torch.set_num_threads(threads)
+            torch.manual_seed(0)
+            model = Dpwm(config(p)).train()
+            opt = torch.optim.Adam(model.parameters(), lr=3e-4, eps=1e-5)
+            batch_parts = parts(p["batch"], torch.Generator().manual_seed(1))
+            rates = []
+            for i in range(args.steps + 2):
+                start = time.perf_counter()
+                step(model, opt, batch_parts)
+                if i >= 2:
+                    rates.append(p["batch"] / (time.perf_counter() - start))
+            print(
+                f"| {name} | {p['batch']} | {threads} | {statistics.median(rates):.1f} "
+                f"| {min(rates):.1f}–{max(rates):.1f} |",
+                flush=True,
+            )
+
+
+if __name__ == "__main__":
+    main()
