@@ -8,8 +8,15 @@ use dpwm::config::ActionEncoderConfig;
 use dpwm::init::{Rng, reinit};
 use dpwm::{ActionBatch, ActionSpace};
 
+/// Dense (T ≤ 64) and banded (longer) attention paths, changes at and around chunk edges.
 #[test]
 fn one_layer_token_sees_exactly_its_window() {
+    for (t, j) in [(60, 30), (150, 95), (150, 96), (150, 3), (150, 149)] {
+        token_sees_its_window(t, j);
+    }
+}
+
+fn token_sees_its_window(t: usize, j: usize) {
     let config = ActionEncoderConfig {
         layers: 1,
         ..Default::default()
@@ -17,7 +24,6 @@ fn one_layer_token_sees_exactly_its_window() {
     let space = ActionSpace::Continuous { dim: 3 };
     let encoder = reinit(ActionEncoder::new(&config, space, &device()), 7);
     let mut rng = Rng::new(8);
-    let (t, j) = (60, 30);
     let base = values(&mut rng, t * 3);
     let mut changed = base.clone();
     changed[j * 3] += 1.0;
@@ -40,6 +46,29 @@ fn one_layer_token_sees_exactly_its_window() {
             "token {i}, changed action {j}: diff {diff}"
         );
     }
+}
+
+/// The banded path (a batch padded to 150 steps) gives what the dense path (the sequence alone,
+/// 50 steps) gives: the same keys are scored, only the summation layout differs.
+#[test]
+fn banded_attention_matches_dense() {
+    let config = ActionEncoderConfig::default();
+    let space = ActionSpace::Continuous { dim: 3 };
+    let encoder = reinit(ActionEncoder::new(&config, space, &device()), 11);
+    let mut rng = Rng::new(12);
+    let (short, long) = (values(&mut rng, 50 * 3), values(&mut rng, 150 * 3));
+    let pooled = |seqs: &[&[f32]]| {
+        let batch = ActionBatch::new(space, seqs, &device()).unwrap();
+        encoder
+            .forward(&batch)
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap()
+    };
+    let alone = pooled(&[&short]);
+    let banded = pooled(&[&short, &long]);
+    let diff = max_abs_diff(&alone, &banded[..config.d_model]);
+    assert!(diff < 1e-5, "banded vs dense: {diff}");
 }
 
 fn scores(q: &Tensor<4>, k: &Tensor<4>, offset: usize) -> Vec<f32> {
