@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 
 /// The fixtures, by file stem.
-pub const NAMES: [&str; 4] = ["state-dpwm", "pixel-dpwm", "adm", "one-step"];
+pub const NAMES: [&str; 5] = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim"];
 /// Endpoint horizons of every fixture: below, at and well above the attention window.
 pub const HORIZONS: [usize; 4] = [1, 7, 20, 100];
 

@@ -3,7 +3,7 @@
 import { readFile } from "node:fs/promises";
 
 export const HORIZONS = [1, 7, 20, 100];
-export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step"];
+export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim"];
 const dir = new URL("../golden/", import.meta.url);
 
 /** The named arrays of a safetensors file (F32 → Float32Array, U8 → Uint8Array). */

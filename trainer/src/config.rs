@@ -149,14 +149,21 @@ impl RunConfig {
     }
 
     /// The model config for `data`: the preset for its environment (or the given config), with
-    /// ADM's backtracking length `m` set to `train.k_max`, checked against the dataset's spaces.
+    /// ADM's backtracking length `m` set to `train.k_max` and MoSim's input normalizer to the
+    /// dataset's, checked against the dataset's spaces.
     pub fn model_config(&self, data: &Dataset) -> Result<ModelConfig> {
         let mut c = match &self.model.config {
             Some(c) => c.clone(),
             None => ModelConfig::preset(&self.model.kind, &self.model.preset, &data.meta.env)?,
         };
-        if let ModelConfig::Adm(AdmConfig { m, .. }) = &mut c {
-            *m = self.train.k_max;
+        match &mut c {
+            ModelConfig::Adm(AdmConfig { m, .. }) => *m = self.train.k_max,
+            ModelConfig::Mosim(m) => {
+                if let Some(n) = data.normalizer()? {
+                    (m.state_mean, m.state_std) = (n.mean, n.std);
+                }
+            }
+            _ => {}
         }
         c.validate()?;
         if c.kind() != self.model.kind {

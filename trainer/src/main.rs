@@ -88,7 +88,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// The newcomer's main job: collect cheetah-run, train DPWM, one-step and ADM, compare.
+    /// The train-and-evaluate job: collect cheetah-run, train DPWM, one-step, ADM and MoSim, compare.
     Repro {
         #[arg(long)]
         quick: bool,

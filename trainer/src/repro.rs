@@ -1,5 +1,5 @@
 //! `dpwm repro --quick`: the newcomer's main job. Collects a small real cheetah-run random
-//! dataset, trains DPWM_{K=100}, the one-step model and ADM_{K=3} at the cpu-small preset with
+//! dataset, trains DPWM_{K=100}, the one-step model, ADM_{K=3} and MoSim at the cpu-small preset with
 //! the embedded configs (`trainer/configs/quick/`), evaluates them on the same windows and writes
 //! one table and one plot.
 
@@ -11,10 +11,11 @@ use crate::config::RunConfig;
 use crate::data::Dataset;
 use crate::{python, report, train};
 
-const CONFIGS: [(&str, &str); 3] = [
+const CONFIGS: [(&str, &str); 4] = [
     ("dpwm", include_str!("../configs/quick/dpwm.toml")),
     ("one_step", include_str!("../configs/quick/one_step.toml")),
     ("adm", include_str!("../configs/quick/adm.toml")),
+    ("mosim", include_str!("../configs/quick/mosim.toml")),
 ];
 
 pub fn run(quick: bool, out: &Path) -> Result<()> {

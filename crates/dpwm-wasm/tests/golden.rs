@@ -24,11 +24,12 @@ macro_rules! fixture {
     };
 }
 
-const FIXTURES: [(&str, &[u8], &[u8]); 4] = [
+const FIXTURES: [(&str, &[u8], &[u8]); 5] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),
     fixture!("one-step"),
+    fixture!("mosim"),
 ];
 
 /// The fixture's inputs as the JS API takes them.

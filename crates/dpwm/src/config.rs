@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::baselines::mosim::{MoSimConfig, ResMlpConfig};
 use crate::error::{Error, Result};
 
 /// What the model observes (paper Sec. 2.3, "Observation encoder/decoder").
@@ -315,6 +316,7 @@ pub enum ModelConfig {
     Dpwm(DpwmConfig),
     OneStep(OneStepConfig),
     Adm(AdmConfig),
+    Mosim(MoSimConfig),
 }
 
 impl ModelConfig {
@@ -325,9 +327,13 @@ impl ModelConfig {
             "dpwm" => ModelConfig::Dpwm(DpwmConfig::preset(preset, obs, actions)?),
             "one_step" => ModelConfig::OneStep(OneStepConfig::preset(preset, obs, actions)?),
             "adm" => ModelConfig::Adm(AdmConfig::preset(preset, obs, actions)?),
+            "mosim" => {
+                unknown_preset_check(preset)?;
+                ModelConfig::Mosim(MoSimConfig::new(env, obs, actions)?)
+            }
             other => {
                 return Err(Error::Config(format!(
-                    "unknown model kind '{other}' (known: dpwm, one_step, adm)"
+                    "unknown model kind '{other}' (known: dpwm, one_step, adm, mosim)"
                 )));
             }
         })
@@ -338,6 +344,7 @@ impl ModelConfig {
             ModelConfig::Dpwm(_) => "dpwm",
             ModelConfig::OneStep(_) => "one_step",
             ModelConfig::Adm(_) => "adm",
+            ModelConfig::Mosim(_) => "mosim",
         }
     }
 
@@ -346,6 +353,7 @@ impl ModelConfig {
             ModelConfig::Dpwm(c) => c.obs,
             ModelConfig::OneStep(c) => c.obs,
             ModelConfig::Adm(c) => c.obs,
+            ModelConfig::Mosim(c) => c.obs,
         }
     }
 
@@ -354,6 +362,7 @@ impl ModelConfig {
             ModelConfig::Dpwm(c) => c.actions,
             ModelConfig::OneStep(c) => c.actions,
             ModelConfig::Adm(c) => c.actions,
+            ModelConfig::Mosim(c) => c.actions,
         }
     }
 
@@ -417,8 +426,17 @@ impl ModelConfig {
                 bad("ADM takes state observations".into())
             }
             ModelConfig::Adm(c) if c.m == 0 => bad("ADM needs m ≥ 1".into()),
+            ModelConfig::Mosim(c) => c.validate().map_err(Error::Config),
             _ => Ok(()),
         }
+    }
+}
+
+/// MoSim has one size for every preset; the name must still be a known one.
+fn unknown_preset_check(name: &str) -> Result<()> {
+    match name {
+        "paper" | "cpu-small" => Ok(()),
+        other => Err(unknown_preset(other)),
     }
 }
 

@@ -25,7 +25,7 @@ pub const METADATA_KEY: &str = "dpwm";
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Metadata {
     pub format_version: u32,
-    /// `dpwm`, `one_step` or `adm` (the same as `config.kind`).
+    /// `dpwm`, `one_step`, `adm` or `mosim` (the same as `config.kind`).
     pub kind: String,
     /// Environment name, e.g. `cheetah-run` or `pong`.
     pub env: String,
@@ -273,6 +273,7 @@ impl Model {
             Network::Dpwm(m) => m.visit(&mut collect),
             Network::OneStep(m) => m.visit(&mut collect),
             Network::Adm(m) => m.visit(&mut collect),
+            Network::MoSim(m) => m.visit(&mut collect),
         }
         collect
     }
@@ -332,6 +333,7 @@ impl Model {
             Network::Dpwm(m) => Network::Dpwm(load_module(m, &file)?),
             Network::OneStep(m) => Network::OneStep(load_module(m, &file)?),
             Network::Adm(m) => Network::Adm(load_module(m, &file)?),
+            Network::MoSim(m) => Network::MoSim(load_module(m, &file)?),
         };
         Ok(Self {
             network,

@@ -3,7 +3,7 @@
 
 use burn::tensor::{Device, Tensor, TensorData};
 
-use crate::baselines::{Adm, OneStep};
+use crate::baselines::{Adm, MoSim, OneStep};
 use crate::config::{ModelConfig, ObsSpace};
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::init::reinit;
@@ -11,8 +11,8 @@ use crate::input::{ActionBatch, Normalizer};
 use crate::model::Dpwm;
 use crate::weights::{Metadata, Provenance};
 
-/// Longest action sequence a prediction accepts. Attention is computed densely under the local
-/// mask, so memory grows as `T²`; 1000 steps is 10× the paper's `K_max`.
+/// Longest action sequence a prediction accepts: 10× the paper's `K_max`. (Attention is banded,
+/// so cost grows linearly in `T`; the limit bounds the work one call can ask for.)
 pub const MAX_HORIZON: usize = 1000;
 
 /// What a world model computes, on normalized observations (states) or `[0, 1]` frames.
@@ -35,6 +35,7 @@ pub enum Network {
     Dpwm(Dpwm),
     OneStep(OneStep),
     Adm(Adm),
+    MoSim(MoSim),
 }
 
 impl Network {
@@ -45,6 +46,7 @@ impl Network {
             ModelConfig::Dpwm(c) => Network::Dpwm(Dpwm::new(c, device)),
             ModelConfig::OneStep(c) => Network::OneStep(OneStep::new(c, device)),
             ModelConfig::Adm(c) => Network::Adm(Adm::new(c, device)),
+            ModelConfig::Mosim(c) => Network::MoSim(MoSim::new(c, device)),
         };
         Ok(reinit(net, seed))
     }
@@ -54,6 +56,7 @@ impl Network {
             Network::Dpwm(m) => m,
             Network::OneStep(m) => m,
             Network::Adm(m) => m,
+            Network::MoSim(m) => m,
         }
     }
 }

@@ -32,6 +32,7 @@ fn build(name: &str) -> Model {
         "pixel-dpwm" => ("dpwm", "pong"),
         "adm" => ("adm", "cheetah-run"),
         "one-step" => ("one_step", "cheetah-run"),
+        "mosim" => ("mosim", "humanoid-walk"),
         other => panic!("unknown fixture {other}"),
     };
     let mut config = ModelConfig::preset(kind, "cpu-small", env).unwrap();
@@ -47,16 +48,24 @@ fn build(name: &str) -> Model {
         }
         ModelConfig::Adm(c) => c.hidden = 32,
         ModelConfig::OneStep(c) => c.width = 32,
+        ModelConfig::Mosim(_) => {}
     }
     let seed = NAMES.iter().position(|n| *n == name).unwrap() as u64;
-    let mut model = Model::new(config, env, seed, &Device::flex()).unwrap();
-    if let ObsSpace::State { dim } = model.config().obs() {
-        let mut rng = Rng::new(100 + seed);
-        model.meta.normalizer = Some(Normalizer {
-            mean: (0..dim).map(|_| rng.normal() as f32).collect(),
-            std: (0..dim).map(|_| 0.5 + rng.uniform() as f32).collect(),
-        });
+    let normalizer = match config.obs() {
+        ObsSpace::State { dim } => {
+            let mut rng = Rng::new(100 + seed);
+            Some(Normalizer {
+                mean: (0..dim).map(|_| rng.normal() as f32).collect(),
+                std: (0..dim).map(|_| 0.5 + rng.uniform() as f32).collect(),
+            })
+        }
+        ObsSpace::Pixels { .. } => None,
+    };
+    if let (ModelConfig::Mosim(c), Some(n)) = (&mut config, &normalizer) {
+        (c.state_mean, c.state_std) = (n.mean.clone(), n.std.clone());
     }
+    let mut model = Model::new(config, env, seed, &Device::flex()).unwrap();
+    model.meta.normalizer = normalizer;
     model.meta.provenance.k_max = 100;
     model
 }

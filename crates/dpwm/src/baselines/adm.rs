@@ -68,6 +68,21 @@ pub struct ResBlock {
     pub norm: LayerNorm,
 }
 
+impl ResBlock {
+    pub fn new(width: usize, dropout: f64, device: &Device) -> Self {
+        Self {
+            linear: LinearConfig::new(width, width).init(device),
+            dropout: DropoutConfig::new(dropout).init(),
+            norm: LayerNormConfig::new(width).init(device),
+        }
+    }
+
+    pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        let y = self.dropout.forward(silu(self.linear.forward(x.clone())));
+        self.norm.forward(x + y)
+    }
+}
+
 #[derive(Module, Debug)]
 pub struct Adm {
     pub gru: Vec<GruLayer>,
@@ -96,11 +111,7 @@ impl Adm {
                 })
                 .collect(),
             blocks: (0..c.res_blocks)
-                .map(|_| ResBlock {
-                    linear: lin(h, h),
-                    dropout: DropoutConfig::new(c.dropout).init(),
-                    norm: LayerNormConfig::new(h).init(device),
-                })
+                .map(|_| ResBlock::new(h, c.dropout, device))
                 .collect(),
             head: lin(h, s),
             action_dim,
@@ -157,9 +168,7 @@ impl WorldModel for Adm {
         }
         let mut h = endpoints(x, &actions.lengths);
         for block in &self.blocks {
-            h = block
-                .norm
-                .forward(h.clone() + block.dropout.forward(silu(block.linear.forward(h))));
+            h = block.forward(h);
         }
         obs + self.head.forward(h)
     }

@@ -1,9 +1,11 @@
 //! Baselines of paper Sec. 3.1, behind the same [`crate::WorldModel`] trait as DPWM.
 
 pub mod adm;
+pub mod mosim;
 pub mod one_step;
 
 pub use adm::{Adm, Backtrack};
+pub use mosim::{MoSim, MoSimConfig, ResMlpConfig};
 pub use one_step::OneStep;
 
 use burn::tensor::{Int, Tensor, TensorData};
