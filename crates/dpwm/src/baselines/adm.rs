@@ -16,7 +16,7 @@ use burn::nn::{Dropout, DropoutConfig, LayerNorm, LayerNormConfig, Linear, Linea
 use burn::tensor::activation::{sigmoid, silu};
 use burn::tensor::{Device, Tensor};
 
-use super::endpoints;
+use super::{action_features, action_space, endpoints};
 use crate::config::{ActionSpace, AdmConfig};
 use crate::init::Rng;
 use crate::input::ActionBatch;
@@ -97,10 +97,7 @@ pub struct Adm {
 impl Adm {
     pub fn new(c: &AdmConfig, device: &Device) -> Self {
         let s = c.obs.numel();
-        let (action_dim, discrete) = match c.actions {
-            ActionSpace::Continuous { dim } => (dim, false),
-            ActionSpace::Discrete { n } => (n, true),
-        };
+        let (action_dim, discrete) = action_features(c.actions);
         let lin = |i, o| LinearConfig::new(i, o).init(device);
         let h = c.hidden;
         Self {
@@ -121,12 +118,7 @@ impl Adm {
     }
 
     fn space(&self) -> ActionSpace {
-        match self.discrete {
-            true => ActionSpace::Discrete { n: self.action_dim },
-            false => ActionSpace::Continuous {
-                dim: self.action_dim,
-            },
-        }
+        action_space(self.action_dim, self.discrete)
     }
 
     /// `[B, T, S]`: the backtracking rollout's state after each padded step.

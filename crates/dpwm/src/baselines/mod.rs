@@ -10,6 +10,8 @@ pub use one_step::OneStep;
 
 use burn::tensor::{Int, Tensor, TensorData};
 
+use crate::config::ActionSpace;
+
 /// From a trajectory `[B, T, D]` (state after step `t` at index `t`), each sample's state after
 /// its own `lengths[b]` steps: `[B, D]`.
 pub(crate) fn endpoints(trajectory: Tensor<3>, lengths: &[usize]) -> Tensor<2> {
@@ -20,4 +22,20 @@ pub(crate) fn endpoints(trajectory: Tensor<3>, lengths: &[usize]) -> Tensor<2> {
         .collect();
     let idx = Tensor::<3, Int>::from_data(TensorData::new(idx, [b, 1, d]), &trajectory.device());
     trajectory.gather(1, idx).squeeze_dim::<2>(1)
+}
+
+/// `(width, discrete)` of a baseline's action input (discrete actions enter one-hot).
+pub(crate) fn action_features(space: ActionSpace) -> (usize, bool) {
+    match space {
+        ActionSpace::Continuous { dim } => (dim, false),
+        ActionSpace::Discrete { n } => (n, true),
+    }
+}
+
+/// The action space back from a module's `(width, discrete)` fields.
+pub(crate) fn action_space(width: usize, discrete: bool) -> ActionSpace {
+    match discrete {
+        true => ActionSpace::Discrete { n: width },
+        false => ActionSpace::Continuous { dim: width },
+    }
 }

@@ -24,7 +24,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
 use super::adm::ResBlock;
-use super::endpoints;
+use super::{action_features, action_space, endpoints};
 use crate::config::{ActionSpace, ObsSpace};
 use crate::error::{Error, Result};
 use crate::input::ActionBatch;
@@ -179,10 +179,7 @@ pub struct MoSim {
 impl MoSim {
     pub fn new(c: &MoSimConfig, device: &Device) -> Self {
         let s = c.nq + c.nv;
-        let (action_dim, discrete) = match c.actions {
-            ActionSpace::Continuous { dim } => (dim, false),
-            ActionSpace::Discrete { n } => (n, true),
-        };
+        let (action_dim, discrete) = action_features(c.actions);
         let row = |v: &[f32], fill: f32| {
             let v = if v.is_empty() {
                 vec![fill; s]
@@ -209,12 +206,7 @@ impl MoSim {
     }
 
     fn space(&self) -> ActionSpace {
-        match self.discrete {
-            true => ActionSpace::Discrete { n: self.action_dim },
-            false => ActionSpace::Continuous {
-                dim: self.action_dim,
-            },
-        }
+        action_space(self.action_dim, self.discrete)
     }
 
     /// `ẋ = f(x, a)` in physical units: `[B, S]`, `[B, A]` → `[B, S]`.

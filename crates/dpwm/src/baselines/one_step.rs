@@ -11,7 +11,7 @@ use burn::nn::{Linear, LinearConfig};
 use burn::tensor::activation::silu;
 use burn::tensor::{Device, Tensor};
 
-use super::endpoints;
+use super::{action_features, action_space, endpoints};
 use crate::config::{ActionSpace, OneStepConfig};
 use crate::input::ActionBatch;
 use crate::world_model::WorldModel;
@@ -27,10 +27,7 @@ pub struct OneStep {
 impl OneStep {
     pub fn new(c: &OneStepConfig, device: &Device) -> Self {
         let s = c.obs.numel();
-        let (action_dim, discrete) = match c.actions {
-            ActionSpace::Continuous { dim } => (dim, false),
-            ActionSpace::Discrete { n } => (n, true),
-        };
+        let (action_dim, discrete) = action_features(c.actions);
         let layers = (0..c.layers)
             .map(|i| {
                 LinearConfig::new(if i == 0 { s + action_dim } else { c.width }, c.width)
@@ -51,12 +48,7 @@ impl OneStep {
     }
 
     fn space(&self) -> ActionSpace {
-        match self.discrete {
-            true => ActionSpace::Discrete { n: self.action_dim },
-            false => ActionSpace::Continuous {
-                dim: self.action_dim,
-            },
-        }
+        action_space(self.action_dim, self.discrete)
     }
 
     /// One step: `[B, S]`, `[B, A]` → `[B, S]`.
