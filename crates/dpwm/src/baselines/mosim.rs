@@ -112,7 +112,7 @@ impl MoSimConfig {
         if self.free_joint && (self.nq != self.nv + 1 || self.nq < 7) {
             return Err("a free joint needs nq = nv + 1 ≥ 7".into());
         }
-        if !(self.dt > 0.0) || self.substeps == 0 {
+        if !(self.dt.is_finite() && self.dt > 0.0) || self.substeps == 0 {
             return Err(format!(
                 "dt {} and substeps {} must be positive",
                 self.dt, self.substeps
@@ -124,7 +124,7 @@ impl MoSimConfig {
                 "state_mean/state_std must have {dim} values or none"
             ));
         }
-        if self.state_std.iter().any(|&s| !(s > 0.0) || !s.is_finite()) {
+        if self.state_std.iter().any(|&s| !s.is_finite() || s <= 0.0) {
             return Err("state_std must be positive and finite".into());
         }
         Ok(())
