@@ -1,6 +1,6 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test).
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg reference bench-torch
+.PHONY: test repro venv params pkg demo www/pkg reference bench-torch bench
 
 venv: $(PY)
 $(PY): trainer/collect/requirements.txt
@@ -48,3 +48,17 @@ reference: $(REF)
 # PyTorch's training throughput on the step `cargo bench -p dpwm-trainer --bench train_step` times.
 bench-torch: $(REF)
 	$(REF) tests/reference/train_speed.py --threads 1,2
+
+# Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
+BENCH := target/bench
+bench: pkg $(REF)
+	mkdir -p $(BENCH)
+	cargo run --release -p dpwm --example init -- cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
+	cargo run --release -p dpwm --example init -- pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
+	RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict
+	cargo bench -p dpwm-trainer --bench train_step
+	$(REF) tests/reference/train_speed.py --threads 1,2
+	$(REF) tests/reference/export_onnx.py $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
+	cd benches/node && ONNXRUNTIME_NODE_INSTALL=skip npm install --no-audit --no-fund --no-package-lock --silent
+	node benches/node/predict.mjs $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
+	node benches/node/onnx.mjs $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
