@@ -57,6 +57,9 @@ pub struct TrainConfig {
     pub checkpoint_every: u64,
     /// Parts of similar K a batch is cut into (padding saving only; the loss is unchanged).
     pub buckets: usize,
+    /// Weights file to start from instead of a fresh init (fine-tuning; fresh Adam moments). Its
+    /// model config and normalization must be this run's.
+    pub init: Option<PathBuf>,
 }
 
 impl Default for TrainConfig {
@@ -72,6 +75,7 @@ impl Default for TrainConfig {
             seed: 0,
             checkpoint_every: 200,
             buckets: 4,
+            init: None,
         }
     }
 }

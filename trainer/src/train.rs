@@ -145,12 +145,9 @@ pub fn train(
         .flatten()
     {
         Some((model, adam, step)) => (model.network, adam, step),
-        None => (
-            Network::new(&model_config, t.seed, &device)?,
-            Adam::default(),
-            0,
-        ),
+        None => (initial(config, &meta, &device)?, Adam::default(), 0),
     };
+    let base_steps = init_steps(config)?;
     let mut metrics = checkpoint::metrics_file(dir, start)?;
     let end = stop_after.unwrap_or(t.steps).min(t.steps);
     let bar = ProgressBar::new(t.steps).with_position(start);
@@ -184,7 +181,7 @@ pub fn train(
         if (step + 1) % t.checkpoint_every == 0 || step + 1 == end {
             metrics.flush()?;
             let mut m = meta.clone();
-            m.provenance.steps = step + 1;
+            m.provenance.steps = step + 1 + base_steps;
             checkpoint::save(
                 dir,
                 &Model {
@@ -199,7 +196,7 @@ pub fn train(
     }
     bar.finish();
     let mut m = meta;
-    m.provenance.steps = end;
+    m.provenance.steps = end + base_steps;
     let model = Model {
         network: net.valid(),
         meta: m,
@@ -213,6 +210,42 @@ pub fn train(
         dir: dir.to_path_buf(),
         seconds: clock.elapsed().as_secs_f64(),
     })
+}
+
+/// The network a run starts from: `train.init`'s weights (checked against the run's model
+/// config and normalization) or a fresh seeded init.
+fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<Network> {
+    let Some(path) = &config.train.init else {
+        return Ok(Network::new(&meta.config, config.train.seed, device)?);
+    };
+    let model =
+        Model::load(path, device).with_context(|| format!("train.init {}", path.display()))?;
+    if model.meta.config != meta.config {
+        anyhow::bail!(
+            "train.init {} holds a different model ({} {:?}) than this run's config ({} {:?})",
+            path.display(),
+            model.meta.kind,
+            model.meta.config,
+            meta.kind,
+            meta.config
+        );
+    }
+    if model.meta.normalizer != meta.normalizer {
+        anyhow::bail!(
+            "train.init {} was trained with another dataset's normalization",
+            path.display()
+        );
+    }
+    Ok(model.network)
+}
+
+/// Optimizer steps already in `train.init`'s weights (0 for a fresh init).
+fn init_steps(config: &RunConfig) -> Result<u64> {
+    let Some(path) = &config.train.init else {
+        return Ok(0);
+    };
+    let model = Model::load(path, &Device::flex())?;
+    Ok(model.meta.provenance.steps)
 }
 
 /// Trains `config` into `dir`, evaluates the result on the dataset's evaluation split at the

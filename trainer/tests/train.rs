@@ -188,3 +188,66 @@ fn bad_configs_name_the_field() {
     );
     std::fs::remove_dir_all(data.dir).unwrap();
 }
+
+#[test]
+fn fine_tuning_starts_from_the_init_weights() {
+    let _lock = training_lock();
+    let data = dataset("init");
+    let base_dir = tmp("init-base");
+    let base = train::train(
+        &tiny(&data, "dpwm", 50, 6),
+        &data,
+        &base_dir,
+        &flex(),
+        false,
+        None,
+    )
+    .unwrap();
+    // A learning rate too small to move an f32 weight: the fine-tuned model is the init model.
+    let mut c = tiny(&data, "dpwm", 50, 1);
+    c.train.init = Some(base_dir.join("model.safetensors"));
+    (c.train.lr, c.train.lr_min) = (1e-30, 1e-30);
+    let tuned_dir = tmp("init-tuned");
+    let tuned = train::train(&c, &data, &tuned_dir, &flex(), false, None).unwrap();
+    assert_eq!(tuned.model.meta.provenance.steps, 7, "6 init steps + 1");
+    let obs = vec![0.1f32; tuned.model.obs_len()];
+    let actions = vec![0.3f32; 6 * 4]; // K = 6 hopper actions
+    assert_eq!(
+        tuned.model.predict(&obs, &[&actions]).unwrap(),
+        base.model.predict(&obs, &[&actions]).unwrap()
+    );
+    // A fresh init would predict something else.
+    let fresh = train::train(
+        &tiny(&data, "dpwm", 50, 1),
+        &data,
+        &tmp("init-fresh"),
+        &flex(),
+        false,
+        None,
+    )
+    .unwrap();
+    assert_ne!(
+        fresh.model.predict(&obs, &[&actions]).unwrap(),
+        base.model.predict(&obs, &[&actions]).unwrap()
+    );
+    // Weights of another model are refused, naming the file and the difference.
+    let mut other = tiny(&data, "one_step", 1, 1);
+    other.train.init = Some(base_dir.join("model.safetensors"));
+    let err = train::train(&other, &data, &tmp("init-other"), &flex(), false, None)
+        .err()
+        .expect("a dpwm init for a one_step run");
+    let msg = format!("{err:#}");
+    assert!(
+        msg.contains("train.init") && msg.contains("different model"),
+        "{msg}"
+    );
+    for d in [
+        base_dir,
+        tuned_dir,
+        tmp("init-fresh"),
+        tmp("init-other"),
+        data.dir,
+    ] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
