@@ -16,7 +16,7 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
     let mut s = String::new();
     let names: Vec<String> = results
         .iter()
-        .map(|r| format!("{} ({}, {} steps)", r.model, r.kind, r.train_steps))
+        .map(|r| format!("{} ({}, {} steps)", label(r), r.kind, r.train_steps))
         .collect();
     let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
     // Frames have no normalization: one table of pixel MSE.
@@ -82,6 +82,12 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
         }
     }
     s
+}
+
+/// A run's name in tables and legends: the last part of a path-like name
+/// (`dmc/cheetah-run/random/dpwm` → `dpwm`), since one report shows one dataset.
+fn label(r: &EvalResult) -> &str {
+    r.model.rsplit('/').next().unwrap_or(&r.model)
 }
 
 /// Four significant digits, in scientific notation when very large or small.
@@ -171,7 +177,7 @@ where
             .map_err(|e| anyhow::anyhow!("{e:?}"))?
             .label(format!(
                 "{} ({}{})",
-                r.model,
+                label(r),
                 r.kind,
                 clipped.unwrap_or_default()
             ))
