@@ -20,10 +20,7 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
         .collect();
     let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
     // Frames have no normalization: one table of pixel MSE.
-    let pixels = matches!(
-        dpwm::env_spaces(env),
-        Ok((dpwm::ObsSpace::Pixels { .. }, _))
-    );
+    let pixels = is_pixels(env);
     let spaces: &[(&str, bool)] = if pixels {
         &[("pixels in [0, 1]", false)]
     } else {
@@ -33,7 +30,7 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
         let pick = |raw: f64, norm: f64| if normalized { norm } else { raw };
         let _ = writeln!(
             s,
-            "\n**{env}: endpoint MSE, {title}** (lower is better; best model in bold; references: `copy o_t` predicts no change, `mean o` the mean training observation)\n"
+            "\n**{env}: endpoint MSE, {title}** (lower is better; the lowest of each row in bold; references: `copy o_t` predicts no change, `mean o` the mean training observation)\n"
         );
         let _ = writeln!(s, "| K | {} | copy o_t | mean o |", names.join(" | "));
         let _ = writeln!(s, "|---:|{}---:|---:|", "---:|".repeat(names.len()));
@@ -45,39 +42,37 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
                     Some((pick(x.mse_raw, x.mse_normalized), x.non_finite))
                 })
                 .collect();
-            let best = cells
-                .iter()
-                .flatten()
-                .map(|c| c.0)
-                .filter(|v| v.is_finite())
-                .fold(f64::INFINITY, f64::min);
-            let row: Vec<String> = cells
-                .iter()
-                .map(|c| match c {
-                    None => "–".into(),
-                    Some((v, _)) if !v.is_finite() => "N/A".into(),
-                    Some((v, bad)) => {
-                        let mut t = number(*v);
-                        if *v == best {
-                            t = format!("**{t}**");
-                        }
-                        if *bad > 0 {
-                            t += &format!(" ({bad} N/A)");
-                        }
-                        t
-                    }
-                })
-                .collect();
             // The trivial references, on the first run's windows (the same for every run scored
             // on one dataset with one evaluation seed).
             let first = results
                 .first()
                 .and_then(|r| r.scores.iter().find(|x| x.k == k));
-            let [copy, mean] = [
+            let refs = [
                 first.map(|x| pick(x.copy_mse_raw, x.copy_mse_normalized)),
                 first.map(|x| pick(x.mean_mse_raw, x.mean_mse_normalized)),
-            ]
-            .map(|v| v.map_or("–".to_string(), number));
+            ];
+            // Bold goes to the lowest entry of the row, a reference included.
+            let best = cells
+                .iter()
+                .flatten()
+                .map(|c| c.0)
+                .chain(refs.iter().flatten().copied())
+                .filter(|v| v.is_finite())
+                .fold(f64::INFINITY, f64::min);
+            let bold = |v: f64| {
+                let t = number(v);
+                if v == best { format!("**{t}**") } else { t }
+            };
+            let row: Vec<String> = cells
+                .iter()
+                .map(|c| match c {
+                    None => "–".into(),
+                    Some((v, _)) if !v.is_finite() => "N/A".into(),
+                    Some((v, bad)) if *bad > 0 => format!("{} ({bad} N/A)", bold(*v)),
+                    Some((v, _)) => bold(*v),
+                })
+                .collect();
+            let [copy, mean] = refs.map(|v| v.map_or("–".to_string(), bold));
             let _ = writeln!(s, "| {k} | {} | {copy} | {mean} |", row.join(" | "));
         }
     }
@@ -88,6 +83,13 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
 /// (`dmc/cheetah-run/random/dpwm` → `dpwm`), since one report shows one dataset.
 fn label(r: &EvalResult) -> &str {
     r.model.rsplit('/').next().unwrap_or(&r.model)
+}
+
+fn is_pixels(env: &str) -> bool {
+    matches!(
+        dpwm::env_spaces(env),
+        Ok((dpwm::ObsSpace::Pixels { .. }, _))
+    )
 }
 
 /// Four significant digits, in scientific notation when very large or small.
@@ -146,22 +148,33 @@ where
     let top = (hi * 1.5).min(1e3);
     area.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
+    let pixels = is_pixels(env);
+    let space = if pixels {
+        "pixels in [0, 1]"
+    } else {
+        "normalized"
+    };
     let mut chart = ChartBuilder::on(&area)
         .caption(
-            format!("{env}: endpoint MSE (normalized) vs horizon K"),
+            format!("{env}: endpoint MSE ({space}) vs horizon K"),
             ("sans-serif", 22),
         )
         .margin(16)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(1f64..k_max, (lo / 1.5..top).log_scale())
+        .build_cartesian_2d(
+            1f64..k_max,
+            (lo / 1.5..top)
+                .log_scale()
+                .with_key_points(log_ticks(lo / 1.5, top)),
+        )
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     chart
         .configure_mesh()
         .x_desc("K")
         .y_desc("MSE")
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .y_label_formatter(&|y| format!("{y:.1e}"))
         .draw()
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     for (i, r) in results.iter().enumerate() {
@@ -193,6 +206,27 @@ where
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     area.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
     Ok(())
+}
+
+/// Tick values for a log axis on `[lo, hi]`: powers of ten over more than three decades, 1-2-5
+/// steps per decade over fewer, or 1..9 when the range
+/// spans less than that gives three ticks (plotters' own log ticks skip ranges within a decade).
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let within = |mantissas: &[f64]| -> Vec<f64> {
+        let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+        (a..=b)
+            .flat_map(|e| mantissas.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
+    };
+    if hi / lo > 1e3 {
+        return within(&[1.0]);
+    }
+    let ticks = within(&[1.0, 2.0, 5.0]);
+    if ticks.len() >= 3 {
+        return ticks;
+    }
+    within(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
 }
 
 /// Writes one run's `eval.json`, `eval.md` (the table at `horizons`) and `eval.png`/`eval.svg`
