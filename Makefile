@@ -1,6 +1,6 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test).
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg reference bench-torch bench
+.PHONY: test repro venv params pkg demo www/pkg reference bench-torch bench bench-smoke
 
 venv: $(PY)
 $(PY): trainer/collect/requirements.txt
@@ -62,3 +62,12 @@ bench: pkg $(REF)
 	cd benches/node && ONNXRUNTIME_NODE_INSTALL=skip npm install --no-audit --no-fund --no-package-lock --silent
 	node benches/node/predict.mjs $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/onnx.mjs $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
+
+# One iteration of every benchmark that needs no PyTorch (run by .ci/run, so they cannot rot).
+bench-smoke: pkg
+	mkdir -p $(BENCH)
+	cargo run --release -p dpwm --example init -- cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
+	cargo run --release -p dpwm --example init -- pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
+	cargo bench -p dpwm --bench predict -- --test
+	cargo bench -p dpwm-trainer --bench train_step -- --test
+	node benches/node/predict.mjs --reps 1 --warmup-ms 0 $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors

@@ -28,7 +28,12 @@ train() { # config
 }
 export -f train; export dpwm
 mkdir -p runs/dmc
-find trainer/configs/dmc -name '*.toml' | sort | xargs -P "${JOBS:-2}" -I{} bash -c 'mkdir -p "$(dirname runs/${1#trainer/configs/})" && train "$1"' _ {}
+# Tab. 1's models on the four random datasets first, the costly K_max = 400 run last.
+order() {
+  for m in dpwm adm3 mosim one_step adm100; do ls trainer/configs/dmc/*/random/$m.toml; done
+  for m in dpwm adm3 mosim adm100 one_step dpwm_k50 dpwm_k400; do echo trainer/configs/dmc/cheetah-run/intermix/$m.toml; done
+}
+order | xargs -P "${JOBS:-2}" -I{} bash -c 'mkdir -p "$(dirname runs/${1#trainer/configs/})" && train "$1"' _ {}
 
 # The K_max study out of distribution: trained on intermix, evaluated on random actions.
 dense=1,2,4,8,16,25,35,50,70,100,125,150,175,200

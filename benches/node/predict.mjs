@@ -1,19 +1,24 @@
 // Inference latency of the npm package in Node, loaded as a user loads it:
-//   node benches/node/predict.mjs [--pkg DIR] MODEL.safetensors...
+//   node benches/node/predict.mjs [--pkg DIR] [--reps N] [--warmup-ms MS] MODEL.safetensors...
 // Per model: median ms of `predict` at K = 1, 16, 100, 200, 400 (states; batch 1), or of one
 // frame at K = 16 and one 70-frame `predictPrefixes` trajectory (pixels). Each case warms up
-// for 3 s first (Node tiers wasm up from its baseline compiler only after many calls).
+// for 3 s first (Node tiers wasm up from its baseline compiler only after many calls);
+// `--reps 1 --warmup-ms 0` is the smoke run of `make bench-smoke`.
 import { readFile } from "node:fs/promises";
 import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
 
 const args = process.argv.slice(2);
-const pkgAt = args.indexOf("--pkg");
-const pkg = pkgAt >= 0 ? args.splice(pkgAt, 2)[1] : new URL("../../pkg", import.meta.url).pathname;
+const option = (name, fallback) => {
+  const at = args.indexOf(name);
+  return at >= 0 ? args.splice(at, 2)[1] : fallback;
+};
+const pkg = option("--pkg", new URL("../../pkg", import.meta.url).pathname);
+const defaults = { warmupMs: Number(option("--warmup-ms", 3000)), reps: Number(option("--reps", 9)) };
 const { default: init, WorldModel } = await import(pathToFileURL(resolve(pkg, "dpwm.js")));
 await init({ module_or_path: await readFile(resolve(pkg, "dpwm_bg.wasm")) });
 
-function median(f, { warmupMs = 3000, reps = 9 } = {}) {
+function median(f, { warmupMs, reps } = defaults) {
   const until = performance.now() + warmupMs;
   while (performance.now() < until) f();
   const times = [];
@@ -44,7 +49,7 @@ for (const file of args) {
     const frame = new Uint8Array(obsSpace.height * obsSpace.width * 3).fill(40);
     const a16 = actions(16), a70 = actions(70);
     rows.push([name, "predict 1 frame, K=16", median(() => model.predict(frame, a16))]);
-    rows.push([name, "predictPrefixes 70 frames", median(() => model.predictPrefixes(frame, a70), { reps: 5 })]);
+    rows.push([name, "predictPrefixes 70 frames", median(() => model.predictPrefixes(frame, a70), { ...defaults, reps: Math.min(defaults.reps, 5) })]);
   }
   model.free();
 }
