@@ -32,6 +32,7 @@ mkdir -p runs/dmc
 order() {
   for m in dpwm adm3 mosim one_step adm100; do ls trainer/configs/dmc/*/random/$m.toml; done
   for m in dpwm adm3 mosim adm100 one_step dpwm_k50 dpwm_k400; do echo trainer/configs/dmc/cheetah-run/intermix/$m.toml; done
+  ls trainer/configs/dmc/cheetah-run/random/*_20min.toml # the 4× budget check
 }
 order | xargs -P "${JOBS:-2}" -I{} bash -c 'mkdir -p "$(dirname runs/${1#trainer/configs/})" && train "$1"' _ {}
 
