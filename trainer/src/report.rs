@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use plotters::prelude::*;
 
-use crate::eval::EvalResult;
+use crate::eval::{EvalResult, HorizonScore};
 
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
@@ -101,7 +101,8 @@ fn number(v: f64) -> String {
     }
 }
 
-/// Writes `stem.png` and `stem.svg`: normalized endpoint MSE against K, log y.
+/// Writes `stem.png` and `stem.svg`: normalized endpoint MSE against K, log y, one line per run
+/// and the first run's two trivial references dashed.
 pub fn plot(results: &[EvalResult], stem: &Path) -> Result<()> {
     let font = std::fs::read(FONT)
         .with_context(|| format!("plot labels need {FONT} (apt-get install fonts-dejavu-core)"))?;
@@ -128,17 +129,29 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let points = |r: &EvalResult| -> Vec<(f64, f64)> {
+    let series = |r: &EvalResult, f: fn(&HorizonScore) -> f64| -> Vec<(f64, f64)> {
         r.scores
             .iter()
-            .filter(|s| s.mse_normalized.is_finite() && s.mse_normalized > 0.0)
-            .map(|s| (s.k as f64, s.mse_normalized))
+            .map(|s| (s.k as f64, f(s)))
+            .filter(|p| p.1.is_finite() && p.1 > 0.0)
             .collect()
     };
+    let points = |r: &EvalResult| series(r, |s| s.mse_normalized);
+    // The trivial references of the first run's windows, dashed.
+    let refs: Vec<(&str, Vec<(f64, f64)>)> = results.first().map_or(vec![], |r| {
+        vec![
+            ("copy o_t", series(r, |s| s.copy_mse_normalized)),
+            ("mean o", series(r, |s| s.mean_mse_normalized)),
+        ]
+    });
     let all: Vec<(f64, f64)> = results.iter().flat_map(points).collect();
     if all.is_empty() {
         bail!("nothing to plot: no finite scores");
     }
+    let all: Vec<(f64, f64)> = all
+        .into_iter()
+        .chain(refs.iter().flat_map(|r| r.1.clone()))
+        .collect();
     let k_max = all.iter().map(|p| p.0).fold(1.0, f64::max);
     let (lo, hi) = all.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| {
         (lo.min(p.1), hi.max(p.1))
@@ -198,8 +211,20 @@ where
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
     }
+    for (i, (name, pts)) in refs.into_iter().enumerate() {
+        let color = RGBColor(90, 90, 90).mix(if i == 0 { 0.5 } else { 0.9 });
+        let pts: Vec<(f64, f64)> = pts.into_iter().map(|(k, v)| (k, v.min(top))).collect();
+        chart
+            .draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(2)))
+            .map_err(|e| anyhow::anyhow!("{e:?}"))?
+            .label(format!("{name} (reference)"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
@@ -209,8 +234,8 @@ where
 }
 
 /// Tick values for a log axis on `[lo, hi]`: powers of ten over more than three decades, 1-2-5
-/// steps per decade over fewer, or 1..9 when the range
-/// spans less than that gives three ticks (plotters' own log ticks skip ranges within a decade).
+/// steps per decade over fewer, or 1..9 when those give fewer than four ticks (plotters' own log
+/// ticks leave a range within one decade unlabeled).
 fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let within = |mantissas: &[f64]| -> Vec<f64> {
         let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
@@ -223,7 +248,7 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
         return within(&[1.0]);
     }
     let ticks = within(&[1.0, 2.0, 5.0]);
-    if ticks.len() >= 3 {
+    if ticks.len() >= 4 {
         return ticks;
     }
     within(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
