@@ -18,6 +18,8 @@ for task in cheetah-run humanoid-walk hopper-hop walker-run; do
   collect "data/dmc/$task/random" dmc --task "$task" --policy random --episodes 100 --eval-episodes 10 --seed 0
 done
 collect data/dmc/cheetah-run/intermix dmc --task cheetah-run --policy intermix --episodes 30 --eval-episodes 5 --seed 0
+# The planner costs ~85 s per humanoid episode: 10 + 2 episodes (~17 min of one core).
+collect data/dmc/humanoid-walk/intermix dmc --task humanoid-walk --policy intermix --episodes 10 --eval-episodes 2 --seed 0
 
 train() { # config
   local run="runs/${1#trainer/configs/}"; run="${run%.toml}"
@@ -33,6 +35,7 @@ order() {
   for m in dpwm adm3 mosim one_step adm100; do ls trainer/configs/dmc/*/random/$m.toml; done
   for m in dpwm adm3 mosim adm100 one_step dpwm_k50 dpwm_k400; do echo trainer/configs/dmc/cheetah-run/intermix/$m.toml; done
   ls trainer/configs/dmc/cheetah-run/random/*_20min.toml # the 4× budget check
+  ls trainer/configs/dmc/humanoid-walk/intermix/*.toml
 }
 order | xargs -P "${JOBS:-2}" -I{} bash -c 'mkdir -p "$(dirname runs/${1#trainer/configs/})" && train "$1"' _ {}
 
