@@ -118,8 +118,9 @@ def main():
                             f"## {task}, {data} train / {data} eval: raw MSE (Tab. 1 layout)"))
             tab2 = {m: results[m] for m in ["dpwm", "adm100", "adm3"] if m in results}
             p2 = PAPER_TAB2 if task == "humanoid-walk" and data == "intermix" else None
-            md.append(table(tab2, "mse_normalized", p2,
-                            f"### {task}, {data}: normalized MSE (Tab. 2 layout)"))
+            if tab2:
+                md.append(table(tab2, "mse_normalized", p2,
+                                f"### {task}, {data}: normalized MSE (Tab. 2 layout)"))
             report(list(runs.values()), IMG / f"dmc-{task}-{data}")
             md.append(f"![{task} {data}](../../img/dmc-{task}-{data}.png)\n")
     budget = {m: RUNS / "cheetah-run" / "random" / m
