@@ -1,6 +1,6 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test).
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg reference bench-torch bench bench-smoke
+.PHONY: test repro venv params pkg demo www/pkg reference bench-torch bench bench-smoke bench-models
 
 venv: $(PY)
 $(PY): trainer/collect/requirements.txt
@@ -49,12 +49,15 @@ reference: $(REF)
 bench-torch: $(REF)
 	$(REF) tests/reference/train_speed.py --threads 1,2
 
-# Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
-BENCH := target/bench
-bench: pkg $(REF)
+# The benchmarks' models, freshly initialized: the paper-size state DPWM and the cpu-small Pong one.
+bench-models:
 	mkdir -p $(BENCH)
 	cargo run --release -p dpwm --example init -- cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
 	cargo run --release -p dpwm --example init -- pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
+
+# Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
+BENCH := target/bench
+bench: pkg $(REF) bench-models
 	RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict
 	cargo bench -p dpwm-trainer --bench train_step
 	$(REF) tests/reference/train_speed.py --threads 1,2
@@ -64,10 +67,7 @@ bench: pkg $(REF)
 	node benches/node/onnx.mjs $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
 
 # One iteration of every benchmark that needs no PyTorch (run by .ci/run, so they cannot rot).
-bench-smoke: pkg
-	mkdir -p $(BENCH)
-	cargo run --release -p dpwm --example init -- cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
-	cargo run --release -p dpwm --example init -- pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
+bench-smoke: pkg bench-models
 	cargo bench -p dpwm --bench predict -- --test
 	cargo bench -p dpwm-trainer --bench train_step -- --test
 	node benches/node/predict.mjs --reps 1 --warmup-ms 0 $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors

@@ -139,15 +139,22 @@ pub fn train(
     );
     std::fs::write(dir.join("config.toml"), toml::to_string(config)?)?;
 
-    let (mut net, mut adam, start) = match resume
+    // `base_steps`: optimizer steps already in `train.init`'s weights (a checkpoint's provenance
+    // counts them too).
+    let (mut net, mut adam, start, base_steps) = match resume
         .then(|| checkpoint::load(dir, &device))
         .transpose()?
         .flatten()
     {
-        Some((model, adam, step)) => (model.network, adam, step),
-        None => (initial(config, &meta, &device)?, Adam::default(), 0),
+        Some((model, adam, step)) => {
+            let base = model.meta.provenance.steps.saturating_sub(step);
+            (model.network, adam, step, base)
+        }
+        None => {
+            let (net, base) = initial(config, &meta, &device)?;
+            (net, Adam::default(), 0, base)
+        }
     };
-    let base_steps = init_steps(config)?;
     let mut metrics = checkpoint::metrics_file(dir, start)?;
     let end = stop_after.unwrap_or(t.steps).min(t.steps);
     let bar = ProgressBar::new(t.steps).with_position(start);
@@ -212,11 +219,11 @@ pub fn train(
     })
 }
 
-/// The network a run starts from: `train.init`'s weights (checked against the run's model
-/// config and normalization) or a fresh seeded init.
-fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<Network> {
+/// The network a run starts from and its optimizer steps so far: `train.init`'s weights
+/// (checked against the run's model config and normalization) or a fresh seeded init.
+fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Network, u64)> {
     let Some(path) = &config.train.init else {
-        return Ok(Network::new(&meta.config, config.train.seed, device)?);
+        return Ok((Network::new(&meta.config, config.train.seed, device)?, 0));
     };
     let model =
         Model::load(path, device).with_context(|| format!("train.init {}", path.display()))?;
@@ -236,16 +243,7 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<Netwo
             path.display()
         );
     }
-    Ok(model.network)
-}
-
-/// Optimizer steps already in `train.init`'s weights (0 for a fresh init).
-fn init_steps(config: &RunConfig) -> Result<u64> {
-    let Some(path) = &config.train.init else {
-        return Ok(0);
-    };
-    let model = Model::load(path, &Device::flex())?;
-    Ok(model.meta.provenance.steps)
+    Ok((model.network, model.meta.provenance.steps))
 }
 
 /// Trains `config` into `dir`, evaluates the result on the dataset's evaluation split at the
