@@ -12,53 +12,71 @@
 //!   (as PyTorch's `TransformerEncoderLayer`); only active on an autodiff (training) device.
 
 use burn::module::Module;
-use burn::nn::{
-    Dropout, DropoutConfig, Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear,
-    LinearConfig,
-};
+use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::tensor::activation::{gelu, softmax};
-use burn::tensor::{Bool, Device, Int, Tensor, TensorData};
+use burn::tensor::{Bool, Device, Tensor, TensorData};
 
 use crate::config::{ActionEncoderConfig, ActionSpace};
+use crate::dropout::Dropout;
 use crate::input::{ActionBatch, ActionValues};
 
-/// Applies RoPE to `x: [B, H, T, d]` at positions `offset..offset + T`.
-pub fn rope(x: Tensor<4>, offset: usize, theta: f32) -> Tensor<4> {
-    let [_, _, t, d] = x.dims();
-    let half = d / 2;
-    let mut cos = Vec::with_capacity(t * d);
-    let mut sin = Vec::with_capacity(t * d);
-    for p in offset..offset + t {
-        for i in 0..d {
-            let freq = theta.powf(-2.0 * (i % half) as f32 / d as f32);
-            let angle = p as f32 * freq;
-            cos.push(angle.cos());
-            sin.push(angle.sin());
+/// RoPE's rotation (module docs) for positions `offset..offset + T` and head size `d`: the cos
+/// and sin tables, `[1, 1, T, d]`, built once per forward pass and shared by every layer.
+pub struct Rope {
+    cos: Tensor<4>,
+    sin: Tensor<4>,
+}
+
+impl Rope {
+    pub fn new(steps: usize, d: usize, offset: usize, theta: f32, device: &Device) -> Self {
+        let freqs: Vec<f32> = (0..d / 2)
+            .map(|i| theta.powf(-2.0 * i as f32 / d as f32))
+            .collect();
+        let (mut cos, mut sin) = (Vec::with_capacity(steps * d), Vec::with_capacity(steps * d));
+        for p in offset..offset + steps {
+            let (s, c): (Vec<f32>, Vec<f32>) =
+                freqs.iter().map(|f| (p as f32 * f).sin_cos()).unzip();
+            for _ in 0..2 {
+                cos.extend_from_slice(&c);
+                sin.extend_from_slice(&s);
+            }
+        }
+        let table = |v| Tensor::<2>::from_data(TensorData::new(v, [steps, d]), device);
+        Self {
+            cos: table(cos).unsqueeze(),
+            sin: table(sin).unsqueeze(),
         }
     }
-    let device = x.device();
-    let cos = Tensor::<2>::from_data(TensorData::new(cos, [t, d]), &device).unsqueeze::<4>();
-    let sin = Tensor::<2>::from_data(TensorData::new(sin, [t, d]), &device).unsqueeze::<4>();
-    let x1 = x.clone().narrow(3, 0, half);
-    let x2 = x.clone().narrow(3, half, half);
-    let rotated = Tensor::cat(vec![x2.neg(), x1], 3);
-    x * cos + rotated * sin
+
+    /// Rotates `x: [B, H, T, d]`.
+    pub fn apply(&self, x: Tensor<4>) -> Tensor<4> {
+        let half = x.dims()[3] / 2;
+        let x1 = x.clone().narrow(3, 0, half);
+        let x2 = x.clone().narrow(3, half, half);
+        let rotated = Tensor::cat(vec![x2.neg(), x1], 3);
+        x * self.cos.clone() + rotated * self.sin.clone()
+    }
 }
 
 /// Query chunk length of the banded attention path (see [`Band`]).
 const CHUNK: usize = 32;
+/// Longest sequence scored densely: up to here one `T × T` matrix is faster than the slicing
+/// (measured in docs/benchmarks.md), and training with `K_max = 100` never slices.
+const DENSE_MAX: usize = 128;
 
 /// Which keys each query may attend (see the module docs), laid out so that attention costs
 /// `O(T · window)` rather than `O(T²)`: queries go in chunks of `CHUNK`, and chunk `c` scores
-/// only the `CHUNK + window` keys around it, gathered from the sequence padded by `window / 2`
-/// on each side. Sequences up to `2 · CHUNK` steps take the dense path (one `T × T` score matrix).
+/// only the `CHUNK + window` keys around it — its own block of `CHUNK` steps plus `window / 2`
+/// from each neighbouring block, cut out with slices (no gather). Sequences up to `DENSE_MAX`
+/// steps, and windows wider than `2 · CHUNK`, take the dense path (one `T × T` score matrix).
 #[derive(Clone)]
 pub struct Band {
     /// `[B, 1, queries, keys]`: `queries = chunks · CHUNK` and `keys = CHUNK + window` on the
-    /// banded path, `T × T` on the dense path.
+    /// banded path (key slot `s` of chunk `c` is step `c · CHUNK + s − window / 2`), `T × T` on
+    /// the dense path.
     allowed: Tensor<4, Bool>,
-    /// Banded path: `(chunks, positions)`, the `chunks · keys` key positions in the padded sequence.
-    gather: Option<(usize, Tensor<1, Int>)>,
+    /// Banded path: the number of chunks.
+    chunks: Option<usize>,
     half: usize,
 }
 
@@ -66,7 +84,7 @@ impl Band {
     pub fn new(lengths: &[usize], steps: usize, window: usize, device: &Device) -> Self {
         let half = window / 2;
         let b = lengths.len();
-        if steps <= 2 * CHUNK {
+        if steps <= DENSE_MAX || half > CHUNK {
             let mut m = Vec::with_capacity(b * steps * steps);
             for &len in lengths {
                 for i in 0..steps {
@@ -76,7 +94,7 @@ impl Band {
             let allowed = Tensor::from_data(TensorData::new(m, [b, 1, steps, steps]), device);
             return Self {
                 allowed,
-                gather: None,
+                chunks: None,
                 half,
             };
         }
@@ -85,7 +103,7 @@ impl Band {
         let mut m = Vec::with_capacity(b * chunks * CHUNK * keys);
         for &len in lengths {
             for i in 0..chunks * CHUNK {
-                let first = (i / CHUNK) * CHUNK; // key slot s is position first + s − half
+                let first = (i / CHUNK) * CHUNK;
                 m.extend((0..keys).map(|s| {
                     let j = (first + s).checked_sub(half);
                     j.is_some_and(|j| j < len && i.abs_diff(j) <= half)
@@ -93,15 +111,30 @@ impl Band {
             }
         }
         let allowed = Tensor::from_data(TensorData::new(m, [b, 1, chunks * CHUNK, keys]), device);
-        let positions: Vec<i64> = (0..chunks)
-            .flat_map(|c| (0..keys).map(move |s| (c * CHUNK + s) as i64))
-            .collect();
-        let positions = Tensor::from_data(TensorData::new(positions, [chunks * keys]), device);
         Self {
             allowed,
-            gather: Some((chunks, positions)),
+            chunks: Some(chunks),
             half,
         }
+    }
+
+    /// `x: [B, H, T, dh]` → `[B, H · chunks, CHUNK + window, dh]`, the keys (or values) of each
+    /// query chunk: the last `window / 2` steps of the block before, the block, the first
+    /// `window / 2` of the block after (zeros beyond the sequence).
+    fn windows(&self, x: Tensor<4>, chunks: usize) -> Tensor<4> {
+        let [b, h, t, dh] = x.dims();
+        let device = x.device();
+        let zeros = |len| Tensor::zeros([b, h, len, dh], &device);
+        // Blocks 0 and chunks + 1 are padding, so every chunk has a block on each side.
+        let blocks = Tensor::cat(vec![zeros(CHUNK), x, zeros((chunks + 1) * CHUNK - t)], 2)
+            .reshape([b, h, chunks + 2, CHUNK, dh]);
+        let before = blocks
+            .clone()
+            .narrow(2, 0, chunks)
+            .narrow(3, CHUNK - self.half, self.half);
+        let after = blocks.clone().narrow(2, 2, chunks).narrow(3, 0, self.half);
+        let own = blocks.narrow(2, 1, chunks);
+        Tensor::cat(vec![before, own, after], 3).reshape([b, h * chunks, CHUNK + 2 * self.half, dh])
     }
 }
 
@@ -118,30 +151,34 @@ pub struct LocalAttention {
 }
 
 impl LocalAttention {
+    /// The RoPE tables for `steps` positions at this layer's head size and `θ`.
+    pub fn rope(&self, steps: usize, device: &Device) -> Rope {
+        let d = self.q_proj.weight.dims()[1] / self.heads;
+        Rope::new(steps, d, 0, self.rope_theta, device)
+    }
+
     /// `x: [B, T, D]` → `[B, T, D]`.
-    pub fn forward(&self, x: Tensor<3>, band: &Band) -> Tensor<3> {
+    pub fn forward(&self, x: Tensor<3>, band: &Band, rope: &Rope) -> Tensor<3> {
         let [b, t, d] = x.dims();
         let (h, dh) = (self.heads, d / self.heads);
         let split = |y: Tensor<3>| y.reshape([b, t, h, dh]).swap_dims(1, 2); // (B, H, T, dh)
-        let q = rope(split(self.q_proj.forward(x.clone())), 0, self.rope_theta);
-        let k = rope(split(self.k_proj.forward(x.clone())), 0, self.rope_theta);
+        let q = rope.apply(split(self.q_proj.forward(x.clone())));
+        let k = rope.apply(split(self.k_proj.forward(x.clone())));
         let v = split(self.v_proj.forward(x));
-        let y = match &band.gather {
+        let y = match band.chunks {
             None => self.attend(q, k, v, &band.allowed),
-            Some((chunks, positions)) => {
-                let (n, keys) = (chunks * CHUNK, CHUNK + 2 * band.half);
-                let device = q.device();
-                let pad = |x: Tensor<4>, before: usize, after: usize| {
-                    let zeros = |len| Tensor::zeros([b, h, len, dh], &device);
-                    Tensor::cat(vec![zeros(before), x, zeros(after)], 2)
+            Some(chunks) => {
+                let n = chunks * CHUNK;
+                let q = match n - t {
+                    0 => q,
+                    pad => {
+                        let zeros = Tensor::zeros([b, h, pad, dh], &q.device());
+                        Tensor::cat(vec![q, zeros], 2)
+                    }
                 };
-                let windows = |x: Tensor<4>| {
-                    pad(x, band.half, n - t + band.half)
-                        .select(2, positions.clone())
-                        .reshape([b, h * chunks, keys, dh])
-                };
-                let q = pad(q, 0, n - t).reshape([b, h * chunks, CHUNK, dh]);
-                let y = self.attend(q, windows(k), windows(v), &band.allowed);
+                let q = q.reshape([b, h * chunks, CHUNK, dh]);
+                let (k, v) = (band.windows(k, chunks), band.windows(v, chunks));
+                let y = self.attend(q, k, v, &band.allowed);
                 y.reshape([b, h, n, dh]).narrow(2, 0, t)
             }
         };
@@ -198,7 +235,7 @@ impl EncoderLayer {
     fn new(c: &ActionEncoderConfig, device: &Device) -> Self {
         let d = c.d_model;
         let lin = |i, o| LinearConfig::new(i, o).init(device);
-        let drop = || DropoutConfig::new(c.dropout).init();
+        let drop = || Dropout::new(c.dropout);
         Self {
             norm1: LayerNormConfig::new(d).init(device),
             attn: LocalAttention {
@@ -220,11 +257,11 @@ impl EncoderLayer {
         }
     }
 
-    fn forward(&self, x: Tensor<3>, band: &Band) -> Tensor<3> {
+    fn forward(&self, x: Tensor<3>, band: &Band, rope: &Rope) -> Tensor<3> {
         let x = x.clone()
             + self
                 .dropout
-                .forward(self.attn.forward(self.norm1.forward(x), band));
+                .forward(self.attn.forward(self.norm1.forward(x), band, rope));
         let h = self.norm2.forward(x.clone());
         let h = self
             .ffn
@@ -274,14 +311,12 @@ impl ActionEncoder {
             (ActionValues::Discrete(a), _, Some(embed)) => embed.forward(a.clone()),
             _ => panic!("action kind does not match the encoder; ActionBatch::check guards this"),
         };
-        let band = Band::new(
-            &actions.lengths,
-            actions.steps(),
-            self.window,
-            &actions.device(),
-        );
+        let (steps, device) = (actions.steps(), actions.device());
+        let band = Band::new(&actions.lengths, steps, self.window, &device);
+        let mut rope = None; // every layer has the config's heads and θ: one table for all
         for layer in &self.layers {
-            x = layer.forward(x, &band);
+            let rope = rope.get_or_insert_with(|| layer.attn.rope(steps, &device));
+            x = layer.forward(x, &band, rope);
         }
         self.norm.forward(x)
     }

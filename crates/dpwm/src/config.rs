@@ -426,6 +426,9 @@ impl ModelConfig {
                 bad("ADM takes state observations".into())
             }
             ModelConfig::Adm(c) if c.m == 0 => bad("ADM needs m ≥ 1".into()),
+            ModelConfig::Adm(c) if !(0.0..1.0).contains(&c.dropout) => {
+                bad(format!("dropout {} must be in [0, 1)", c.dropout))
+            }
             ModelConfig::Mosim(c) => c.validate().map_err(Error::Config),
             _ => Ok(()),
         }

@@ -13,6 +13,7 @@ pub struct ReadmeDoctests;
 pub mod action;
 pub mod baselines;
 pub mod config;
+pub mod dropout;
 pub mod dynamics;
 pub mod error;
 pub mod host;

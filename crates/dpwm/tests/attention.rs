@@ -3,15 +3,22 @@
 mod common;
 use burn::tensor::{Tensor, TensorData};
 use common::*;
-use dpwm::action::{ActionEncoder, rope};
+use dpwm::action::{ActionEncoder, Rope};
 use dpwm::config::ActionEncoderConfig;
 use dpwm::init::{Rng, reinit};
 use dpwm::{ActionBatch, ActionSpace};
 
-/// Dense (T ≤ 64) and banded (longer) attention paths, changes at and around chunk edges.
+/// Dense (T ≤ 128) and banded (longer) attention paths, changes at and around chunk edges.
 #[test]
 fn one_layer_token_sees_exactly_its_window() {
-    for (t, j) in [(60, 30), (150, 95), (150, 96), (150, 3), (150, 149)] {
+    for (t, j) in [
+        (60, 30),
+        (150, 95),
+        (150, 96),
+        (150, 3),
+        (150, 149),
+        (160, 159),
+    ] {
         token_sees_its_window(t, j);
     }
 }
@@ -72,8 +79,9 @@ fn banded_attention_matches_dense() {
 }
 
 fn scores(q: &Tensor<4>, k: &Tensor<4>, offset: usize) -> Vec<f32> {
-    let q = rope(q.clone(), offset, 10_000.0);
-    let k = rope(k.clone(), offset, 10_000.0);
+    let [_, _, t, d] = q.dims();
+    let rope = Rope::new(t, d, offset, 10_000.0, &q.device());
+    let (q, k) = (rope.apply(q.clone()), rope.apply(k.clone()));
     q.matmul(k.swap_dims(2, 3))
         .into_data()
         .try_to_vec::<f32>()

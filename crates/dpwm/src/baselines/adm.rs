@@ -12,12 +12,13 @@
 //! `1..=min(t + 1, m)` with a seeded generator, the same `k` for the whole batch at each step.
 
 use burn::module::Module;
-use burn::nn::{Dropout, DropoutConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
+use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::tensor::activation::{sigmoid, silu};
 use burn::tensor::{Device, Tensor};
 
 use super::{action_features, action_space, endpoints};
 use crate::config::{ActionSpace, AdmConfig};
+use crate::dropout::Dropout;
 use crate::init::Rng;
 use crate::input::ActionBatch;
 use crate::world_model::WorldModel;
@@ -72,7 +73,7 @@ impl ResBlock {
     pub fn new(width: usize, dropout: f64, device: &Device) -> Self {
         Self {
             linear: LinearConfig::new(width, width).init(device),
-            dropout: DropoutConfig::new(dropout).init(),
+            dropout: Dropout::new(dropout),
             norm: LayerNormConfig::new(width).init(device),
         }
     }
