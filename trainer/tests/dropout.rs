@@ -1,0 +1,46 @@
+//! Dropout (`dpwm::dropout`, active in training): PyTorch's semantics on an autodiff device,
+//! the identity elsewhere, seeded by the device's RNG.
+
+use burn::tensor::{Device, Tensor};
+use dpwm::dropout::Dropout;
+
+const N: usize = 100_000;
+
+fn values(x: Tensor<1>) -> Vec<f32> {
+    x.into_data().try_to_vec::<f32>().unwrap()
+}
+
+fn dropped(device: &Device, seed: u64) -> Vec<f32> {
+    device.seed(seed);
+    values(Dropout::new(0.1).forward(Tensor::ones([N], device)))
+}
+
+#[test]
+fn drops_p_of_the_elements_and_scales_the_rest() {
+    let device = Device::flex().autodiff();
+    let y = dropped(&device, 3);
+    let zeros = y.iter().filter(|v| **v == 0.0).count() as f64 / N as f64;
+    assert!((zeros - 0.1).abs() < 0.005, "dropped fraction {zeros}");
+    assert!(y.iter().all(|v| *v == 0.0 || (*v - 1.0 / 0.9).abs() < 1e-6));
+    assert_eq!(y, dropped(&device, 3), "same device seed, same mask");
+    assert_ne!(y, dropped(&device, 4), "other seed, other mask");
+}
+
+#[test]
+fn the_gradient_is_the_mask() {
+    let device = Device::flex().autodiff();
+    device.seed(5);
+    let x = Tensor::<1>::ones([N], &device).require_grad();
+    let y = Dropout::new(0.1).forward(x.clone());
+    let grads = y.clone().sum().backward();
+    let grad = x.grad(&grads).expect("x takes part in the graph");
+    assert_eq!(values(Tensor::from_inner(grad)), values(y));
+}
+
+#[test]
+fn identity_at_inference_and_at_zero_probability() {
+    let x = Tensor::<1>::ones([1000], &Device::flex());
+    assert_eq!(values(Dropout::new(0.5).forward(x.clone())), values(x));
+    let x = Tensor::<1>::ones([1000], &Device::flex().autodiff());
+    assert_eq!(values(Dropout::new(0.0).forward(x.clone())), values(x));
+}
