@@ -45,6 +45,20 @@ function draw(canvas, pixels, width, height) {
   canvas.getContext("2d").putImageData(new ImageData(pixels, width, height), 0, 0);
 }
 
+/**
+ * Runs `step` back to back as tasks until it returns false; the returned function starts it.
+ * Not tied to the display's refresh: with `requestAnimationFrame` a prediction of 20 ms waits for
+ * the second vsync, which caps the rate at 30 frames/s. The browser still paints the canvases
+ * and handles input between tasks.
+ */
+function taskLoop(step) {
+  const channel = new MessageChannel();
+  channel.port1.onmessage = () => {
+    if (step() !== false) channel.port2.postMessage(null);
+  };
+  return () => channel.port2.postMessage(null);
+}
+
 /** Frames per second over the last `n` completed predictions. */
 function rate(n = 30) {
   const stamps = [];
@@ -97,15 +111,14 @@ async function main() {
   $("play").addEventListener("click", () => {
     playing = !playing;
     $("play").textContent = playing ? "pause" : "play";
-    if (playing) requestAnimationFrame(step);
+    if (playing) replay();
   });
-  function step() {
-    if (!playing) return;
+  const replay = taskLoop(() => {
+    if (!playing) return false;
     const t = Number(slider.value) >= actions.length ? 1 : Number(slider.value) + 1;
     slider.value = String(t);
     show(t);
-    requestAnimationFrame(step);
-  }
+  });
   show(1);
 
   // Play: the held action is appended every frame; the model imagines from o_0.
@@ -125,8 +138,8 @@ async function main() {
       b.addEventListener(ev, () => { if (held === a) held = 0; b.classList.remove("held"); });
     }
   }
-  function gameStep() {
-    if (!running) return;
+  const game = taskLoop(() => {
+    if (!running) return false;
     if (played.length >= limit) played.length = 0;
     played.push(held);
     const start = performance.now();
@@ -135,12 +148,11 @@ async function main() {
     draw($("dream"), pred, w, h);
     $("game-t").textContent = played.length;
     $("game-fps").textContent = gameTick().toFixed(1);
-    requestAnimationFrame(gameStep);
-  }
+  });
   $("game-toggle").addEventListener("click", () => {
     running = !running;
     $("game-toggle").textContent = running ? "pause" : "start";
-    if (running) requestAnimationFrame(gameStep);
+    if (running) game();
   });
   $("game-reset").addEventListener("click", () => {
     played.length = 0;

@@ -69,8 +69,16 @@ test("the page predicts like native at t = 16 and t = 100", async (t) => {
 
   // Replay: frames per second while playing.
   await page.click("#play");
-  await page.waitForTimeout(4000);
+  await page.waitForTimeout(3000);
+  // The predictions run as back-to-back tasks; the page must still paint between them.
+  const paints = await page.evaluate(() => new Promise((done) => {
+    let n = 0;
+    const until = performance.now() + 1000;
+    const count = () => (++n, performance.now() < until ? requestAnimationFrame(count) : done(n));
+    requestAnimationFrame(count);
+  }));
   const fps = Number(await page.textContent("#fps"));
+  const ms = Number(await page.textContent("#ms"));
   await page.click("#play");
   // Play mode: hold "up" and let the model imagine.
   await page.click("#game-toggle");
@@ -80,8 +88,9 @@ test("the page predicts like native at t = 16 and t = 100", async (t) => {
   const gameFps = Number(await page.textContent("#game-fps"));
   const steps = Number(await page.textContent("#game-t"));
   await page.click("#game-toggle");
-  t.diagnostic(`replay ${fps.toFixed(1)} predicted frames/s; play mode ${gameFps.toFixed(1)} frames/s over ${steps} steps`);
+  t.diagnostic(`replay ${fps.toFixed(1)} predicted frames/s (last prediction ${ms} ms; ${paints} paints in 1 s); play mode ${gameFps.toFixed(1)} frames/s over ${steps} steps`);
   assert.ok(fps > 0 && gameFps > 0 && steps > 0);
+  assert.ok(paints >= 10, `the page painted ${paints} times in 1 s while replaying`);
   assert.deepEqual(errors, []);
   await page.close();
 });
