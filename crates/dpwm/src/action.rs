@@ -60,8 +60,9 @@ impl Rope {
 
 /// Query chunk length of the banded attention path (see [`Band`]).
 const CHUNK: usize = 32;
-/// Longest sequence scored densely: up to here one `T × T` matrix is faster than the slicing
-/// (measured in docs/benchmarks.md), and training with `K_max = 100` never slices.
+/// Longest sequence scored densely: up to here one `T × T` matrix costs less than the slicing in
+/// training and batched prediction (docs/benchmarks.md), and training with `K_max = 100` never
+/// slices.
 const DENSE_MAX: usize = 128;
 
 /// Which keys each query may attend (see the module docs), laid out so that attention costs
