@@ -165,7 +165,7 @@ pub fn train(
     let clock = Instant::now();
     for step in start..end {
         let seed = step_seed(t.seed, step);
-        device.seed(seed); // dropout
+        dpwm::dropout::seed(seed);
         let mut rng = Rng::new(seed);
         let windows: Vec<Window> = (0..t.batch)
             .map(|_| {

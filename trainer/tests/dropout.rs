@@ -1,8 +1,8 @@
 //! Dropout (`dpwm::dropout`, active in training): PyTorch's semantics on an autodiff device,
-//! the identity elsewhere, seeded by the device's RNG.
+//! the identity elsewhere, from a per-thread stream set by `dropout::seed`.
 
 use burn::tensor::{Device, Tensor};
-use dpwm::dropout::Dropout;
+use dpwm::dropout::{self, Dropout};
 
 const N: usize = 100_000;
 
@@ -11,7 +11,7 @@ fn values(x: Tensor<1>) -> Vec<f32> {
 }
 
 fn dropped(device: &Device, seed: u64) -> Vec<f32> {
-    device.seed(seed);
+    dropout::seed(seed);
     values(Dropout::new(0.1).forward(Tensor::ones([N], device)))
 }
 
@@ -22,14 +22,14 @@ fn drops_p_of_the_elements_and_scales_the_rest() {
     let zeros = y.iter().filter(|v| **v == 0.0).count() as f64 / N as f64;
     assert!((zeros - 0.1).abs() < 0.005, "dropped fraction {zeros}");
     assert!(y.iter().all(|v| *v == 0.0 || (*v - 1.0 / 0.9).abs() < 1e-6));
-    assert_eq!(y, dropped(&device, 3), "same device seed, same mask");
+    assert_eq!(y, dropped(&device, 3), "same seed, same mask");
     assert_ne!(y, dropped(&device, 4), "other seed, other mask");
 }
 
 #[test]
 fn the_gradient_is_the_mask() {
     let device = Device::flex().autodiff();
-    device.seed(5);
+    dropout::seed(5);
     let x = Tensor::<1>::ones([N], &device).require_grad();
     let y = Dropout::new(0.1).forward(x.clone());
     let grads = y.clone().sum().backward();
@@ -43,4 +43,23 @@ fn identity_at_inference_and_at_zero_probability() {
     assert_eq!(values(Dropout::new(0.5).forward(x.clone())), values(x));
     let x = Tensor::<1>::ones([1000], &Device::flex().autodiff());
     assert_eq!(values(Dropout::new(0.0).forward(x.clone())), values(x));
+}
+
+#[test]
+fn each_thread_has_its_own_stream() {
+    let device = Device::flex().autodiff();
+    let expected = [dropped(&device, 7), dropped(&device, 8)];
+    let threads: Vec<_> = (0..4)
+        .map(|i| {
+            let device = device.clone();
+            std::thread::spawn(move || (0..20).map(|_| dropped(&device, 7 + i % 2)).collect())
+        })
+        .collect();
+    for (i, t) in threads.into_iter().enumerate() {
+        let masks: Vec<Vec<f32>> = t.join().unwrap();
+        assert!(
+            masks.iter().all(|m| *m == expected[i % 2]),
+            "thread {i} kept its own seed"
+        );
+    }
 }

@@ -3,13 +3,25 @@
 //!
 //! Same contract as `burn::nn::Dropout` (active only on an autodiff device), but the mask comes
 //! from SplitMix64 in one pass instead of one ChaCha float draw per element, which cost ~16 % of
-//! a training step (docs/benchmarks.md). Each call seeds its stream with one draw from the
-//! device's RNG, so `device.seed(s)` still makes a run repeatable.
+//! a training step (docs/benchmarks.md). The stream is per thread and set by [`seed`], so a run
+//! is repeatable and two runs (or tests) on two threads never share draws — burn's device RNG is
+//! one global stream.
+
+use std::cell::RefCell;
 
 use burn::module::Module;
-use burn::tensor::{Distribution, Tensor, TensorData};
+use burn::tensor::{Tensor, TensorData};
 
 use crate::init::Rng;
+
+thread_local! {
+    static STREAM: RefCell<Rng> = RefCell::new(Rng::new(0));
+}
+
+/// Restarts this thread's dropout stream (the trainer calls it once per step).
+pub fn seed(seed: u64) {
+    STREAM.with(|s| *s.borrow_mut() = Rng::new(seed));
+}
 
 #[derive(Module, Debug)]
 pub struct Dropout {
@@ -27,23 +39,20 @@ impl Dropout {
         if self.prob == 0.0 || !device.is_autodiff() {
             return x;
         }
-        // Two uniform f32 draws give the stream its seed (their bit patterns, 46 random bits).
-        let draw: Vec<f32> = Tensor::<1>::random([2], Distribution::Default, &device)
-            .into_data()
-            .try_into_vec::<f32>()
-            .expect("f32 draws");
-        let mut rng = Rng::new(((draw[0].to_bits() as u64) << 32) | draw[1].to_bits() as u64);
         let shape = x.shape();
         let n = shape.num_elements();
         let threshold = (self.prob * 4_294_967_296.0) as u64; // drop when a u32 draw is below
         let keep = (1.0 / (1.0 - self.prob)) as f32;
         let mut mask = Vec::with_capacity(n + 1);
-        while mask.len() < n {
-            let r = rng.next_u64();
-            for half in [r & 0xFFFF_FFFF, r >> 32] {
-                mask.push(if half < threshold { 0.0 } else { keep });
+        STREAM.with(|s| {
+            let mut rng = s.borrow_mut();
+            while mask.len() < n {
+                let r = rng.next_u64();
+                for half in [r & 0xFFFF_FFFF, r >> 32] {
+                    mask.push(if half < threshold { 0.0 } else { keep });
+                }
             }
-        }
+        });
         mask.truncate(n);
         x * Tensor::from_data(TensorData::new(mask, shape), &device)
     }
