@@ -1,7 +1,8 @@
 // Inference latency of the npm package in Node, loaded as a user loads it:
 //   node benches/node/predict.mjs [--pkg DIR] [--reps N] [--warmup-ms MS] MODEL.safetensors...
-// Per model: median ms of `predict` at K = 1, 16, 100, 200, 400 (states; batch 1), or of one
-// frame at K = 16 and one 70-frame `predictPrefixes` trajectory (pixels). Each case warms up
+// Per model: median ms of `fromBytes` (loading the file), then of `predict` at K = 1, 16, 100,
+// 200, 400 (states; batch 1), or of one frame at K = 16 and one 70-frame `predictPrefixes`
+// trajectory (pixels). Each case warms up
 // for 3 s first (Node tiers wasm up from its baseline compiler only after many calls);
 // `--reps 1 --warmup-ms 0` is the smoke run of `make bench-smoke`.
 import { readFile } from "node:fs/promises";
@@ -32,13 +33,16 @@ function median(f, { warmupMs, reps } = defaults) {
 
 const rows = [];
 for (const file of args) {
-  const model = WorldModel.fromBytes(await readFile(file));
+  const bytes = await readFile(file);
+  const load = median(() => WorldModel.fromBytes(bytes).free(), { ...defaults, reps: Math.min(defaults.reps, 5) });
+  const model = WorldModel.fromBytes(bytes);
   const { obsSpace, actionSpace, kind, parameters } = model.info;
   const actions = (k) =>
     actionSpace.type === "discrete"
       ? Uint8Array.from({ length: k }, (_, i) => i % actionSpace.n)
       : Float32Array.from({ length: k * actionSpace.dim }, (_, i) => Math.sin(i));
   const name = `${file.split("/").pop()} (${kind}, ${(parameters / 1e6).toFixed(1)} M)`;
+  rows.push([name, "fromBytes (load)", load]);
   if (obsSpace.type === "state") {
     const obs = new Float32Array(obsSpace.dim).fill(0.1);
     for (const k of [1, 16, 100, 200, 400]) {

@@ -71,8 +71,8 @@ impl ModuleMapper for Reinit {
     }
 
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
-        let tensor = param.val();
-        let dims = tensor.dims();
+        // `lazy_shape`: burn's own (ChaCha) initialization never runs; these values replace it.
+        let dims = param.lazy_shape().dims::<D>();
         let n: usize = dims.iter().product();
         let name = self.path.last().map(String::as_str).unwrap_or("");
         // `containers[i]` is the type holding field `path[i]`: the layer owning this parameter.
@@ -93,7 +93,7 @@ impl ModuleMapper for Reinit {
             }
             _ => uniform(&mut rng, n, self.fan_in.max(1)),
         };
-        let device = tensor.device();
+        let device = param.lazy_device();
         let id = param.id;
         param.transform_for_load(
             Tensor::from_data(TensorData::new(values, dims), &device),

@@ -168,7 +168,9 @@ impl ModuleMapper for Load<'_> {
     }
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         let (name, transposed) = tensor_name(&self.path, &self.containers);
-        let mut expected = param.val().dims();
+        // Shapes from `lazy_shape`: the loaded values replace the initial ones unseen.
+        let dims = param.lazy_shape().dims::<D>();
+        let mut expected = dims;
         if transposed {
             expected.swap(0, 1);
         }
@@ -210,10 +212,7 @@ impl ModuleMapper for Load<'_> {
         // Transpose on the host: a transposed view would change the matmul's summation order,
         // and a loaded model must predict bit-identically to the saved one.
         let (values, dims) = match transposed {
-            true => (
-                transpose(&values, expected[0], expected[1]),
-                param.val().dims(),
-            ),
+            true => (transpose(&values, expected[0], expected[1]), dims),
             false => (values, expected),
         };
         let tensor = Tensor::<D>::from_data(TensorData::new(values, dims), &param.lazy_device());
@@ -222,12 +221,18 @@ impl ModuleMapper for Load<'_> {
     }
 }
 
-/// `[rows, cols]` → `[cols, rows]`, row-major.
+/// `[rows, cols]` → `[cols, rows]`, row-major, in 32 × 32 tiles (a row-by-row transpose of a
+/// large matrix writes one cache line per element: it was 70 % of loading a file).
 fn transpose(values: &[f32], rows: usize, cols: usize) -> Vec<f32> {
+    const TILE: usize = 32;
     let mut out = vec![0.0; values.len()];
-    for r in 0..rows {
-        for c in 0..cols {
-            out[c * rows + r] = values[r * cols + c];
+    for r0 in (0..rows).step_by(TILE) {
+        for c0 in (0..cols).step_by(TILE) {
+            for r in r0..(r0 + TILE).min(rows) {
+                for c in c0..(c0 + TILE).min(cols) {
+                    out[c * rows + r] = values[r * cols + c];
+                }
+            }
         }
     }
     out
@@ -329,7 +334,7 @@ impl Model {
         let meta: Metadata = serde_json::from_str(json)
             .map_err(|e| Error::Weights(format!("metadata does not parse: {e}")))?;
         meta.check()?;
-        let network = match Network::new(&meta.config, 0, device)? {
+        let network = match Network::build(&meta.config, device)? {
             Network::Dpwm(m) => Network::Dpwm(load_module(m, &file)?),
             Network::OneStep(m) => Network::OneStep(load_module(m, &file)?),
             Network::Adm(m) => Network::Adm(load_module(m, &file)?),

@@ -41,14 +41,19 @@ pub enum Network {
 impl Network {
     /// Builds the network for `config` with weights drawn from `seed`.
     pub fn new(config: &ModelConfig, seed: u64, device: &Device) -> Result<Self> {
+        Ok(reinit(Self::build(config, device)?, seed))
+    }
+
+    /// The network for `config` with its parameters still uninitialized (burn's lazy `Param`s):
+    /// a loader fills them in without drawing initial values first.
+    pub(crate) fn build(config: &ModelConfig, device: &Device) -> Result<Self> {
         config.validate()?;
-        let net = match config {
+        Ok(match config {
             ModelConfig::Dpwm(c) => Network::Dpwm(Dpwm::new(c, device)),
             ModelConfig::OneStep(c) => Network::OneStep(OneStep::new(c, device)),
             ModelConfig::Adm(c) => Network::Adm(Adm::new(c, device)),
             ModelConfig::Mosim(c) => Network::MoSim(MoSim::new(c, device)),
-        };
-        Ok(reinit(net, seed))
+        })
     }
 
     fn inner(&self) -> &dyn WorldModel {
