@@ -2,9 +2,8 @@
 //   node benches/node/predict.mjs [--pkg DIR] [--reps N] [--warmup-ms MS] MODEL.safetensors...
 // Per model: median ms of `fromBytes` (loading the file), then of `predict` at K = 1, 16, 100,
 // 200, 400 (states; batch 1), or of one frame at K = 16 and one 70-frame `predictPrefixes`
-// trajectory (pixels). Each case warms up
-// for 3 s first (Node tiers wasm up from its baseline compiler only after many calls);
-// `--reps 1 --warmup-ms 0` is the smoke run of `make bench-smoke`.
+// trajectory (pixels). Each case warms up for 3 s first (Node tiers wasm up from its baseline
+// compiler only after many calls); `--reps 1 --warmup-ms 0` is the smoke run of `make bench-smoke`.
 import { readFile } from "node:fs/promises";
 import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
