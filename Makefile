@@ -9,9 +9,10 @@ $(PY): trainer/collect/requirements.txt
 	touch $(PY)
 
 # Native tests (incl. the golden fixtures), the same fixtures in wasm, the npm package in Node
-# (imported as a user would), and the Pong demo in headless Chromium.
+# (imported as a user would), and the Pong demo in headless Chromium. Release: the benches and the
+# trainer share that build, and a debug build with full debug info is 12 GB of test binaries.
 test: venv www/pkg
-	cargo test --workspace
+	cargo test --workspace --release
 	wasm-pack test --node --release crates/dpwm-wasm
 	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test
 	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && node --test
