@@ -13,11 +13,12 @@
 
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::{gelu, softmax};
+use burn::tensor::activation::gelu;
 use burn::tensor::{Bool, Device, Tensor, TensorData};
 
 use crate::config::{ActionEncoderConfig, ActionSpace};
 use crate::dropout::Dropout;
+use crate::fused;
 use crate::input::{ActionBatch, ActionValues};
 
 /// RoPE's rotation (module docs) for positions `offset..offset + T` and head size `d`: the cos
@@ -197,19 +198,11 @@ impl LocalAttention {
     ) -> Tensor<4> {
         let [b, g, nq, dh] = q.dims();
         let s = k.dims()[2];
-        let scores = q.matmul(k.swap_dims(2, 3)) / (dh as f64).sqrt();
+        let scores = q.matmul(k.swap_dims(2, 3));
         let rows = allowed.dims()[2];
-        let scores = scores.reshape([b, g * nq / rows, rows, s]).mask_fill(
-            allowed
-                .clone()
-                .bool_not()
-                .expand([b, g * nq / rows, rows, s]),
-            -1.0e9,
-        );
-        let probs = self
-            .dropout
-            .forward(softmax(scores, 3))
-            .reshape([b, g, nq, s]);
+        let scores = scores.reshape([b, g * nq / rows, rows, s]);
+        let probs = fused::masked_softmax(scores, allowed, (dh as f32).sqrt());
+        let probs = self.dropout.forward(probs).reshape([b, g, nq, s]);
         probs.matmul(v)
     }
 }

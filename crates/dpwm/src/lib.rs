@@ -16,6 +16,7 @@ pub mod config;
 pub mod dropout;
 pub mod dynamics;
 pub mod error;
+pub mod fused;
 pub mod host;
 pub mod init;
 pub mod input;

@@ -4,10 +4,13 @@
 use burn::module::Module;
 use burn::nn::conv::{Conv2d, Conv2dConfig, ConvTranspose2d, ConvTranspose2dConfig};
 use burn::nn::{GroupNorm, GroupNormConfig, Linear, LinearConfig, PaddingConfig2d};
-use burn::tensor::activation::{relu, sigmoid, silu};
+use burn::tensor::activation::relu;
+use burn::tensor::module::conv2d;
+use burn::tensor::ops::ConvOptions;
 use burn::tensor::{Device, Tensor};
 
 use crate::config::{DpwmConfig, ObsSpace};
+use crate::fused;
 
 /// One stride-2 block: Conv(k=4, s=2, p=1) → GroupNorm → SiLU, halving the frame.
 #[derive(Module, Debug)]
@@ -29,7 +32,36 @@ impl ConvBlock {
     }
 
     fn forward(&self, x: Tensor<4>) -> Tensor<4> {
-        silu(self.norm.forward(self.conv.forward(x)))
+        fused::group_norm_silu(&self.norm, self.conv(x))
+    }
+
+    /// The convolution. burn-flex convolves inputs of ≤ 4 channels (the RGB frame) with a direct
+    /// loop that is 2.5× slower at stride 2 than its im2col + gemm path (measured in
+    /// docs/benchmarks.md); zero channels appended to the input and the kernel leave every sum
+    /// unchanged and take the fast path.
+    fn conv(&self, x: Tensor<4>) -> Tensor<4> {
+        const MIN_CHANNELS: usize = 5;
+        let [b, c, h, w] = x.dims();
+        if c >= MIN_CHANNELS {
+            return self.conv.forward(x);
+        }
+        let device = x.device();
+        let weight = self.conv.weight.val();
+        let [c_out, _, kh, kw] = weight.dims();
+        let pad = MIN_CHANNELS - c;
+        let x = Tensor::cat(vec![x, Tensor::zeros([b, pad, h, w], &device)], 1);
+        let weight = Tensor::cat(
+            vec![weight, Tensor::zeros([c_out, pad, kh, kw], &device)],
+            1,
+        );
+        let bias = self.conv.bias.as_ref().map(|b| b.val());
+        let conv = &self.conv;
+        conv2d(
+            x,
+            weight,
+            bias,
+            ConvOptions::new(conv.stride, [1, 1], conv.dilation, conv.groups),
+        )
     }
 }
 
@@ -182,9 +214,9 @@ impl Decoder {
         let c0 = self.proj.weight.dims()[1] / (h * w);
         let mut x = self.proj.forward(latent).reshape([b, c0, h, w]);
         for block in &self.deconvs {
-            x = silu(block.norm.forward(block.deconv.forward(x)));
+            x = fused::group_norm_silu(&block.norm, block.deconv.forward(x));
         }
-        sigmoid(self.out.forward(x)).flatten(1, 3)
+        fused::sigmoid(self.out.forward(x)).flatten(1, 3)
     }
 }
 

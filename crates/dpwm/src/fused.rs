@@ -1,0 +1,166 @@
+//! Fused CPU kernels for inference: the same functions as burn's ops, in fewer passes over memory.
+//!
+//! burn-flex runs `SiLU(GroupNorm(x))` as ten element-wise passes, each with its own allocation,
+//! and takes `exp` from the scalar `expf`; on the pixel model that is most of a frame. Here the
+//! values come out of the tensor once, the statistics take two passes and the output one, and
+//! `exp` is a branch-free polynomial that the compiler vectorizes (AVX natively, simd128 in wasm).
+//! Only burn-flex without autodiff takes this path; training and other devices run burn's ops, and
+//! `tests/fused.rs` holds the two to the same numbers.
+
+use burn::nn::GroupNorm;
+use burn::tensor::activation;
+use burn::tensor::{Bool, Device, Tensor};
+
+/// `SiLU(GroupNorm(x))` on `[B, C, H, W]`: every block of `E` and `D` (App. `app:hyper`).
+pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
+    let device = x.device();
+    if device != Device::flex() || !norm.affine {
+        return activation::silu(norm.forward(x));
+    }
+    let [_, c, h, w] = x.dims();
+    let param = |p: &Option<burn::module::Param<Tensor<1>>>| -> Vec<f32> {
+        let data = p.as_ref().map(|p| p.val().into_data());
+        data.and_then(|d| d.try_into_vec().ok()).unwrap_or_default()
+    };
+    let (gamma, beta) = (param(&norm.gamma), param(&norm.beta));
+    let (groups, plane) = (norm.num_groups, h * w);
+    let mut data = x.into_data();
+    let v = data.as_mut_slice::<f32>().expect("float tensors are f32");
+    let per_group = c / groups * plane;
+    for (i, group) in v.chunks_exact_mut(per_group).enumerate() {
+        let n = group.len() as f64;
+        let mean = lane_sum(group, |x| x) / n;
+        let var = lane_sum(group, |x| (x - mean) * (x - mean)) / n;
+        let inv = (1.0 / (var + norm.epsilon).sqrt()) as f32;
+        let mean = mean as f32;
+        let first = (i % groups) * (c / groups);
+        for (j, channel) in group.chunks_exact_mut(plane).enumerate() {
+            let scale = gamma[first + j] * inv;
+            let shift = beta[first + j];
+            for x in channel.iter_mut() {
+                let y = (*x - mean) * scale + shift;
+                *x = y / (1.0 + exp(-y));
+            }
+        }
+    }
+    Tensor::from_data(data, &device)
+}
+
+/// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
+pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    let device = x.device();
+    if device != Device::flex() {
+        return activation::sigmoid(x);
+    }
+    let mut data = x.into_data();
+    for x in data.as_mut_slice::<f32>().expect("float tensors are f32") {
+        *x = 1.0 / (1.0 + exp(-*x));
+    }
+    Tensor::from_data(data, &device)
+}
+
+/// `softmax(mask(scores / temperature))` over the last axis, where `mask` sets the scores that
+/// `allowed` (`[B, 1, Q, S]`, shared by axis 1) forbids to −1e9: attention in `φ` (Sec. 2.3).
+pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature: f32) -> Tensor<4> {
+    let device = scores.device();
+    let dims = scores.dims();
+    if device != Device::flex() {
+        let forbidden = allowed.clone().bool_not().expand(dims);
+        return activation::softmax((scores / temperature).mask_fill(forbidden, -1.0e9), 3);
+    }
+    let allowed: Vec<bool> = allowed
+        .clone()
+        .into_data()
+        .try_into_vec()
+        .unwrap_or_default();
+    let (heads, rows, s) = (dims[1], dims[2], dims[3]);
+    let mut data = scores.into_data();
+    let v = data.as_mut_slice::<f32>().expect("float tensors are f32");
+    for (i, row) in v.chunks_exact_mut(s).enumerate() {
+        let (b, q) = (i / (heads * rows), i % rows);
+        let mask = &allowed[(b * rows + q) * s..][..s];
+        for (x, &ok) in row.iter_mut().zip(mask) {
+            *x = if ok { *x / temperature } else { -1.0e9 };
+        }
+        let max = row.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x));
+        for x in row.iter_mut() {
+            *x = exp(*x - max);
+        }
+        let sum = lane_sum(row, |x| x) as f32;
+        for x in row.iter_mut() {
+            *x /= sum;
+        }
+    }
+    Tensor::from_data(data, &device)
+}
+
+/// `Σ f(x)` over `xs` in f64, in 8 running sums so the loop vectorizes (one running sum is a
+/// chain the compiler must keep in order). f64: a group holds up to 51,200 values.
+fn lane_sum(xs: &[f32], f: impl Fn(f64) -> f64) -> f64 {
+    const LANES: usize = 8;
+    let mut acc = [0.0f64; LANES];
+    let chunks = xs.chunks_exact(LANES);
+    let rest: f64 = chunks.remainder().iter().map(|&x| f(x as f64)).sum();
+    for chunk in chunks {
+        for (a, &x) in acc.iter_mut().zip(chunk) {
+            *a += f(x as f64);
+        }
+    }
+    acc.iter().sum::<f64>() + rest
+}
+
+/// `e^x` within 2 ulp of `f32::exp` on `[−87, 88]`, 0 below it (where `e^x` nears the
+/// subnormals, which cost x86 about a hundred cycles per operation in the products that follow),
+/// clamped above it; NaN stays NaN. `x = n·ln 2 + r` with `ln 2` split in two (Cody–Waite), `e^r`
+/// by its Taylor series to degree 7 (`|r| ≤ ln 2 / 2`: remainder below 6e-9), `2^n` written into
+/// the exponent bits. No branches, no float-to-int conversion (Rust's saturates lane by lane),
+/// no `mul_add` (a library call in wasm, which has no fused multiply-add): loops over it vectorize.
+#[inline(always)]
+pub(crate) fn exp(x: f32) -> f32 {
+    const LN2_HI: f32 = 0.693_359_4;
+    const LN2_LO: f32 = -2.121_944_4e-4;
+    // 1.5 · 2^23: `t = y + ROUND` rounds `y` to an integer `n`, held in the low bits of `t`.
+    const ROUND: f32 = 12_582_912.0;
+    let tiny = x < -87.0;
+    let x = x.clamp(-87.0, 88.0);
+    let t = x * std::f32::consts::LOG2_E + ROUND;
+    let n = t - ROUND;
+    let r = x - n * LN2_HI - n * LN2_LO;
+    let mut p = 1.0 / 5040.0;
+    for c in [
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ] {
+        p = p * r + c;
+    }
+    // `(n + 127) << 23`, the bits of `2^n`, from `t`'s bits `0x4B40_0000 + n`.
+    let two_n = t.to_bits().wrapping_sub(0x4B40_0000 - 127) << 23;
+    let e = p * f32::from_bits(two_n);
+    if tiny { 0.0 } else { e }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exp;
+
+    /// Every 97th f32 in the range, against the library `exp`.
+    #[test]
+    fn exp_is_within_two_ulp() {
+        let (lo, hi) = ((-87.0f32).to_bits(), 88.0f32.to_bits());
+        let negative = ((-0.0f32).to_bits()..lo).step_by(97).map(f32::from_bits);
+        let positive = (0..hi).step_by(97).map(f32::from_bits);
+        for x in negative.chain(positive) {
+            let (want, got) = (x.exp(), exp(x));
+            let ulp = (want.to_bits() as i64 - got.to_bits() as i64).abs();
+            assert!(ulp <= 2, "exp({x:e}) = {got:e}, want {want:e} ({ulp} ulp)");
+        }
+        assert!(exp(f32::NAN).is_nan());
+        assert_eq!(exp(-87.5), 0.0);
+        assert_eq!(exp(1e4), exp(88.0));
+    }
+}

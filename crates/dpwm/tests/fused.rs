@@ -1,0 +1,106 @@
+//! The fused inference kernels (`dpwm::fused`) against burn's own ops on the same inputs.
+
+mod common;
+use burn::module::Param;
+use burn::nn::GroupNormConfig;
+use burn::tensor::activation::{sigmoid, silu, softmax};
+use burn::tensor::{Bool, Tensor, TensorData};
+use common::*;
+use dpwm::fused;
+use dpwm::init::Rng;
+
+/// Largest `|a − b| / max(1, |b|)`.
+fn scaled_diff(a: Tensor<4>, b: Tensor<4>) -> f32 {
+    let a: Vec<f32> = a.into_data().try_into_vec().unwrap();
+    let b: Vec<f32> = b.into_data().try_into_vec().unwrap();
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(1.0))
+        .fold(0.0, f32::max)
+}
+
+fn tensor(rng: &mut Rng, dims: [usize; 4], scale: f32, offset: f32) -> Tensor<4> {
+    let v = values(rng, dims.iter().product());
+    let v = v.into_iter().map(|x| x * scale + offset).collect();
+    Tensor::from_data(TensorData::new(v, dims), &device())
+}
+
+/// Against the same function in f64: within 1e-6 or no further than burn's ops, with learned
+/// scales and shifts, inputs far from zero mean (where f32 sums lose digits), small and large
+/// planes, and a group whose length is no multiple of the kernel's 8 lanes.
+#[test]
+fn group_norm_silu_matches_burn() {
+    let mut rng = Rng::new(7);
+    for (dims, groups, scale, offset) in [
+        ([2, 64, 10, 10], 8, 1.0, 0.0),
+        ([1, 32, 80, 80], 8, 3.0, 50.0),
+        ([3, 256, 5, 5], 32, 0.1, -4.0),
+        ([1, 6, 7, 3], 3, 10.0, 0.5),
+    ] {
+        let c = dims[1];
+        let mut norm = GroupNormConfig::new(groups, c).init(&device());
+        let gamma = Tensor::<1>::from_data(TensorData::new(values(&mut rng, c), [c]), &device());
+        let beta = Tensor::<1>::from_data(TensorData::new(values(&mut rng, c), [c]), &device());
+        norm.gamma = Some(Param::from_tensor(gamma * 2.0));
+        norm.beta = Some(Param::from_tensor(beta));
+        let x = tensor(&mut rng, dims, scale, offset);
+        let exact = exact(&norm, x.clone());
+        let burn = scaled_diff(silu(norm.forward(x.clone())), exact.clone());
+        let ours = scaled_diff(fused::group_norm_silu(&norm, x), exact);
+        assert!(
+            ours <= burn.max(1e-6),
+            "{dims:?}, {groups} groups: fused {ours:e}, burn's ops {burn:e} from f64"
+        );
+    }
+}
+
+#[test]
+fn sigmoid_matches_burn() {
+    let mut rng = Rng::new(8);
+    let x = tensor(&mut rng, [2, 3, 40, 40], 30.0, 0.0);
+    let d = scaled_diff(fused::sigmoid(x.clone()), sigmoid(x));
+    assert!(d <= 1e-6, "{d:e}");
+}
+
+/// `SiLU(GroupNorm(x))` with statistics and arithmetic in f64.
+fn exact(norm: &burn::nn::GroupNorm, x: Tensor<4>) -> Tensor<4> {
+    let dims = x.dims();
+    let vec = |t: Tensor<1>| -> Vec<f32> { t.into_data().try_into_vec().unwrap() };
+    let v = vec(x.flatten(0, 3));
+    let gamma = vec(norm.gamma.as_ref().unwrap().val());
+    let beta = vec(norm.beta.as_ref().unwrap().val());
+    let (c, plane) = (dims[1], dims[2] * dims[3]);
+    let per = c / norm.num_groups * plane;
+    let mut out = vec![0f32; v.len()];
+    for (i, group) in v.chunks(per).enumerate() {
+        let n = group.len() as f64;
+        let m = group.iter().map(|&x| x as f64).sum::<f64>() / n;
+        let var = group.iter().map(|&x| (x as f64 - m).powi(2)).sum::<f64>() / n;
+        for (k, &x) in group.iter().enumerate() {
+            let ch = (i * per + k) / plane % c;
+            let y =
+                (x as f64 - m) / (var + norm.epsilon).sqrt() * gamma[ch] as f64 + beta[ch] as f64;
+            out[i * per + k] = (y / (1.0 + (-y).exp())) as f32;
+        }
+    }
+    Tensor::from_data(TensorData::new(out, dims), &device())
+}
+
+/// Scores of two sequences and four heads, a random pattern with fully masked rows (padding).
+#[test]
+fn masked_softmax_matches_burn() {
+    let mut rng = Rng::new(9);
+    let dims = [2, 4, 20, 37];
+    let scores = tensor(&mut rng, dims, 8.0, 0.0);
+    let row_open = |i: usize| i / 37 % 20 != 5; // query 5 of each sequence sees nothing
+    let mask: Vec<bool> = (0..2 * 20 * 37)
+        .map(|i| row_open(i) && i % 37 < 30 && rng.uniform() < 0.6)
+        .collect();
+    let allowed = Tensor::<4, Bool>::from_data(TensorData::new(mask, [2, 1, 20, 37]), &device());
+    let forbidden = allowed.clone().bool_not().expand(dims);
+    let want = softmax((scores.clone() / 4.0).mask_fill(forbidden, -1.0e9), 3);
+    let got = fused::masked_softmax(scores, &allowed, 4.0);
+    let d = scaled_diff(got, want);
+    assert!(d <= 1e-6, "{d:e}");
+}
