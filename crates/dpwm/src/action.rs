@@ -13,7 +13,6 @@
 
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::gelu;
 use burn::tensor::{Bool, Device, Tensor, TensorData};
 
 use crate::config::{ActionEncoderConfig, ActionSpace};
@@ -257,10 +256,11 @@ impl EncoderLayer {
                 .dropout
                 .forward(self.attn.forward(self.norm1.forward(x), band, rope));
         let h = self.norm2.forward(x.clone());
-        let h = self
-            .ffn
-            .fc2
-            .forward(self.ffn.dropout.forward(gelu(self.ffn.fc1.forward(h))));
+        let h = self.ffn.fc2.forward(
+            self.ffn
+                .dropout
+                .forward(fused::gelu(self.ffn.fc1.forward(h))),
+        );
         x + self.dropout.forward(h)
     }
 }

@@ -94,6 +94,45 @@ pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature:
     Tensor::from_data(data, &device)
 }
 
+/// `GELU(x) = x·Φ(x) = ½·x·erfc(−x/√2)`, exact (erf) as PyTorch's default: the FFN of `φ`.
+pub fn gelu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    let device = x.device();
+    if device != Device::flex() {
+        return activation::gelu(x);
+    }
+    let mut data = x.into_data();
+    for x in data.as_mut_slice::<f32>().expect("float tensors are f32") {
+        *x *= 0.5 * erfc(-*x * std::f32::consts::FRAC_1_SQRT_2);
+    }
+    Tensor::from_data(data, &device)
+}
+
+/// `erfc(z)` to a relative error below 1.2e-7 (the Chebyshev fit `erfcc` of Numerical Recipes,
+/// Sec. 6.2: `t·e^{−z² + P(t)}`, `t = 1 / (1 + |z|/2)`), and `erfc(z) = 2 − erfc(−z)` below 0;
+/// branch-free like [`exp`].
+#[inline(always)]
+#[allow(clippy::excessive_precision)] // the published digits
+fn erfc(z: f32) -> f32 {
+    let a = z.abs();
+    let t = 1.0 / (1.0 + 0.5 * a);
+    let mut p = 0.170_872_77;
+    for c in [
+        -0.822_152_23,
+        1.488_515_87,
+        -1.135_203_98,
+        0.278_868_07,
+        -0.186_288_06,
+        0.096_784_18,
+        0.374_091_96,
+        1.000_023_68,
+        -1.265_512_23,
+    ] {
+        p = p * t + c;
+    }
+    let e = t * exp(p - a * a);
+    if z < 0.0 { 2.0 - e } else { e }
+}
+
 /// `Σ f(x)` over `xs` in f64, in 8 running sums so the loop vectorizes (one running sum is a
 /// chain the compiler must keep in order). f64: a group holds up to 51,200 values.
 fn lane_sum(xs: &[f32], f: impl Fn(f64) -> f64) -> f64 {

@@ -3,7 +3,7 @@
 mod common;
 use burn::module::Param;
 use burn::nn::GroupNormConfig;
-use burn::tensor::activation::{sigmoid, silu, softmax};
+use burn::tensor::activation::{gelu, sigmoid, silu, softmax};
 use burn::tensor::{Bool, Tensor, TensorData};
 use common::*;
 use dpwm::fused;
@@ -53,6 +53,14 @@ fn group_norm_silu_matches_burn() {
             "{dims:?}, {groups} groups: fused {ours:e}, burn's ops {burn:e} from f64"
         );
     }
+}
+
+#[test]
+fn gelu_matches_burn() {
+    let mut rng = Rng::new(10);
+    let x = tensor(&mut rng, [2, 3, 40, 41], 8.0, 0.0);
+    let d = scaled_diff(fused::gelu(x.clone()), gelu(x));
+    assert!(d <= 1e-6, "{d:e}");
 }
 
 #[test]
