@@ -3,7 +3,8 @@
 //! [`WorldModel`] trait and one self-describing weights file.
 //!
 //! The file tree follows the paper's Sec. 2.3: [`obs`] (`E`, `D`), [`action`] (`φ`),
-//! [`dynamics`] (`g`), [`model`] (the composition), [`baselines`], [`weights`].
+//! [`dynamics`] (`g`), [`model`] (the composition), [`baselines`], [`weights`]; [`fused`] holds
+//! the CPU inference kernels those modules call.
 
 // The README's Rust example is compiled and run as a doc test.
 #[doc = include_str!("../../../README.md")]
