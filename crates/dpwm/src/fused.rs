@@ -11,10 +11,16 @@ use burn::nn::GroupNorm;
 use burn::tensor::activation;
 use burn::tensor::{Bool, Device, Tensor};
 
+/// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
+/// check must ask for autodiff too: leaving the graph would cut the gradients.)
+fn on_cpu_inference(device: &Device) -> bool {
+    *device == Device::flex() && !device.is_autodiff()
+}
+
 /// `SiLU(GroupNorm(x))` on `[B, C, H, W]`: every block of `E` and `D` (App. `app:hyper`).
 pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
     let device = x.device();
-    if device != Device::flex() || !norm.affine {
+    if !on_cpu_inference(&device) || !norm.affine {
         return activation::silu(norm.forward(x));
     }
     let [_, c, h, w] = x.dims();
@@ -49,7 +55,7 @@ pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
 /// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
 pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     let device = x.device();
-    if device != Device::flex() {
+    if !on_cpu_inference(&device) {
         return activation::sigmoid(x);
     }
     let mut data = x.into_data();
@@ -64,7 +70,7 @@ pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
 pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature: f32) -> Tensor<4> {
     let device = scores.device();
     let dims = scores.dims();
-    if device != Device::flex() {
+    if !on_cpu_inference(&device) {
         let forbidden = allowed.clone().bool_not().expand(dims);
         return activation::softmax((scores / temperature).mask_fill(forbidden, -1.0e9), 3);
     }
@@ -97,7 +103,7 @@ pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature:
 /// `GELU(x) = x·Φ(x) = ½·x·erfc(−x/√2)`, exact (erf) as PyTorch's default: the FFN of `φ`.
 pub fn gelu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     let device = x.device();
-    if device != Device::flex() {
+    if !on_cpu_inference(&device) {
         return activation::gelu(x);
     }
     let mut data = x.into_data();
