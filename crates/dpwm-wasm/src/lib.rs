@@ -31,6 +31,21 @@ pub struct WorldModel {
     model: Model,
 }
 
+/// Observations through the model's encoder (`model.encode`), for `model.predictEncoded`.
+#[wasm_bindgen]
+pub struct EncodedObservation {
+    encoded: dpwm::Encoded,
+}
+
+#[wasm_bindgen]
+impl EncodedObservation {
+    /// How many observations it holds.
+    #[wasm_bindgen(getter)]
+    pub fn length(&self) -> usize {
+        self.encoded.len()
+    }
+}
+
 /// What `model.info` returns.
 #[derive(Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -146,28 +161,55 @@ impl WorldModel {
         self.output(pred)
     }
 
+    /// `E(o)` for one observation or several back to back, computed once for many predictions
+    /// (`predictEncoded`): a replay or a planner that queries the same start again and again.
+    pub fn encode(&self, obs: JsValue) -> Result<EncodedObservation, JsError> {
+        let obs = self.input(&obs)?;
+        let encoded = self.model.encode(&obs).map_err(js_err)?;
+        Ok(EncodedObservation { encoded })
+    }
+
+    /// `predict` (one action sequence) or `predictBatch` (an array of them) from `encode`'s
+    /// result: one encoded observation shared by every sequence, or one per sequence. The same
+    /// values as `predict` / `predictBatch`, without running `E` again.
+    #[wasm_bindgen(js_name = predictEncoded)]
+    pub fn predict_encoded(
+        &self,
+        encoded: &EncodedObservation,
+        actions: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let seqs = match actions.dyn_ref::<js_sys::Array>() {
+            Some(list) => self.sequences(list)?,
+            None => vec![actions_from_js(&actions, self.model.config().actions())?],
+        };
+        let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
+        let pred = self
+            .model
+            .predict_encoded(&encoded.encoded, &refs)
+            .map_err(js_err)?;
+        self.output(pred)
+    }
+
     /// `B` endpoint predictions in one batched pass (e.g. candidate plans): `obs` is one
-    /// observation shared by every sequence or `B` of them back to back, `sequences` an array of
-    /// `B` action sequences (lengths may differ). Returns the `B` predictions back to back.
+    /// observation shared by every sequence (encoded once) or `B` of them back to back,
+    /// `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
+    /// predictions back to back.
     #[wasm_bindgen(js_name = predictBatch)]
     pub fn predict_batch(
         &self,
         obs: JsValue,
         sequences: js_sys::Array,
     ) -> Result<JsValue, JsError> {
+        let encoded = self.encode(obs)?;
+        self.predict_encoded(&encoded, sequences.into())
+    }
+
+    fn sequences(&self, sequences: &js_sys::Array) -> Result<Vec<Vec<f32>>, JsError> {
         let space = self.model.config().actions();
-        let seqs = sequences
+        sequences
             .iter()
             .map(|v| actions_from_js(&v, space))
-            .collect::<Result<Vec<_>, _>>()?;
-        let mut obs = self.input(&obs)?;
-        let d = self.model.obs_len();
-        if obs.len() == d {
-            obs = obs.repeat(seqs.len());
-        }
-        let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
-        let pred = self.model.predict(&obs, &refs).map_err(js_err)?;
-        self.output(pred)
+            .collect()
     }
 
     /// Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,

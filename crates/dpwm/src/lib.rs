@@ -34,4 +34,4 @@ pub use host::Observation;
 pub use input::{ActionBatch, ActionValues, Normalizer};
 pub use model::Dpwm;
 pub use weights::{Metadata, Provenance};
-pub use world_model::{MAX_HORIZON, Model, Network, WorldModel};
+pub use world_model::{Encoded, MAX_HORIZON, Model, Network, WorldModel};

@@ -71,14 +71,7 @@ impl Dpwm {
 impl WorldModel for Dpwm {
     /// One forward pass for every sample at its own `K` (the endpoint objective, Eq. `eq:k_step_loss`).
     fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let space = self.obs_space();
-        let s = self.obs_encoder.forward(obs, &space);
-        let z = self.action_encoder.forward(actions);
-        let s_next = self.dynamics.forward(s, z);
-        match &self.decoder {
-            Some(decoder) => decoder.forward(s_next, &space),
-            None => s_next,
-        }
+        self.rollout_encoded(self.encode(obs), actions)
     }
 
     /// DPWM is not recursive: the long-horizon prediction is the direct one.
@@ -86,15 +79,32 @@ impl WorldModel for Dpwm {
         self.forward(obs, actions)
     }
 
-    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong figure).
+    /// `s_t = E(o_t)`.
+    fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.obs_encoder.forward(obs, &self.obs_space())
+    }
+
+    /// `D(g(s_t, φ(a_{t:t+K−1})))`.
+    fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        let z = self.action_encoder.forward(actions);
+        let s_next = self.dynamics.forward(s, z);
+        match &self.decoder {
+            Some(decoder) => decoder.forward(s_next, &self.obs_space()),
+            None => s_next,
+        }
+    }
+
+    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong
+    /// figure); `E(o_0)` is computed once.
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         let t = actions.lengths[0];
+        let s = self.encode(obs);
         let mut out = Vec::new();
         for start in (1..=t).step_by(PREFIX_CHUNK) {
             let end = (start + PREFIX_CHUNK - 1).min(t);
             let n = end - start + 1;
             let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
-            out.push(self.forward(obs.clone().repeat_dim(0, n), &chunk));
+            out.push(self.rollout_encoded(s.clone().repeat_dim(0, n), &chunk));
         }
         Tensor::cat(out, 0)
     }

@@ -25,6 +25,15 @@ pub trait WorldModel {
     fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2>;
     /// For a one-sample batch of `T` actions, `[T, D]`: the prediction after every prefix `1..=T`.
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2>;
+    /// What a prediction starts from: `E(o_t)` for DPWM; the observation itself for models
+    /// without an encoder. `rollout_encoded(encode(o), a)` equals `rollout(o, a)`.
+    fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
+        obs
+    }
+    /// [`WorldModel::rollout`] from `encode(obs)`.
+    fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.rollout(s, actions)
+    }
 }
 
 /// One of the networks this crate builds.
@@ -76,6 +85,32 @@ impl WorldModel for Network {
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.inner().prefixes(obs, actions)
     }
+    fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.inner().encode(obs)
+    }
+    fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().rollout_encoded(s, actions)
+    }
+}
+
+/// Observations already through the model's encoder ([`Model::encode`]): predictions from them
+/// skip `E`. Tied to the model that made them.
+#[derive(Clone, Debug)]
+pub struct Encoded {
+    /// `[N, latent]`.
+    latent: Tensor<2>,
+    /// The encoding model's metadata, to refuse another model's encodings.
+    meta: Metadata,
+}
+
+impl Encoded {
+    /// Observations encoded.
+    pub fn len(&self) -> usize {
+        self.latent.dims()[0]
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// A network with everything needed to use it on raw data: config, normalization, provenance.
@@ -124,6 +159,53 @@ impl Model {
         Ok(self.outputs(pred))
     }
 
+    /// `E(o)` for `N ≥ 1` raw observations back to back, for [`Model::predict_encoded`]: several
+    /// predictions from the same observation (a replay, candidate plans) encode it once.
+    pub fn encode(&self, obs: &[f32]) -> Result<Encoded> {
+        let d = self.obs_len();
+        if obs.is_empty() || !obs.len().is_multiple_of(d) {
+            return Err(Error::Shape {
+                what: "observations".into(),
+                expected: format!("a positive multiple of {d} values"),
+                got: obs.len().to_string(),
+            });
+        }
+        let x = self.observations(obs, obs.len() / d)?;
+        Ok(Encoded {
+            latent: self.network.encode(x),
+            meta: self.meta.clone(),
+        })
+    }
+
+    /// [`Model::predict`] from encoded observations: one per sequence, or one shared by all.
+    pub fn predict_encoded(&self, encoded: &Encoded, actions: &[&[f32]]) -> Result<Vec<f32>> {
+        if encoded.meta != self.meta {
+            return Err(Error::Config(format!(
+                "these observations were encoded by another model ({} {}, {} steps), not this one ({} {}, {} steps)",
+                encoded.meta.kind,
+                encoded.meta.env,
+                encoded.meta.provenance.steps,
+                self.meta.kind,
+                self.meta.env,
+                self.meta.provenance.steps
+            )));
+        }
+        let batch = self.actions(actions)?;
+        let b = actions.len();
+        let s = match encoded.len() {
+            1 => encoded.latent.clone().repeat_dim(0, b),
+            n if n == b => encoded.latent.clone(),
+            n => {
+                return Err(Error::Shape {
+                    what: "encoded observations".into(),
+                    expected: format!("1 or one per action sequence ({b})"),
+                    got: n.to_string(),
+                });
+            }
+        };
+        Ok(self.outputs(self.network.rollout_encoded(s, &batch)))
+    }
+
     /// For one observation and `T` actions, the `T` predictions after each prefix `1..=T`, back
     /// to back; each is an independent query from `obs` for DPWM.
     pub fn predict_prefixes(&self, obs: &[f32], actions: &[f32]) -> Result<Vec<f32>> {
@@ -133,16 +215,28 @@ impl Model {
     }
 
     fn inputs(&self, obs: &[f32], actions: &[&[f32]]) -> Result<(Tensor<2>, ActionBatch)> {
-        let d = self.obs_len();
-        let b = actions.len();
-        if b == 0 {
+        let batch = self.actions(actions)?;
+        check_len("observations", obs.len(), actions.len() * self.obs_len())?;
+        Ok((self.observations(obs, actions.len())?, batch))
+    }
+
+    /// `b` sequences, validated, as a batch.
+    fn actions(&self, actions: &[&[f32]]) -> Result<ActionBatch> {
+        if actions.is_empty() {
             return Err(Error::Shape {
                 what: "action batch".into(),
                 expected: "at least one sequence".into(),
                 got: "0".into(),
             });
         }
-        check_len("observations", obs.len(), b * d)?;
+        let space = self.config().actions();
+        let batch = ActionBatch::new(space, actions, &self.device)?;
+        batch.check(space, MAX_HORIZON)?;
+        Ok(batch)
+    }
+
+    /// `b` raw observations (`b × obs_len` values), validated and normalized: `[b, D]`.
+    fn observations(&self, obs: &[f32], b: usize) -> Result<Tensor<2>> {
         check_finite("observations", obs)?;
         let is_frame = matches!(self.config().obs(), ObsSpace::Pixels { .. });
         if is_frame && let Some(i) = obs.iter().position(|v| !(0.0..=1.0).contains(v)) {
@@ -152,15 +246,14 @@ impl Model {
                 got: obs[i].to_string(),
             });
         }
-        let space = self.config().actions();
-        let batch = ActionBatch::new(space, actions, &self.device)?;
-        batch.check(space, MAX_HORIZON)?;
-        let x = Tensor::from_data(TensorData::new(obs.to_vec(), [b, d]), &self.device);
-        let x = match &self.meta.normalizer {
+        let x = Tensor::from_data(
+            TensorData::new(obs.to_vec(), [b, self.obs_len()]),
+            &self.device,
+        );
+        Ok(match &self.meta.normalizer {
             Some(n) => n.normalize(x),
             None => x,
-        };
-        Ok((x, batch))
+        })
     }
 
     fn outputs(&self, pred: Tensor<2>) -> Vec<f32> {
