@@ -85,6 +85,8 @@ async function main() {
   const n = h * w * 3;
   const frame = (t) => frames.subarray(t * n, (t + 1) * n);
   const o0 = frame(0);
+  // Every prediction starts from o_0: its encoding E(o_0) is computed once.
+  const s0 = model.encode(o0);
   showMeta(model.info, episode);
 
   // Replay: frame t is predict(o_0, a_{0:t}).
@@ -93,7 +95,7 @@ async function main() {
   const tick = rate();
   function show(t) {
     const start = performance.now();
-    const pred = model.predict(o0, actions.subarray(0, t));
+    const pred = model.predictEncoded(s0, actions.subarray(0, t));
     const ms = performance.now() - start;
     draw($("pred"), pred, w, h);
     draw($("truth"), rgba(frame(t)), w, h);
@@ -143,7 +145,7 @@ async function main() {
     if (played.length >= limit) played.length = 0;
     played.push(held);
     const start = performance.now();
-    const pred = model.predict(o0, Uint8Array.from(played));
+    const pred = model.predictEncoded(s0, Uint8Array.from(played));
     $("game-ms").textContent = (performance.now() - start).toFixed(1);
     draw($("dream"), pred, w, h);
     $("game-t").textContent = played.length;

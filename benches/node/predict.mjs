@@ -1,8 +1,8 @@
 // Inference latency of the npm package in Node, loaded as a user loads it:
 //   node benches/node/predict.mjs [--pkg DIR] [--reps N] [--warmup-ms MS] MODEL.safetensors...
 // Per model: median ms of `fromBytes` (loading the file), then of `predict` at K = 1, 16, 100,
-// 200, 400 (states; batch 1), or of one frame at K = 16 and one 70-frame `predictPrefixes`
-// trajectory (pixels). Each case warms up for 3 s first (Node tiers wasm up from its baseline
+// 200, 400 (states; batch 1), or of one frame at K = 16 and 150 (`predict`, and
+// `predictEncoded` from a cached `encode`) and one 70-frame `predictPrefixes` trajectory (pixels). Each case warms up for 3 s first (Node tiers wasm up from its baseline
 // compiler only after many calls); `--reps 1 --warmup-ms 0` is the smoke run of `make bench-smoke`.
 import { readFile } from "node:fs/promises";
 import { resolve } from "node:path";
@@ -50,8 +50,14 @@ for (const file of args) {
     }
   } else {
     const frame = new Uint8Array(obsSpace.height * obsSpace.width * 3).fill(40);
-    const a16 = actions(16), a70 = actions(70);
+    const a16 = actions(16), a70 = actions(70), a150 = actions(150);
     rows.push([name, "predict 1 frame, K=16", median(() => model.predict(frame, a16))]);
+    rows.push([name, "predict 1 frame, K=150", median(() => model.predict(frame, a150))]);
+    // The demo's replay: the first frame encoded once, then every frame from it.
+    const start = model.encode(frame);
+    rows.push([name, "predictEncoded 1 frame, K=16", median(() => model.predictEncoded(start, a16))]);
+    rows.push([name, "predictEncoded 1 frame, K=150", median(() => model.predictEncoded(start, a150))]);
+    start.free();
     rows.push([name, "predictPrefixes 70 frames", median(() => model.predictPrefixes(frame, a70), { ...defaults, reps: Math.min(defaults.reps, 5) })]);
   }
   model.free();

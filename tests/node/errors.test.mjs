@@ -65,6 +65,23 @@ test("actions: empty, ragged, NaN, out of range, over the horizon limit, wrong t
   rejects(() => stateModel.predictBatch(obs, []), /action batch: expected at least one sequence, got 0/);
 });
 
+test("encoded observations: another model's, a freed one, not one, the wrong count", () => {
+  const start = stateModel.encode(obs);
+  const twin = WorldModel.fromBytes(state.weights); // the same file: its encodings fit
+  assert.deepEqual(twin.predictEncoded(start, a7), stateModel.predict(obs, a7));
+  const other = WorldModel.fromBytes(readFileSync(new URL("../golden/adm.safetensors", import.meta.url)));
+  rejects(() => other.predictEncoded(other.encode(obs), a7.subarray(0, 7)), /action sequence 0: expected a positive multiple of 6/);
+  rejects(() => other.predictEncoded(start, a7), /encoded by another model \(dpwm cheetah-run, 0 steps\), not this one \(adm cheetah-run/);
+  rejects(() => stateModel.predictEncoded(obs, a7), /EncodedObservation/);
+  const two = stateModel.encode(Float32Array.from([...obs, ...obs]));
+  rejects(() => stateModel.predictEncoded(two, [a7, a7, a7]), /encoded observations: expected 1 or one per action sequence \(3\), got 2/);
+  rejects(() => stateModel.encode(obs.subarray(1)), /observations: expected a positive multiple of 18 values, got 17/);
+  start.free();
+  rejects(() => stateModel.predictEncoded(start, a7), /null pointer|EncodedObservation/);
+  twin.free();
+  other.free();
+});
+
 test("the model still predicts after every error", () => {
   const out = stateModel.predict(obs, a7);
   assert.ok(scaledDiff(state.io["pred.K7"], out) <= 1e-6);

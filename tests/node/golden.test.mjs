@@ -53,3 +53,17 @@ test("predictBatch equals one predict per sequence", async () => {
     assert.ok(scaledDiff(one, batch.subarray(b * dim, (b + 1) * dim)) <= 1e-6);
   });
 });
+
+test("predictEncoded equals predict and predictBatch, for states and frames", async () => {
+  for (const name of ["state-dpwm", "pixel-dpwm"]) {
+    const { weights, io } = await fixture(name);
+    const model = WorldModel.fromBytes(weights);
+    const seqs = HORIZONS.map((k) => actionsFor(model, io[`actions.K${k}`]));
+    const start = model.encode(io.obs);
+    assert.equal(start.length, 1);
+    for (const a of seqs) assert.deepEqual(model.predictEncoded(start, a), model.predict(io.obs, a), name);
+    assert.deepEqual(model.predictEncoded(start, seqs), model.predictBatch(io.obs, seqs), name);
+    start.free();
+    model.free();
+  }
+});
