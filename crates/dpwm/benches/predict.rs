@@ -1,7 +1,7 @@
 //! Native inference latency of `Model::predict`, the calls `benches/node/predict.mjs` times in
 //! wasm: the paper-size state DPWM (cheetah-run) at K = 1, 16, 100, 200, 400, batch 1 and 64;
-//! the Pong pixel DPWM (cpu-small and paper) for one frame at K = 16 and a 70-frame prefix
-//! trajectory. `RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict` for one thread.
+//! the Pong pixel DPWM (cpu-small and paper) for one frame at K = 16 (from the frame, and from
+//! its cached `encode`) and a 70-frame prefix trajectory. `RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict` for one thread.
 
 use std::time::Duration;
 
@@ -42,6 +42,10 @@ fn pixels(c: &mut Criterion) {
         g.sample_size(10).measurement_time(Duration::from_secs(3));
         g.bench_function("predict 1 frame K=16", |b| {
             b.iter(|| m.predict(&frame, &[&a[..16]]).unwrap())
+        });
+        let s0 = m.encode(&frame).unwrap();
+        g.bench_function("predict_encoded 1 frame K=16", |b| {
+            b.iter(|| m.predict_encoded(&s0, &[&a[..16]]).unwrap())
         });
         g.bench_function("predict_prefixes 70 frames", |b| {
             b.iter(|| m.predict_prefixes(&frame, &a).unwrap())
