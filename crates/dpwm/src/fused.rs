@@ -54,15 +54,7 @@ pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
 
 /// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
 pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
-    let device = x.device();
-    if !on_cpu_inference(&device) {
-        return activation::sigmoid(x);
-    }
-    let mut data = x.into_data();
-    for x in data.as_mut_slice::<f32>().expect("float tensors are f32") {
-        *x = 1.0 / (1.0 + exp(-*x));
-    }
-    Tensor::from_data(data, &device)
+    map(x, activation::sigmoid, |x| 1.0 / (1.0 + exp(-x)))
 }
 
 /// `softmax(mask(scores / temperature))` over the last axis, where `mask` sets the scores that
@@ -102,13 +94,24 @@ pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature:
 
 /// `GELU(x) = x·Φ(x) = ½·x·erfc(−x/√2)`, exact (erf) as PyTorch's default: the FFN of `φ`.
 pub fn gelu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    map(x, activation::gelu, |x| {
+        x * (0.5 * erfc(-x * std::f32::consts::FRAC_1_SQRT_2))
+    })
+}
+
+/// `f` on every value in one pass on burn-flex inference; burn's `op` otherwise.
+fn map<const D: usize>(
+    x: Tensor<D>,
+    op: impl FnOnce(Tensor<D>) -> Tensor<D>,
+    f: impl Fn(f32) -> f32,
+) -> Tensor<D> {
     let device = x.device();
     if !on_cpu_inference(&device) {
-        return activation::gelu(x);
+        return op(x);
     }
     let mut data = x.into_data();
     for x in data.as_mut_slice::<f32>().expect("float tensors are f32") {
-        *x *= 0.5 * erfc(-*x * std::f32::consts::FRAC_1_SQRT_2);
+        *x = f(*x);
     }
     Tensor::from_data(data, &device)
 }
