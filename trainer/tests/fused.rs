@@ -48,3 +48,49 @@ fn fused_functions_keep_the_graph() {
         assert_eq!(gradient(ours, &x), want, "function {i}");
     }
 }
+
+/// The convolution of `E` on an RGB input (where the fallback appends zero channels): the
+/// gradients reach the input and the kernel as through burn's `conv2d` alone.
+#[test]
+fn fused_conv_keeps_the_graph() {
+    use burn::tensor::module::conv2d;
+    use burn::tensor::ops::ConvOptions;
+    let device = Device::flex().autodiff();
+    // Fixed values, not burn's device RNG: that is global, shared with the test beside this one.
+    let fixed = |dims: [usize; 4], f: fn(f32) -> f32| {
+        let v = (0..dims.iter().product()).map(|i| f(i as f32)).collect();
+        Tensor::<4>::from_data(TensorData::new(v, dims), &device)
+    };
+    let x = fixed([2, 3, 8, 8], |i| (0.37 * i).sin());
+    let weight = fixed([4, 3, 4, 4], |i| 0.5 * (1.3 * i).cos());
+    // `(d/dx, d/dweight)` of `Σ y²`.
+    let grads = |ours: bool| {
+        let (x, weight) = (x.clone().require_grad(), weight.clone().require_grad());
+        let options = ConvOptions::new([2, 2], [1, 1], [1, 1], 1);
+        let y = match ours {
+            true => fused::conv2d(x.clone(), weight.clone(), None, 2, 1),
+            false => conv2d(x.clone(), weight.clone(), None, options),
+        };
+        let g = (y.clone() * y).sum().backward();
+        let grad = |t: &Tensor<4>| values(Tensor::from_inner(t.grad(&g).expect("in the graph")));
+        (grad(&x), grad(&weight))
+    };
+    let ((x_ours, w_ours), (x_burn, w_burn)) = (grads(true), grads(false));
+    let diff = |a: &[f32], b: &[f32]| {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max)
+    };
+    assert!(
+        diff(&x_ours, &x_burn) < 1e-5,
+        "input gradients differ by {}",
+        diff(&x_ours, &x_burn)
+    );
+    assert!(
+        diff(&w_ours, &w_burn) < 1e-5,
+        "kernel gradients differ by {}",
+        diff(&w_ours, &w_burn)
+    );
+    assert!(x_burn.iter().any(|&g| g.abs() > 1e-3) && w_burn.iter().any(|&g| g.abs() > 1e-3));
+}

@@ -9,7 +9,8 @@
 
 use burn::nn::GroupNorm;
 use burn::tensor::activation;
-use burn::tensor::{Bool, Device, Tensor};
+use burn::tensor::ops::ConvOptions;
+use burn::tensor::{Bool, Device, Tensor, TensorData};
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)
@@ -55,6 +56,69 @@ pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
 /// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
 pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     map(x, activation::sigmoid, |x| 1.0 / (1.0 + exp(-x)))
+}
+
+/// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
+/// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's
+/// channel-major layout, so the product lands in `[C', H'·W']` as it is, with no transposes
+/// (burn-flex's own path goes through NHWC and writes its output strided: 4× slower on `E`).
+/// Elsewhere burn's `conv2d`, with zero channels appended to an input of fewer than 5 (the RGB
+/// frame): burn-flex convolves those with a direct loop 2.5× slower at stride 2 than its im2col
+/// path, and the zeros change no sum.
+pub fn conv2d(
+    x: Tensor<4>,
+    weight: Tensor<4>,
+    bias: Option<Tensor<1>>,
+    stride: usize,
+    padding: usize,
+) -> Tensor<4> {
+    let device = x.device();
+    let [b, c, h, w] = x.dims();
+    let [c_out, _, k, _] = weight.dims();
+    if !on_cpu_inference(&device) {
+        const MIN_CHANNELS: usize = 5;
+        let (x, weight) = match MIN_CHANNELS.checked_sub(c).filter(|&pad| pad > 0) {
+            Some(pad) => (
+                Tensor::cat(vec![x, Tensor::zeros([b, pad, h, w], &device)], 1),
+                Tensor::cat(vec![weight, Tensor::zeros([c_out, pad, k, k], &device)], 1),
+            ),
+            None => (x, weight),
+        };
+        let options = ConvOptions::new([stride; 2], [padding; 2], [1, 1], 1);
+        return burn::tensor::module::conv2d(x, weight, bias, options);
+    }
+    let out = |n: usize| (n + 2 * padding - k) / stride + 1;
+    let (oh, ow) = (out(h), out(w));
+    let data = x.into_data();
+    let v = data.as_slice::<f32>().expect("float tensors are f32");
+    let mut cols = vec![0f32; b * c * k * k * oh * ow];
+    // Row `(ci, ki, kj)` of sample `bi`: input pixel `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`.
+    for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
+        let (bc, ki, kj) = (row / (k * k), row / k % k, row % k);
+        let src = &v[bc * h * w..][..h * w];
+        // Output columns whose input column lies inside the frame.
+        let x_lo = padding.saturating_sub(kj).div_ceil(stride);
+        let x_hi = ow.min((w + padding).saturating_sub(kj).div_ceil(stride));
+        for (y, dst) in dst.chunks_exact_mut(ow).enumerate() {
+            let Some(iy) = (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) else {
+                continue;
+            };
+            let line = &src[iy * w..][..w];
+            for (x, d) in dst.iter_mut().enumerate().take(x_hi).skip(x_lo) {
+                *d = line[stride * x + kj - padding];
+            }
+        }
+    }
+    let cols = Tensor::<3>::from_data(TensorData::new(cols, [b, c * k * k, oh * ow]), &device);
+    let weight = weight
+        .reshape([1, c_out, c * k * k])
+        .expand([b, c_out, c * k * k]);
+    let y = weight.matmul(cols);
+    let y = match bias {
+        Some(bias) => y + bias.reshape([1, c_out, 1]),
+        None => y,
+    };
+    y.reshape([b, c_out, oh, ow])
 }
 
 /// `softmax(mask(scores / temperature))` over the last axis, where `mask` sets the scores that

@@ -5,8 +5,6 @@ use burn::module::Module;
 use burn::nn::conv::{Conv2d, Conv2dConfig, ConvTranspose2d, ConvTranspose2dConfig};
 use burn::nn::{GroupNorm, GroupNormConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::tensor::activation::relu;
-use burn::tensor::module::conv2d;
-use burn::tensor::ops::ConvOptions;
 use burn::tensor::{Device, Tensor};
 
 use crate::config::{DpwmConfig, ObsSpace};
@@ -19,11 +17,17 @@ pub struct ConvBlock {
     pub norm: GroupNorm,
 }
 
+/// Kernel, stride and padding of every block of `E` and `D` (App. `app:hyper`).
+const KERNEL: usize = 4;
+const STRIDE: usize = 2;
+const PADDING: usize = 1;
+
 impl ConvBlock {
     fn new(c_in: usize, c_out: usize, groups: usize, device: &Device) -> Self {
-        let conv = Conv2dConfig::new([c_in, c_out], [4, 4])
-            .with_stride([2, 2])
-            .with_padding(PaddingConfig2d::Explicit(1, 1, 1, 1))
+        let p = PADDING;
+        let conv = Conv2dConfig::new([c_in, c_out], [KERNEL; 2])
+            .with_stride([STRIDE; 2])
+            .with_padding(PaddingConfig2d::Explicit(p, p, p, p))
             .init(device);
         Self {
             conv,
@@ -35,33 +39,9 @@ impl ConvBlock {
         fused::group_norm_silu(&self.norm, self.conv(x))
     }
 
-    /// The convolution. burn-flex convolves inputs of ≤ 4 channels (the RGB frame) with a direct
-    /// loop that is 2.5× slower at stride 2 than its im2col + gemm path (measured in
-    /// docs/benchmarks.md); zero channels appended to the input and the kernel leave every sum
-    /// unchanged and take the fast path.
     fn conv(&self, x: Tensor<4>) -> Tensor<4> {
-        const MIN_CHANNELS: usize = 5;
-        let [b, c, h, w] = x.dims();
-        if c >= MIN_CHANNELS {
-            return self.conv.forward(x);
-        }
-        let device = x.device();
-        let weight = self.conv.weight.val();
-        let [c_out, _, kh, kw] = weight.dims();
-        let pad = MIN_CHANNELS - c;
-        let x = Tensor::cat(vec![x, Tensor::zeros([b, pad, h, w], &device)], 1);
-        let weight = Tensor::cat(
-            vec![weight, Tensor::zeros([c_out, pad, kh, kw], &device)],
-            1,
-        );
         let bias = self.conv.bias.as_ref().map(|b| b.val());
-        let conv = &self.conv;
-        conv2d(
-            x,
-            weight,
-            bias,
-            ConvOptions::new(conv.stride, [1, 1], conv.dilation, conv.groups),
-        )
+        fused::conv2d(x, self.conv.weight.val(), bias, STRIDE, PADDING)
     }
 }
 
@@ -162,9 +142,9 @@ pub struct DeconvBlock {
 }
 
 fn deconv(c_in: usize, c_out: usize, device: &Device) -> ConvTranspose2d {
-    ConvTranspose2dConfig::new([c_in, c_out], [4, 4])
-        .with_stride([2, 2])
-        .with_padding([1, 1])
+    ConvTranspose2dConfig::new([c_in, c_out], [KERNEL; 2])
+        .with_stride([STRIDE; 2])
+        .with_padding([PADDING; 2])
         .init(device)
 }
 

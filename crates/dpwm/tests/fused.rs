@@ -112,3 +112,34 @@ fn masked_softmax_matches_burn() {
     let d = scaled_diff(got, want);
     assert!(d <= 1e-6, "{d:e}");
 }
+
+/// The im2col convolution against burn's: `E`'s stride-2 blocks (RGB in, a 5×5 plane out), a
+/// stride-1 3×3 kernel, batches, with and without bias.
+#[test]
+fn conv2d_matches_burn() {
+    use burn::tensor::module::conv2d;
+    use burn::tensor::ops::ConvOptions;
+    let mut rng = Rng::new(9);
+    for (x_dims, c_out, k, stride, padding, bias) in [
+        ([1, 3, 160, 160], 16, 4, 2, 1, true),
+        ([2, 16, 80, 80], 32, 4, 2, 1, true),
+        ([3, 64, 10, 10], 64, 4, 2, 1, false),
+        ([1, 5, 9, 7], 4, 3, 1, 1, true),
+        ([2, 2, 6, 6], 3, 2, 2, 0, false),
+    ] {
+        let x = tensor(&mut rng, x_dims, 1.0, 0.2);
+        let weight = tensor(&mut rng, [c_out, x_dims[1], k, k], 0.3, 0.0);
+        let bias = bias.then(|| {
+            Tensor::<1>::from_data(TensorData::new(values(&mut rng, c_out), [c_out]), &device())
+        });
+        let options = ConvOptions::new([stride; 2], [padding; 2], [1, 1], 1);
+        let burn = conv2d(x.clone(), weight.clone(), bias.clone(), options);
+        let ours = fused::conv2d(x, weight, bias, stride, padding);
+        assert_eq!(ours.dims(), burn.dims(), "{x_dims:?}");
+        let diff = scaled_diff(ours, burn);
+        assert!(
+            diff < 1e-5,
+            "{x_dims:?} k={k} s={stride} p={padding}: {diff}"
+        );
+    }
+}
