@@ -194,10 +194,16 @@ impl Decoder {
         let c0 = self.proj.weight.dims()[1] / (h * w);
         let mut x = self.proj.forward(latent).reshape([b, c0, h, w]);
         for block in &self.deconvs {
-            x = fused::group_norm_silu(&block.norm, block.deconv.forward(x));
+            x = fused::group_norm_silu(&block.norm, transposed(&block.deconv, x));
         }
-        fused::sigmoid(self.out.forward(x)).flatten(1, 3)
+        fused::sigmoid(transposed(&self.out, x)).flatten(1, 3)
     }
+}
+
+/// One transposed convolution of [`deconv`]'s shape.
+fn transposed(deconv: &ConvTranspose2d, x: Tensor<4>) -> Tensor<4> {
+    let bias = deconv.bias.as_ref().map(|b| b.val());
+    fused::conv_transpose2d(x, deconv.weight.val(), bias)
 }
 
 /// Spatial size after `n` halvings.

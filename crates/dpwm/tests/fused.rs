@@ -143,3 +143,30 @@ fn conv2d_matches_burn() {
         );
     }
 }
+
+/// The sub-pixel transposed convolution against burn's: `D`'s blocks (a 5×5 bottleneck up, the
+/// last block down to RGB), odd sizes, batches, with and without bias.
+#[test]
+fn conv_transpose2d_matches_burn() {
+    use burn::tensor::module::conv_transpose2d;
+    use burn::tensor::ops::ConvTransposeOptions;
+    let mut rng = Rng::new(10);
+    for (x_dims, c_out, bias) in [
+        ([1, 64, 5, 5], 64, true),
+        ([2, 16, 80, 80], 3, true),
+        ([3, 5, 7, 6], 4, false),
+        ([1, 2, 1, 1], 2, true),
+    ] {
+        let x = tensor(&mut rng, x_dims, 1.0, 0.2);
+        let weight = tensor(&mut rng, [x_dims[1], c_out, 4, 4], 0.3, 0.0);
+        let bias = bias.then(|| {
+            Tensor::<1>::from_data(TensorData::new(values(&mut rng, c_out), [c_out]), &device())
+        });
+        let options = ConvTransposeOptions::new([2, 2], [1, 1], [0, 0], [1, 1], 1);
+        let burn = conv_transpose2d(x.clone(), weight.clone(), bias.clone(), options);
+        let ours = fused::conv_transpose2d(x, weight, bias);
+        assert_eq!(ours.dims(), burn.dims(), "{x_dims:?}");
+        let diff = scaled_diff(ours, burn);
+        assert!(diff < 1e-5, "{x_dims:?} → {c_out}: {diff}");
+    }
+}

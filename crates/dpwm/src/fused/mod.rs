@@ -9,8 +9,10 @@
 
 use burn::nn::GroupNorm;
 use burn::tensor::activation;
-use burn::tensor::ops::ConvOptions;
-use burn::tensor::{Bool, Device, Tensor, TensorData};
+use burn::tensor::{Bool, Device, Tensor};
+
+mod conv;
+pub use conv::{conv_transpose2d, conv2d};
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)
@@ -34,91 +36,33 @@ pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
     let mut data = x.into_data();
     let v = data.as_mut_slice::<f32>().expect("float tensors are f32");
     let per_group = c / groups * plane;
-    for (i, group) in v.chunks_exact_mut(per_group).enumerate() {
-        let n = group.len() as f64;
-        let mean = lane_sum(group, |x| x) / n;
-        let var = lane_sum(group, |x| (x - mean) * (x - mean)) / n;
-        let inv = (1.0 / (var + norm.epsilon).sqrt()) as f32;
-        let mean = mean as f32;
-        let first = (i % groups) * (c / groups);
-        for (j, channel) in group.chunks_exact_mut(plane).enumerate() {
-            let scale = gamma[first + j] * inv;
-            let shift = beta[first + j];
-            for x in channel.iter_mut() {
-                let y = (*x - mean) * scale + shift;
-                *x = y / (1.0 + exp(-y));
+    wide(
+        #[inline(always)]
+        || {
+            for (i, group) in v.chunks_exact_mut(per_group).enumerate() {
+                let n = group.len() as f64;
+                let mean = lane_sum(group, |x| x) / n;
+                let var = lane_sum(group, |x| (x - mean) * (x - mean)) / n;
+                let inv = (1.0 / (var + norm.epsilon).sqrt()) as f32;
+                let mean = mean as f32;
+                let first = (i % groups) * (c / groups);
+                for (j, channel) in group.chunks_exact_mut(plane).enumerate() {
+                    let scale = gamma[first + j] * inv;
+                    let shift = beta[first + j];
+                    for x in channel.iter_mut() {
+                        let y = (*x - mean) * scale + shift;
+                        *x = y / (1.0 + exp(-y));
+                    }
+                }
             }
-        }
-    }
+        },
+    );
     Tensor::from_data(data, &device)
 }
 
 /// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
 pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     map(x, activation::sigmoid, |x| 1.0 / (1.0 + exp(-x)))
-}
-
-/// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
-/// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's
-/// channel-major layout, so the product lands in `[C', H'·W']` as it is, with no transposes
-/// (burn-flex's own path goes through NHWC and writes its output strided: 4× slower on `E`).
-/// Elsewhere burn's `conv2d`, with zero channels appended to an input of fewer than 5 (the RGB
-/// frame): burn-flex convolves those with a direct loop 2.5× slower at stride 2 than its im2col
-/// path, and the zeros change no sum.
-pub fn conv2d(
-    x: Tensor<4>,
-    weight: Tensor<4>,
-    bias: Option<Tensor<1>>,
-    stride: usize,
-    padding: usize,
-) -> Tensor<4> {
-    let device = x.device();
-    let [b, c, h, w] = x.dims();
-    let [c_out, _, k, _] = weight.dims();
-    if !on_cpu_inference(&device) {
-        const MIN_CHANNELS: usize = 5;
-        let (x, weight) = match MIN_CHANNELS.checked_sub(c).filter(|&pad| pad > 0) {
-            Some(pad) => (
-                Tensor::cat(vec![x, Tensor::zeros([b, pad, h, w], &device)], 1),
-                Tensor::cat(vec![weight, Tensor::zeros([c_out, pad, k, k], &device)], 1),
-            ),
-            None => (x, weight),
-        };
-        let options = ConvOptions::new([stride; 2], [padding; 2], [1, 1], 1);
-        return burn::tensor::module::conv2d(x, weight, bias, options);
-    }
-    let out = |n: usize| (n + 2 * padding - k) / stride + 1;
-    let (oh, ow) = (out(h), out(w));
-    let data = x.into_data();
-    let v = data.as_slice::<f32>().expect("float tensors are f32");
-    let mut cols = vec![0f32; b * c * k * k * oh * ow];
-    // Row `(ci, ki, kj)` of sample `bi`: input pixel `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`.
-    for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
-        let (bc, ki, kj) = (row / (k * k), row / k % k, row % k);
-        let src = &v[bc * h * w..][..h * w];
-        // Output columns whose input column lies inside the frame.
-        let x_lo = padding.saturating_sub(kj).div_ceil(stride);
-        let x_hi = ow.min((w + padding).saturating_sub(kj).div_ceil(stride));
-        for (y, dst) in dst.chunks_exact_mut(ow).enumerate() {
-            let Some(iy) = (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) else {
-                continue;
-            };
-            let line = &src[iy * w..][..w];
-            for (x, d) in dst.iter_mut().enumerate().take(x_hi).skip(x_lo) {
-                *d = line[stride * x + kj - padding];
-            }
-        }
-    }
-    let cols = Tensor::<3>::from_data(TensorData::new(cols, [b, c * k * k, oh * ow]), &device);
-    let weight = weight
-        .reshape([1, c_out, c * k * k])
-        .expand([b, c_out, c * k * k]);
-    let y = weight.matmul(cols);
-    let y = match bias {
-        Some(bias) => y + bias.reshape([1, c_out, 1]),
-        None => y,
-    };
-    y.reshape([b, c_out, oh, ow])
 }
 
 /// `softmax(mask(scores / temperature))` over the last axis, where `mask` sets the scores that
@@ -138,21 +82,26 @@ pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature:
     let (heads, rows, s) = (dims[1], dims[2], dims[3]);
     let mut data = scores.into_data();
     let v = data.as_mut_slice::<f32>().expect("float tensors are f32");
-    for (i, row) in v.chunks_exact_mut(s).enumerate() {
-        let (b, q) = (i / (heads * rows), i % rows);
-        let mask = &allowed[(b * rows + q) * s..][..s];
-        for (x, &ok) in row.iter_mut().zip(mask) {
-            *x = if ok { *x / temperature } else { -1.0e9 };
-        }
-        let max = row.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x));
-        for x in row.iter_mut() {
-            *x = exp(*x - max);
-        }
-        let sum = lane_sum(row, |x| x) as f32;
-        for x in row.iter_mut() {
-            *x /= sum;
-        }
-    }
+    wide(
+        #[inline(always)]
+        || {
+            for (i, row) in v.chunks_exact_mut(s).enumerate() {
+                let (b, q) = (i / (heads * rows), i % rows);
+                let mask = &allowed[(b * rows + q) * s..][..s];
+                for (x, &ok) in row.iter_mut().zip(mask) {
+                    *x = if ok { *x / temperature } else { -1.0e9 };
+                }
+                let max = row.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x));
+                for x in row.iter_mut() {
+                    *x = exp(*x - max);
+                }
+                let sum = lane_sum(row, |x| x) as f32;
+                for x in row.iter_mut() {
+                    *x /= sum;
+                }
+            }
+        },
+    );
     Tensor::from_data(data, &device)
 }
 
@@ -174,10 +123,31 @@ fn map<const D: usize>(
         return op(x);
     }
     let mut data = x.into_data();
-    for x in data.as_mut_slice::<f32>().expect("float tensors are f32") {
-        *x = f(*x);
-    }
+    let v = data.as_mut_slice::<f32>().expect("float tensors are f32");
+    wide(
+        #[inline(always)]
+        || v.iter_mut().for_each(|x| *x = f(*x)),
+    );
     Tensor::from_data(data, &device)
+}
+
+/// Runs `f` compiled for AVX-512 where the CPU has it, so the loops above vectorize 16 lanes wide
+/// instead of x86-64's baseline 4 (SSE2): the same IEEE operations (no FMA), so the same bits.
+/// Elsewhere (wasm: simd128 is on at compile time) `f` as it is.
+#[inline(always)]
+fn wide<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx512f")]
+        fn avx512<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F.
+            return unsafe { avx512(f) };
+        }
+    }
+    f()
 }
 
 /// `erfc(z)` to a relative error below 1.2e-7 (the Chebyshev fit `erfcc` of Numerical Recipes,
@@ -208,6 +178,7 @@ fn erfc(z: f32) -> f32 {
 
 /// `Σ f(x)` over `xs` in f64, in 8 running sums so the loop vectorizes (one running sum is a
 /// chain the compiler must keep in order). f64: a group holds up to 51,200 values.
+#[inline(always)]
 fn lane_sum(xs: &[f32], f: impl Fn(f64) -> f64) -> f64 {
     const LANES: usize = 8;
     let mut acc = [0.0f64; LANES];

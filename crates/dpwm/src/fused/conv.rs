@@ -1,0 +1,156 @@
+//! The convolutions of `E` and `D` on burn-flex inference: im2col in the input's channel-major
+//! layout and one matrix product each, so every product lands in `[C', H'·W']` as it is.
+
+use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
+use burn::tensor::{Tensor, TensorData};
+
+use super::{on_cpu_inference, wide};
+
+/// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
+/// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's
+/// channel-major layout, so the product lands in `[C', H'·W']` as it is, with no transposes
+/// (burn-flex's own path goes through NHWC and writes its output strided: 4× slower on `E`).
+/// Elsewhere burn's `conv2d`, with zero channels appended to an input of fewer than 5 (the RGB
+/// frame): burn-flex convolves those with a direct loop 2.5× slower at stride 2 than its im2col
+/// path, and the zeros change no sum.
+pub fn conv2d(
+    x: Tensor<4>,
+    weight: Tensor<4>,
+    bias: Option<Tensor<1>>,
+    stride: usize,
+    padding: usize,
+) -> Tensor<4> {
+    let device = x.device();
+    let [b, c, h, w] = x.dims();
+    let [c_out, _, k, _] = weight.dims();
+    if !on_cpu_inference(&device) {
+        const MIN_CHANNELS: usize = 5;
+        let (x, weight) = match MIN_CHANNELS.checked_sub(c).filter(|&pad| pad > 0) {
+            Some(pad) => (
+                Tensor::cat(vec![x, Tensor::zeros([b, pad, h, w], &device)], 1),
+                Tensor::cat(vec![weight, Tensor::zeros([c_out, pad, k, k], &device)], 1),
+            ),
+            None => (x, weight),
+        };
+        let options = ConvOptions::new([stride; 2], [padding; 2], [1, 1], 1);
+        return burn::tensor::module::conv2d(x, weight, bias, options);
+    }
+    let out = |n: usize| (n + 2 * padding - k) / stride + 1;
+    let (oh, ow) = (out(h), out(w));
+    let data = x.into_data();
+    let v = data.as_slice::<f32>().expect("float tensors are f32");
+    let mut cols = vec![0f32; b * c * k * k * oh * ow];
+    // Row `(ci, ki, kj)` of sample `bi`: input pixel `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`.
+    for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
+        let (bc, ki, kj) = (row / (k * k), row / k % k, row % k);
+        let src = &v[bc * h * w..][..h * w];
+        // Output columns whose input column lies inside the frame.
+        let x_lo = padding.saturating_sub(kj).div_ceil(stride);
+        let x_hi = ow.min((w + padding).saturating_sub(kj).div_ceil(stride));
+        for (y, dst) in dst.chunks_exact_mut(ow).enumerate() {
+            let Some(iy) = (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) else {
+                continue;
+            };
+            let line = &src[iy * w..][..w];
+            for (x, d) in dst.iter_mut().enumerate().take(x_hi).skip(x_lo) {
+                *d = line[stride * x + kj - padding];
+            }
+        }
+    }
+    let cols = Tensor::<3>::from_data(TensorData::new(cols, [b, c * k * k, oh * ow]), &device);
+    let weight = weight
+        .reshape([1, c_out, c * k * k])
+        .expand([b, c_out, c * k * k]);
+    let y = weight.matmul(cols);
+    let y = match bias {
+        Some(bias) => y + bias.reshape([1, c_out, 1]),
+        None => y,
+    };
+    y.reshape([b, c_out, oh, ow])
+}
+
+/// `conv_transpose2d(x, weight) + bias` for the blocks of `D`: `[B, C, H, W]` by `[C, C', 4, 4]`,
+/// stride 2, padding 1, to `[B, C', 2H, 2W]`. One product per sample gives every tap's
+/// contribution, `P = Wᵀ·x` (`C'·16 × H·W`); output pixel `(2y + a, 2x + b)` then gathers the four
+/// taps `k_y ≡ a + 1`, `k_x ≡ b + 1 (mod 2)` (as `o = 2i − 1 + k`), each from `P` at the input
+/// pixel it came from. (burn-flex scatters all 16 taps back instead, 4× slower on `D`.)
+/// Other devices, autodiff and other kernels: burn's `conv_transpose2d`.
+pub fn conv_transpose2d(x: Tensor<4>, weight: Tensor<4>, bias: Option<Tensor<1>>) -> Tensor<4> {
+    let device = x.device();
+    let [b, c, h, w] = x.dims();
+    let [_, c_out, kh, kw] = weight.dims();
+    if !on_cpu_inference(&device) || (kh, kw) != (4, 4) {
+        let options = ConvTransposeOptions::new([2, 2], [1, 1], [0, 0], [1, 1], 1);
+        return burn::tensor::module::conv_transpose2d(x, weight, bias, options);
+    }
+    let plane = h * w;
+    let weight = weight.reshape([c, c_out * 16]).transpose();
+    let bias: Vec<f32> = match bias {
+        Some(bias) => bias
+            .into_data()
+            .try_into_vec()
+            .expect("float tensors are f32"),
+        None => vec![0.0; c_out],
+    };
+    let mut out = vec![0f32; b * c_out * 4 * plane];
+    // Sample by sample, so `P` (`C'·16 × H·W`) stays in cache for the gathers.
+    for (bi, sample) in out.chunks_exact_mut(c_out * 4 * plane).enumerate() {
+        let x = x.clone().slice(bi..bi + 1).reshape([c, plane]);
+        let p = weight.clone().matmul(x).into_data();
+        let p = p.as_slice::<f32>().expect("float tensors are f32");
+        let mut halves = vec![0f32; 2 * w];
+        wide(
+            #[inline(always)]
+            || {
+                for (co, dst) in sample.chunks_exact_mut(4 * plane).enumerate() {
+                    // Tap `t` of output channel `co` is row `co·16 + t` of `P`.
+                    let planes = &p[co * 16 * plane..][..16 * plane];
+                    for (oy, line) in dst.chunks_exact_mut(2 * w).enumerate() {
+                        output_row(line, planes, oy, [h, w], bias[co], &mut halves);
+                    }
+                }
+            },
+        );
+    }
+    Tensor::from_data(TensorData::new(out, [b, c_out, 2 * h, 2 * w]), &device)
+}
+
+/// `(k, input offset)` of the two taps of [`conv_transpose2d`] that reach output parity 0 and 1,
+/// per axis.
+const TAPS: [[(usize, isize); 2]; 2] = [[(1, 0), (3, -1)], [(0, 1), (2, 0)]];
+
+/// Row `oy` of one output channel of [`conv_transpose2d`] from its 16 tap planes (`H·W` each):
+/// the even and the odd columns summed apart in `halves` (contiguous adds), then interleaved.
+#[inline(always)]
+fn output_row(
+    line: &mut [f32],
+    planes: &[f32],
+    oy: usize,
+    [h, w]: [usize; 2],
+    bias: f32,
+    halves: &mut [f32],
+) {
+    halves.fill(bias);
+    let (even, odd) = halves.split_at_mut(w);
+    for &(ky, dy) in &TAPS[oy % 2] {
+        let Some(iy) = (oy / 2).checked_add_signed(dy).filter(|&iy| iy < h) else {
+            continue;
+        };
+        for (half, taps_x) in [&mut *even, &mut *odd].into_iter().zip(&TAPS) {
+            for &(kx, dx) in taps_x {
+                let src = &planes[(ky * 4 + kx) * h * w + iy * w..][..w];
+                // Output column `2x + parity` takes input column `x + dx`.
+                let (dst, src) = match dx {
+                    0 => (&mut half[..], src),
+                    1 => (&mut half[..w - 1], &src[1..]),
+                    _ => (&mut half[1..], &src[..w - 1]),
+                };
+                dst.iter_mut().zip(src).for_each(|(d, s)| *d += s);
+            }
+        }
+    }
+    for (pair, (&e, &o)) in line.chunks_exact_mut(2).zip(even.iter().zip(odd.iter())) {
+        pair[0] = e;
+        pair[1] = o;
+    }
+}
