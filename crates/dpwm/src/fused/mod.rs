@@ -3,8 +3,9 @@
 //! burn-flex runs `SiLU(GroupNorm(x))` as ten element-wise passes, each with its own allocation,
 //! and takes `exp` from the scalar `expf`; on the pixel model that is most of a frame. Here the
 //! values come out of the tensor once, the statistics take two passes and the output one, and
-//! `exp` is a branch-free polynomial that the compiler vectorizes (AVX natively, simd128 in wasm).
-//! Only burn-flex without autodiff takes this path; training and other devices run burn's ops, and
+//! `exp` is a branch-free polynomial that the compiler vectorizes (AVX-512 natively where the CPU
+//! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`. Only
+//! burn-flex without autodiff takes this path; training and other devices run burn's ops, and
 //! `tests/fused.rs` holds the two to the same numbers.
 
 use burn::nn::GroupNorm;
