@@ -40,40 +40,54 @@ pub fn conv2d(
     let data = x.into_data();
     let v = data.as_slice::<f32>().expect("float tensors are f32");
     let weight = weight.reshape([c_out, c * k * k]);
-    let mut cols = vec![0f32; c * k * k * oh * ow];
-    let mut out = Vec::with_capacity(b * c_out * oh * ow);
     // Sample by sample, so the columns stay small: `C·k·k × H'·W'`.
-    for sample in v.chunks_exact(c * h * w) {
-        // Row `(ci, ki, kj)`: input pixel `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`.
-        for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
-            let (ci, ki, kj) = (row / (k * k), row / k % k, row % k);
-            let src = &sample[ci * h * w..][..h * w];
-            // Output columns whose input column lies inside the frame.
-            let x_lo = padding.saturating_sub(kj).div_ceil(stride);
-            let x_hi = ow.min((w + padding).saturating_sub(kj).div_ceil(stride));
-            for (y, dst) in dst.chunks_exact_mut(ow).enumerate() {
-                match (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) {
-                    Some(iy) => {
-                        let line = &src[iy * w..][..w];
-                        for (x, d) in dst.iter_mut().enumerate().take(x_hi).skip(x_lo) {
-                            *d = line[stride * x + kj - padding];
-                        }
-                    }
-                    None => dst.fill(0.0),
-                }
-            }
-        }
-        let cols =
-            Tensor::<2>::from_data(TensorData::new(cols.clone(), [c * k * k, oh * ow]), &device);
-        let y = weight.clone().matmul(cols).into_data();
-        out.extend_from_slice(y.as_slice::<f32>().expect("float tensors are f32"));
-    }
-    let y = Tensor::<3>::from_data(TensorData::new(out, [b, c_out, oh * ow]), &device);
+    let mut ys: Vec<Tensor<2>> = v
+        .chunks_exact(c * h * w)
+        .map(|sample| {
+            let cols = im2col(sample, [c, h, w], [oh, ow], k, stride, padding);
+            let cols = Tensor::from_data(TensorData::new(cols, [c * k * k, oh * ow]), &device);
+            weight.clone().matmul(cols)
+        })
+        .collect();
+    let y: Tensor<3> = match b {
+        1 => ys.remove(0).unsqueeze(),
+        _ => Tensor::stack(ys, 0),
+    };
     let y = match bias {
         Some(bias) => y + bias.reshape([1, c_out, 1]),
         None => y,
     };
     y.reshape([b, c_out, oh, ow])
+}
+
+/// The columns of one sample for [`conv2d`]: row `(ci, ki, kj)` holds input pixel
+/// `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`, zero outside the frame.
+fn im2col(
+    sample: &[f32],
+    [c, h, w]: [usize; 3],
+    [oh, ow]: [usize; 2],
+    k: usize,
+    stride: usize,
+    padding: usize,
+) -> Vec<f32> {
+    let mut cols = vec![0f32; c * k * k * oh * ow];
+    for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
+        let (ci, ki, kj) = (row / (k * k), row / k % k, row % k);
+        let src = &sample[ci * h * w..][..h * w];
+        // Output columns whose input column lies inside the frame.
+        let x_lo = padding.saturating_sub(kj).div_ceil(stride);
+        let x_hi = ow.min((w + padding).saturating_sub(kj).div_ceil(stride));
+        for (y, dst) in dst.chunks_exact_mut(ow).enumerate() {
+            let Some(iy) = (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) else {
+                continue;
+            };
+            let line = &src[iy * w..][..w];
+            for (x, d) in dst.iter_mut().enumerate().take(x_hi).skip(x_lo) {
+                *d = line[stride * x + kj - padding];
+            }
+        }
+    }
+    cols
 }
 
 /// `conv_transpose2d(x, weight) + bias` for the blocks of `D`: `[B, C, H, W]` by `[C, C', 4, 4]`,
