@@ -72,3 +72,4 @@ bench-smoke: pkg bench-models
 	cargo bench -p dpwm --bench predict -- --test
 	cargo bench -p dpwm-trainer --bench train_step -- --test
 	node benches/node/predict.mjs --reps 1 --warmup-ms 0 $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
+	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg $(BENCH)/pong-cpu-small.safetensors

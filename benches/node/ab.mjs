@@ -1,0 +1,53 @@
+// Two builds of the npm package side by side in one Node process, calls alternating, so a noisy
+// machine slows both alike (docs/benchmarks.md):
+//   node benches/node/ab.mjs [--reps N] [--warmup-ms MS] PKG_A PKG_B [PONG.safetensors]
+// Prints, per Pong call, the median ms of each package and B / A. `--reps 1 --warmup-ms 0` is
+// the smoke run of `make bench-smoke`.
+import { readFile } from "node:fs/promises";
+import { resolve } from "node:path";
+import { pathToFileURL } from "node:url";
+
+const args = process.argv.slice(2);
+const option = (name, fallback) => {
+  const at = args.indexOf(name);
+  return at >= 0 ? Number(args.splice(at, 2)[1]) : fallback;
+};
+const reps = option("--reps", 41);
+const warmupMs = option("--warmup-ms", 3000);
+const [pkgA, pkgB, weights = new URL("../../www/assets/pong.safetensors", import.meta.url).pathname] = args;
+const bytes = await readFile(weights);
+const load = async (pkg) => {
+  const m = await import(pathToFileURL(resolve(pkg, "dpwm.js")));
+  await m.default({ module_or_path: await readFile(resolve(pkg, "dpwm_bg.wasm")) });
+  return m.WorldModel.fromBytes(bytes);
+};
+const [A, B] = [await load(pkgA), await load(pkgB)];
+const { height, width } = A.info.obsSpace;
+const frame = new Uint8Array(height * width * 3).fill(40);
+const actions = (k) => Uint8Array.from({ length: k }, (_, i) => i % 4);
+const [a16, a150, a70] = [actions(16), actions(150), actions(70)];
+const [sA, sB] = [A.encode(frame), B.encode(frame)];
+const cases = {
+  "predict 1 frame, K=16": (m) => m.predict(frame, a16),
+  "predictEncoded 1 frame, K=16": (m, s) => m.predictEncoded(s, a16),
+  "predictEncoded 1 frame, K=150": (m, s) => m.predictEncoded(s, a150),
+  "predictPrefixes 70 frames": (m) => m.predictPrefixes(frame, a70),
+};
+const median = (x) => x.sort((p, q) => p - q)[x.length >> 1];
+console.log(`| call | A ms (${pkgA}) | B ms (${pkgB}) | B / A |\n|---|---:|---:|---:|`);
+for (const [name, f] of Object.entries(cases)) {
+  const n = name.includes("Prefixes") ? Math.min(reps, 9) : reps;
+  const until = performance.now() + warmupMs;
+  while (performance.now() < until) (f(A, sA), f(B, sB));
+  const [ta, tb] = [[], []];
+  for (let i = 0; i < n; i++) {
+    let t = performance.now();
+    f(A, sA);
+    ta.push(performance.now() - t);
+    t = performance.now();
+    f(B, sB);
+    tb.push(performance.now() - t);
+  }
+  const [ma, mb] = [median(ta), median(tb)];
+  console.log(`| ${name} | ${ma.toFixed(2)} | ${mb.toFixed(2)} | ${(mb / ma).toFixed(2)} |`);
+}
