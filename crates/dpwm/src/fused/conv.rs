@@ -1,5 +1,6 @@
-//! The convolutions of `E` and `D` on burn-flex inference: im2col in the input's channel-major
-//! layout and one matrix product each, so every product lands in `[C', H'·W']` as it is.
+//! The convolutions of `E` and `D` on burn-flex inference: one matrix product per sample each,
+//! with im2col in the input's channel-major layout before it (`E`) or a gather of the taps after
+//! it (`D`), with none of burn-flex's NHWC copies, strided writes or col2im scatter.
 
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{Tensor, TensorData};
