@@ -220,15 +220,8 @@ impl Model {
         Ok((self.observations(obs, actions.len())?, batch))
     }
 
-    /// `b` sequences, validated, as a batch.
+    /// At least one sequence, validated, as a batch (`ActionBatch::new` refuses an empty one).
     fn actions(&self, actions: &[&[f32]]) -> Result<ActionBatch> {
-        if actions.is_empty() {
-            return Err(Error::Shape {
-                what: "action batch".into(),
-                expected: "at least one sequence".into(),
-                got: "0".into(),
-            });
-        }
         let space = self.config().actions();
         let batch = ActionBatch::new(space, actions, &self.device)?;
         batch.check(space, MAX_HORIZON)?;
