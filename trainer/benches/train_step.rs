@@ -1,5 +1,6 @@
 //! Training throughput (samples/s) of one optimizer step — forward, backward, Adam — for the DPWM
-//! state model on cheetah-run shapes, K ~ U{1..100}, per preset and CPU backend.
+//! state model on cheetah-run shapes, K ~ U{1..100}, per preset, CPU backend and number of shards
+//! (the batch's parallel parts; rayon's threads: `RAYON_NUM_THREADS`).
 //! `cargo bench -p dpwm-trainer --bench train_step [--features ndarray]`; figures in docs/benchmarks.md.
 
 use burn::tensor::{Device, Tensor, TensorData};
@@ -9,8 +10,8 @@ use dpwm::{ActionBatch, ActionSpace, ModelConfig, Network};
 use dpwm_trainer::optim::Adam;
 use dpwm_trainer::train::{Part, train_step};
 
-/// A batch in the trainer's 4 parts of similar K (as `train::parts` cuts it).
-fn inputs(device: &Device, batch: usize) -> Vec<Part> {
+/// A batch dealt into `shards` shards of 4 parts of similar K each (as `train::shards` cuts it).
+fn inputs(device: &Device, batch: usize, shards: usize) -> Vec<Vec<Part>> {
     let mut rng = Rng::new(1);
     let mut seqs: Vec<Vec<f32>> = (0..batch)
         .map(|_| {
@@ -24,16 +25,22 @@ fn inputs(device: &Device, batch: usize) -> Vec<Part> {
         let v: Vec<f32> = (0..n * 18).map(|_| rng.normal() as f32).collect();
         Tensor::from_data(TensorData::new(v, [n, 18]), device)
     };
-    seqs.chunks(batch.div_ceil(4))
-        .map(|chunk| {
-            let refs: Vec<&[f32]> = chunk.iter().map(Vec::as_slice).collect();
-            let actions =
-                ActionBatch::new(ActionSpace::Continuous { dim: 6 }, &refs, device).unwrap();
-            Part {
-                obs: values(chunk.len()),
-                actions,
-                target: values(chunk.len()),
-            }
+    (0..shards)
+        .map(|s| {
+            let mine: Vec<&Vec<f32>> = seqs.iter().skip(s).step_by(shards).collect();
+            mine.chunks(mine.len().div_ceil(4))
+                .map(|chunk| {
+                    let refs: Vec<&[f32]> = chunk.iter().map(|v| v.as_slice()).collect();
+                    let actions =
+                        ActionBatch::new(ActionSpace::Continuous { dim: 6 }, &refs, device)
+                            .unwrap();
+                    Part {
+                        obs: values(chunk.len()),
+                        actions,
+                        target: values(chunk.len()),
+                    }
+                })
+                .collect()
         })
         .collect()
 }
@@ -48,20 +55,23 @@ fn bench(c: &mut Criterion) {
             continue; // GPU backends are not measured on this machine
         }
         for (preset, batch) in [("cpu-small", 64), ("paper", 256)] {
-            let device = dpwm_trainer::backend::device(backend).unwrap().autodiff();
-            let config = ModelConfig::preset("dpwm", preset, "cheetah-run").unwrap();
-            let mut net = Some(Network::new(&config, 0, &device).unwrap());
-            let mut adam = Adam::default();
-            let parts = inputs(&device, batch);
-            group.throughput(Throughput::Elements(batch as u64));
-            group.bench_function(format!("{backend}/{preset}/batch{batch}"), |b| {
-                b.iter(|| {
-                    let (n, loss, _) =
-                        train_step(net.take().unwrap(), &mut adam, &parts, 3e-4, 1.0);
-                    net = Some(n);
-                    loss
-                })
-            });
+            for shards in [1, 2] {
+                let device = dpwm_trainer::backend::device(backend).unwrap().autodiff();
+                let config = ModelConfig::preset("dpwm", preset, "cheetah-run").unwrap();
+                let mut net = Some(Network::new(&config, 0, &device).unwrap());
+                let mut adam = Adam::default();
+                let parts = inputs(&device, batch, shards);
+                let name = format!("{backend}/{preset}/batch{batch}/shards{shards}");
+                group.throughput(Throughput::Elements(batch as u64));
+                group.bench_function(name, |b| {
+                    b.iter(|| {
+                        let (n, loss, _) =
+                            train_step(net.take().unwrap(), &mut adam, &parts, 0, 3e-4, 1.0);
+                        net = Some(n);
+                        loss
+                    })
+                });
+            }
         }
     }
     group.finish();

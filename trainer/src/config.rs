@@ -57,6 +57,9 @@ pub struct TrainConfig {
     pub checkpoint_every: u64,
     /// Parts of similar K a batch is cut into (padding saving only; the loss is unchanged).
     pub buckets: usize,
+    /// Shards a batch is split into, each differentiated on its own thread where there is one
+    /// (see `train::train_step`). The numbers depend on `shards`, not on the thread count.
+    pub shards: usize,
     /// Weights file to start from instead of a fresh init (fine-tuning; fresh Adam moments). Its
     /// model config and normalization must be this run's.
     pub init: Option<PathBuf>,
@@ -75,6 +78,7 @@ impl Default for TrainConfig {
             seed: 0,
             checkpoint_every: 200,
             buckets: 4,
+            shards: 2,
             init: None,
         }
     }

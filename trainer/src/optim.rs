@@ -38,26 +38,74 @@ impl Default for Adam {
     }
 }
 
-struct SquaredNorm<'a> {
+/// Gradients by parameter path, flattened: one batch's, or the sum of its shards' (each shard
+/// differentiates its own fork of the network, so burn's [`Gradients`] of two shards are keyed by
+/// different tensors; the path is what they share).
+#[derive(Default)]
+pub struct Grads(BTreeMap<String, Tensor<1>>);
+
+struct Collect<'a> {
     grads: &'a Gradients,
-    total: Option<Tensor<1>>,
+    out: &'a mut Grads,
+    path: Vec<String>,
 }
 
-impl ModuleVisitor for SquaredNorm<'_> {
+impl ModuleVisitor for Collect<'_> {
+    fn enter_module(&mut self, name: &str, _: &str) {
+        self.path.push(name.to_string());
+    }
+    fn exit_module(&mut self, _: &str, _: &str) {
+        self.path.pop();
+    }
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         if let Some(g) = param.val().grad(self.grads) {
-            let sq = g.powi_scalar(2).sum();
-            self.total = Some(match self.total.take() {
-                Some(t) => t + sq,
-                None => sq,
-            });
+            let n: usize = g.dims().iter().product();
+            self.out.0.insert(self.path.join("."), g.reshape([n]));
         }
+    }
+}
+
+impl Grads {
+    /// The gradients `grads` holds for `module`'s parameters.
+    pub fn of<M: Module>(module: &M, grads: &Gradients) -> Self {
+        let mut out = Grads::default();
+        module.visit(&mut Collect {
+            grads,
+            out: &mut out,
+            path: vec![],
+        });
+        out
+    }
+
+    /// The global L2 norm (PyTorch's `clip_grad_norm_` measure).
+    pub fn norm(&self) -> f64 {
+        self.0
+            .values()
+            .map(|g| g.clone().powi_scalar(2).sum())
+            .reduce(|a, b| a + b)
+            .map_or(0.0, |t| (t.into_scalar::<f32>() as f64).sqrt())
+    }
+}
+
+/// Parameter by parameter (a step's shards).
+impl std::ops::Add for Grads {
+    type Output = Grads;
+
+    fn add(mut self, other: Grads) -> Grads {
+        for (key, g) in other.0 {
+            let sum = match self.0.remove(&key) {
+                Some(mine) => mine + g,
+                None => g,
+            };
+            self.0.insert(key, sum);
+        }
+        self
     }
 }
 
 struct Update<'a> {
     adam: &'a mut Adam,
-    grads: &'a Gradients,
+    grads: &'a Grads,
     lr: f64,
     scale: f64,
     path: Vec<String>,
@@ -72,14 +120,13 @@ impl ModuleMapper for Update<'_> {
     }
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         let (id, tensor, mapper) = param.consume();
-        let Some(grad) = tensor.grad(self.grads) else {
+        let key = self.path.join(".");
+        let Some(grad) = self.grads.0.get(&key) else {
             return Param::from_mapped_value(id, tensor, mapper);
         };
         let dims = tensor.dims();
-        let n: usize = dims.iter().product();
-        let g = grad.reshape([n]) * self.scale;
+        let g = grad.clone() * self.scale;
         let a = &mut *self.adam;
-        let key = self.path.join(".");
         let (m, v) = match a.moments.remove(&key) {
             Some((m, v)) => (
                 m * a.beta1 + g.clone() * (1.0 - a.beta1),
@@ -103,18 +150,8 @@ impl ModuleMapper for Update<'_> {
 impl Adam {
     /// One update of `module` from `grads`, after scaling the gradients so that their global
     /// norm is at most `clip`. Returns the module and the norm before clipping.
-    pub fn step<M: Module>(
-        &mut self,
-        module: M,
-        grads: &Gradients,
-        lr: f64,
-        clip: f64,
-    ) -> (M, f64) {
-        let mut norm = SquaredNorm { grads, total: None };
-        module.visit(&mut norm);
-        let norm = norm
-            .total
-            .map_or(0.0, |t| (t.into_scalar::<f32>() as f64).sqrt());
+    pub fn step<M: Module>(&mut self, module: M, grads: &Grads, lr: f64, clip: f64) -> (M, f64) {
+        let norm = grads.norm();
         // PyTorch's clip_grad_norm_: scale by clip / (norm + 1e-6) when that is below 1.
         let scale = (clip / (norm + 1e-6)).min(1.0);
         self.t += 1;

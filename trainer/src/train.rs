@@ -3,8 +3,8 @@
 //!
 //! Each step's randomness (windows, K, dropout) is drawn from `(seed, step)` alone, so a run
 //! resumed from a checkpoint (weights, Adam moments, step) continues bit for bit. Dropout draws
-//! from burn's CPU RNG, which is global to the process: this holds for one training at a time
-//! per process (as `dpwm train` runs), not for two trainings on two threads.
+//! from per-thread streams seeded per step and shard, so it also holds with any number of
+//! threads and for trainings side by side in one process.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -16,12 +16,13 @@ use burn::tensor::{Device, Tensor};
 use dpwm::init::Rng;
 use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, WorldModel};
 use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 
 use crate::checkpoint;
 use crate::config::RunConfig;
 use crate::data::Dataset;
 use crate::eval::{EvalResult, evaluate};
-use crate::optim::{Adam, cosine_lr};
+use crate::optim::{Adam, Grads, cosine_lr};
 use crate::report::write_run;
 use crate::windows::{Window, batch, sample_k, sample_window};
 
@@ -33,32 +34,52 @@ pub fn step_seed(seed: u64, step: u64) -> u64 {
 /// One optimizer step on the endpoint MSE (Eq. `eq:k_step_loss`, in normalized space): returns
 /// the updated network, the loss and the gradient norm before clipping.
 ///
-/// The batch comes in parts of similar `K` (see [`parts`]): each part is padded only to its own
-/// longest sequence, and the loss is the mean over all parts, so the result is the full batch's.
+/// The batch comes in shards, each in parts of similar `K` (see [`shards`]). Every shard runs
+/// forward and backward on its own fork of `net`, in parallel where rayon has threads, with the
+/// dropout stream `seed + shard index`; the gradients are summed in shard order. The loss is the
+/// mean over all parts of all shards, so the result is the full batch's and does not depend on
+/// the number of threads.
 pub fn train_step(
     net: Network,
     adam: &mut Adam,
-    parts: &[Part],
+    shards: &[Vec<Part>],
+    seed: u64,
     lr: f64,
     clip: f64,
 ) -> (Network, f32, f64) {
-    let n: usize = parts
+    let n: usize = shards
         .iter()
+        .flatten()
         .map(|p| p.target.dims().iter().product::<usize>())
         .sum();
-    let loss = parts
-        .iter()
-        .map(|p| {
-            (net.forward(p.obs.clone(), &p.actions) - p.target.clone())
-                .powi_scalar(2)
-                .sum()
+    let device = net.devices()[0].clone();
+    let results: Vec<(Grads, f32)> = shards
+        .par_iter()
+        .enumerate()
+        .map(|(i, parts)| {
+            dpwm::dropout::with_seed(seed.wrapping_add(i as u64), || {
+                let fork = net.clone().fork(&device);
+                let loss = parts
+                    .iter()
+                    .map(|p| {
+                        (fork.forward(p.obs.clone(), &p.actions) - p.target.clone())
+                            .powi_scalar(2)
+                            .sum()
+                    })
+                    .reduce(|a, b| a + b)
+                    .expect("a shard has at least one part")
+                    / n as f64;
+                let grads = Grads::of(&fork, &loss.backward());
+                (grads, loss.into_scalar::<f32>())
+            })
         })
-        .reduce(|a, b| a + b)
-        .expect("a batch has at least one part")
-        / n as f64;
-    let grads = loss.backward();
+        .collect();
+    let (grads, loss) = results
+        .into_iter()
+        .reduce(|(g, l), (h, m)| (g + h, l + m))
+        .expect("a batch has at least one shard");
     let (net, grad_norm) = adam.step(net, &grads, lr, clip);
-    (net, loss.into_scalar::<f32>(), grad_norm)
+    (net, loss, grad_norm)
 }
 
 /// Normalized start observations, actions and normalized endpoint targets of some samples.
@@ -68,38 +89,52 @@ pub struct Part {
     pub target: Tensor<2>,
 }
 
-/// Sorts `windows` by `K` and cuts them into `buckets` parts of similar length, so that short
+/// Deals `windows`, sorted by `K`, into `shards` shards of equal size and like `K` (window `i`
+/// to shard `i mod shards`), and cuts each into `buckets` parts of similar length, so that short
 /// sequences are not padded to the batch's longest (same loss, less compute).
-pub fn parts(
+pub fn shards(
     data: &Dataset,
     mut windows: Vec<Window>,
+    shards: usize,
     buckets: usize,
     normalizer: Option<&Normalizer>,
     device: &Device,
-) -> Vec<Part> {
+) -> Vec<Vec<Part>> {
     windows.sort_by_key(|w| w.k);
-    let size = windows.len().div_ceil(buckets.max(1));
-    windows
-        .chunks(size)
-        .map(|chunk| {
-            let b = batch(
-                &data.train,
-                chunk,
-                data.obs_space,
-                data.action_space,
-                device,
-            );
-            let (obs, target) = match normalizer {
-                Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
-                None => (b.obs, b.target),
-            };
-            Part {
-                obs,
-                actions: b.actions,
-                target,
-            }
+    let shards = shards.clamp(1, windows.len().max(1));
+    (0..shards)
+        .map(|s| {
+            let mine: Vec<Window> = windows.iter().skip(s).step_by(shards).cloned().collect();
+            let size = mine.len().div_ceil(buckets.max(1));
+            mine.chunks(size)
+                .map(|chunk| part(data, chunk, normalizer, device))
+                .collect()
         })
         .collect()
+}
+
+fn part(
+    data: &Dataset,
+    windows: &[Window],
+    normalizer: Option<&Normalizer>,
+    device: &Device,
+) -> Part {
+    let b = batch(
+        &data.train,
+        windows,
+        data.obs_space,
+        data.action_space,
+        device,
+    );
+    let (obs, target) = match normalizer {
+        Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
+        None => (b.obs, b.target),
+    };
+    Part {
+        obs,
+        actions: b.actions,
+        target,
+    }
 }
 
 pub struct Trained {
@@ -165,7 +200,6 @@ pub fn train(
     let clock = Instant::now();
     for step in start..end {
         let seed = step_seed(t.seed, step);
-        dpwm::dropout::seed(seed);
         let mut rng = Rng::new(seed);
         let windows: Vec<Window> = (0..t.batch)
             .map(|_| {
@@ -174,9 +208,16 @@ pub fn train(
                     .with_context(|| format!("no training episode is longer than K = {k} steps"))
             })
             .collect::<Result<_>>()?;
-        let parts = parts(data, windows, t.buckets, normalizer.as_ref(), &device);
+        let shards = shards(
+            data,
+            windows,
+            t.shards,
+            t.buckets,
+            normalizer.as_ref(),
+            &device,
+        );
         let lr = cosine_lr(step, t.steps, t.lr, t.lr_min);
-        let (updated, loss, grad_norm) = train_step(net, &mut adam, &parts, lr, t.clip);
+        let (updated, loss, grad_norm) = train_step(net, &mut adam, &shards, seed, lr, t.clip);
         net = updated;
         let rate = ((step - start + 1) as usize * t.batch) as f64 / clock.elapsed().as_secs_f64();
         writeln!(metrics, "{},{loss},{lr},{grad_norm},{rate:.1}", step + 1)?;

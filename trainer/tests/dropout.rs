@@ -1,5 +1,5 @@
 //! Dropout (`dpwm::dropout`, active in training): PyTorch's semantics on an autodiff device,
-//! the identity elsewhere, from a per-thread stream set by `dropout::seed`.
+//! the identity elsewhere, from a per-thread stream scoped by `dropout::with_seed`.
 
 use burn::tensor::{Device, Tensor};
 use dpwm::dropout::{self, Dropout};
@@ -10,9 +10,12 @@ fn values(x: Tensor<1>) -> Vec<f32> {
     x.into_data().try_to_vec::<f32>().unwrap()
 }
 
+fn mask(device: &Device, n: usize) -> Vec<f32> {
+    values(Dropout::new(0.1).forward(Tensor::ones([n], device)))
+}
+
 fn dropped(device: &Device, seed: u64) -> Vec<f32> {
-    dropout::seed(seed);
-    values(Dropout::new(0.1).forward(Tensor::ones([N], device)))
+    dropout::with_seed(seed, || mask(device, N))
 }
 
 #[test]
@@ -29,9 +32,8 @@ fn drops_p_of_the_elements_and_scales_the_rest() {
 #[test]
 fn the_gradient_is_the_mask() {
     let device = Device::flex().autodiff();
-    dropout::seed(5);
     let x = Tensor::<1>::ones([N], &device).require_grad();
-    let y = Dropout::new(0.1).forward(x.clone());
+    let y = dropout::with_seed(5, || Dropout::new(0.1).forward(x.clone()));
     let grads = y.clone().sum().backward();
     let grad = x.grad(&grads).expect("x takes part in the graph");
     assert_eq!(values(Tensor::from_inner(grad)), values(y));
@@ -62,4 +64,17 @@ fn each_thread_has_its_own_stream() {
             "thread {i} kept its own seed"
         );
     }
+}
+
+#[test]
+fn a_nested_stream_gives_the_outer_one_back_where_it_was() {
+    let device = Device::flex().autodiff();
+    let plain = dropout::with_seed(9, || [mask(&device, 1000), mask(&device, 1000)]);
+    let interrupted = dropout::with_seed(9, || {
+        let first = mask(&device, 1000);
+        let inner = dropout::with_seed(10, || mask(&device, 1000));
+        assert_ne!(inner, first, "the inner scope draws from its own seed");
+        [first, mask(&device, 1000)]
+    });
+    assert_eq!(plain, interrupted);
 }

@@ -13,7 +13,7 @@ fn flex() -> burn::tensor::Device {
 }
 
 mod common;
-use common::{collect_random, tmp, training_lock};
+use common::{collect_random, tmp};
 
 fn dataset(name: &str) -> Dataset {
     let out = tmp(name);
@@ -71,7 +71,6 @@ fn tiny(data: &Dataset, kind: &str, k_max: usize, steps: u64) -> RunConfig {
 
 #[test]
 fn resumed_run_matches_uninterrupted_run_bit_for_bit() {
-    let _lock = training_lock();
     let data = dataset("resume");
     let c = tiny(&data, "dpwm", 50, 8);
     let (a, b) = (tmp("run-a"), tmp("run-b"));
@@ -110,7 +109,6 @@ fn resumed_run_matches_uninterrupted_run_bit_for_bit() {
 
 #[test]
 fn baselines_train_and_evaluate() {
-    let _lock = training_lock();
     let data = dataset("baselines");
     for (kind, k_max) in [("one_step", 1), ("adm", 3)] {
         let c = tiny(&data, kind, k_max, 4);
@@ -133,7 +131,6 @@ fn baselines_train_and_evaluate() {
 
 #[test]
 fn training_lowers_the_endpoint_loss() {
-    let _lock = training_lock();
     let data = dataset("learn");
     let c = RunConfig {
         train: TrainConfig {
@@ -191,7 +188,6 @@ fn bad_configs_name_the_field() {
 
 #[test]
 fn fine_tuning_starts_from_the_init_weights() {
-    let _lock = training_lock();
     let data = dataset("init");
     let base_dir = tmp("init-base");
     let base = train::train(

@@ -3,9 +3,9 @@
 //!
 //! Same contract as `burn::nn::Dropout` (active only on an autodiff device), but the mask comes
 //! from SplitMix64 in one pass instead of one ChaCha float draw per element, which cost ~16 % of
-//! a training step (docs/benchmarks.md). The stream is per thread and set by [`seed`], so a run
-//! is repeatable and two runs (or tests) on two threads never share draws — burn's device RNG is
-//! one global stream.
+//! a training step (docs/benchmarks.md). The stream is per thread and scoped by [`with_seed`], so
+//! a run is repeatable and two runs (or tests, or a batch's shards) on two threads never share
+//! draws — burn's device RNG is one global stream.
 
 use std::cell::RefCell;
 
@@ -18,9 +18,15 @@ thread_local! {
     static STREAM: RefCell<Rng> = RefCell::new(Rng::new(0));
 }
 
-/// Restarts this thread's dropout stream (the trainer calls it once per step).
-pub fn seed(seed: u64) {
-    STREAM.with(|s| *s.borrow_mut() = Rng::new(seed));
+/// Runs `f` with this thread's dropout stream started from `seed`, then gives back the stream
+/// it replaced, exactly where it was. The trainer runs each shard of a step in one; nesting is
+/// safe, so a rayon worker that picks up another shard while it waits inside a parallel kernel
+/// (work stealing) resumes its own stream unchanged.
+pub fn with_seed<R>(seed: u64, f: impl FnOnce() -> R) -> R {
+    let outer = STREAM.with(|s| s.replace(Rng::new(seed)));
+    let out = f();
+    STREAM.with(|s| *s.borrow_mut() = outer);
+    out
 }
 
 #[derive(Module, Debug)]

@@ -20,13 +20,6 @@ pub fn collect(args: &[&str], out: &Path) {
     assert!(status.success(), "collector failed: {args:?}");
 }
 
-/// Held by every test that trains: dropout draws from burn's one global CPU RNG (seeded per step
-/// by the trainer), so two trainings on two threads of one process would interleave their draws.
-pub fn training_lock() -> std::sync::MutexGuard<'static, ()> {
-    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    LOCK.lock().unwrap_or_else(|e| e.into_inner())
-}
-
 /// A small real DeepMind Control dataset: `train` + `eval` random-action episodes of `steps`.
 pub fn collect_random(task: &str, train: usize, eval: usize, steps: usize, out: &Path) {
     let (train, eval, steps) = (train.to_string(), eval.to_string(), steps.to_string());
