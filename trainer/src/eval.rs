@@ -4,6 +4,7 @@
 use anyhow::Result;
 use dpwm::{Model, Normalizer, WorldModel};
 use indicatif::ProgressBar;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::EvalConfig;
@@ -41,7 +42,9 @@ pub struct EvalResult {
     pub scores: Vec<HorizonScore>,
 }
 
-/// Scores `model` on the evaluation split of `data` at every horizon of `horizons`.
+/// Scores `model` on the evaluation split of `data` at every horizon of `horizons`, the horizons in
+/// parallel on rayon's threads (each one's sums in a fixed order, so any thread count gives the
+/// same numbers).
 pub fn evaluate(
     model: &Model,
     name: &str,
@@ -53,7 +56,7 @@ pub fn evaluate(
     let mean = mean_observation(data);
     let bar = ProgressBar::new(sets.iter().map(|(_, w)| w.len() as u64).sum());
     let scores = sets
-        .iter()
+        .par_iter()
         .map(|(k, windows)| score(model, data, &mean, *k, windows, c.batch, &bar))
         .collect();
     bar.finish_and_clear();

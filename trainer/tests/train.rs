@@ -124,6 +124,18 @@ fn baselines_train_and_evaluate() {
             "{kind}: {:?}",
             result.scores
         );
+        let one_thread = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let again = one_thread
+            .install(|| eval::evaluate(&trained.model, kind, &data, &[1, 10, 50], &c.eval))
+            .unwrap();
+        assert_eq!(
+            serde_json::to_string(&again).unwrap(),
+            serde_json::to_string(&result).unwrap(),
+            "{kind}: the horizons in parallel or in turn, the same scores"
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
     std::fs::remove_dir_all(data.dir).unwrap();
