@@ -59,8 +59,8 @@ bench-models:
 # Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
 BENCH := target/bench
 bench: pkg $(REF) bench-models
-	cargo bench -p dpwm --bench predict --no-default-features  # one thread: no rayon, every kernel on the caller
-	RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict    # the default build (rayon), one worker
+	cargo bench -p dpwm --bench predict                              # one thread: every kernel on the caller
+	RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict --features rayon  # burn's rayon kernels, one worker
 	cargo bench -p dpwm-trainer --bench train_step
 	$(REF) tests/reference/train_speed.py --threads 1,2
 	$(REF) tests/reference/export_onnx.py $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
