@@ -1,5 +1,6 @@
 //! Training goes through `dpwm::fused` too: on an autodiff device each function must be burn's
-//! own op, so the gradients reach its input (the fused CPU path leaves the graph).
+//! own op, so the gradients reach its input (the fused CPU path leaves the graph), except GELU,
+//! whose flex kernel has its own backward (`fused::GeluOps`): it must give burn's gradients.
 
 use burn::nn::GroupNormConfig;
 use burn::tensor::activation::{gelu, sigmoid, silu, softmax};
@@ -30,12 +31,11 @@ fn fused_functions_keep_the_graph() {
     let mask = (0..2 * 6 * 6).map(|i| i % 3 != 0).collect();
     let allowed = Tensor::<4, Bool>::from_data(TensorData::new(mask, [2, 1, 6, 6]), &device);
     let forbidden = allowed.clone().bool_not().expand([2, 8, 6, 6]);
-    let pairs: [(Op, Op); 4] = [
+    let pairs: [(Op, Op); 3] = [
         (&|x| fused::group_norm_silu(&norm, x), &|x| {
             silu(norm.forward(x))
         }),
         (&fused::sigmoid, &sigmoid),
-        (&fused::gelu, &gelu),
         (
             &|x| fused::masked_softmax(x, &allowed, 2.0),
             &|x: Tensor<4>| softmax((x / 2.0).mask_fill(forbidden.clone(), -1.0e9), 3),
@@ -46,6 +46,45 @@ fn fused_functions_keep_the_graph() {
         let want = gradient(burn, &x);
         device.seed(12);
         assert_eq!(gradient(ours, &x), want, "function {i}");
+    }
+}
+
+/// Largest `|a − b| / max(1, |b|)`.
+fn scaled_diff(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    let d = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(1.0));
+    d.fold(0.0, f32::max)
+}
+
+/// GELU's own backward against burn's `gelu` (erf from libm): the same values and gradients
+/// within 1e-6, on a contiguous input, a transposed view (the kernel copies it first) and an
+/// input that is also used elsewhere in the graph (its buffer is shared).
+#[test]
+fn gelu_backward_matches_burn() {
+    let device = Device::flex().autodiff();
+    let n = 2 * 8 * 30 * 31;
+    let v = (0..n)
+        .map(|i| ((i * 7919) % 2001) as f32 / 100.0 - 10.0)
+        .collect();
+    let x = Tensor::<4>::from_data(TensorData::new(v, [2, 8, 30, 31]), &device);
+    let cases: [(Op, Op); 3] = [
+        (&fused::gelu, &gelu),
+        (&|x| fused::gelu(x.swap_dims(2, 3)).swap_dims(2, 3), &|x| {
+            gelu(x.swap_dims(2, 3)).swap_dims(2, 3)
+        }),
+        (&|x| fused::gelu(x.clone()) + x, &|x| gelu(x.clone()) + x),
+    ];
+    for (i, (ours, burn)) in cases.iter().enumerate() {
+        let forward = scaled_diff(&values(ours(x.clone())), &values(burn(x.clone())));
+        assert!(forward <= 1e-6, "case {i}: values {forward:e}");
+        device.seed(13);
+        let want = gradient(burn, &x);
+        device.seed(13);
+        let backward = scaled_diff(&gradient(ours, &x), &want);
+        assert!(backward <= 1e-6, "case {i}: gradients {backward:e}");
     }
 }
 

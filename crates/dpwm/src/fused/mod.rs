@@ -6,14 +6,17 @@
 //! `exp` is a branch-free polynomial that the compiler vectorizes (AVX-512 natively where the CPU
 //! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`. Only
 //! burn-flex without autodiff takes this path; training and other devices run burn's ops, and
-//! `tests/fused.rs` holds the two to the same numbers.
+//! `tests/fused.rs` holds the two to the same numbers. GELU (`gelu.rs`) is the exception: a
+//! backend extension with its own backward, so training on flex runs it too.
 
 use burn::nn::GroupNorm;
 use burn::tensor::activation;
 use burn::tensor::{Bool, Device, Tensor};
 
 mod conv;
+mod gelu;
 pub use conv::{conv_transpose2d, conv2d};
+pub use gelu::{GeluOps, gelu};
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)
@@ -104,13 +107,6 @@ pub fn masked_softmax(scores: Tensor<4>, allowed: &Tensor<4, Bool>, temperature:
         },
     );
     Tensor::from_data(data, &device)
-}
-
-/// `GELU(x) = x·Φ(x) = ½·x·erfc(−x/√2)`, exact (erf) as PyTorch's default: the FFN of `φ`.
-pub fn gelu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
-    map(x, activation::gelu, |x| {
-        x * (0.5 * erfc(-x * std::f32::consts::FRAC_1_SQRT_2))
-    })
 }
 
 /// `f` on every value in one pass on burn-flex inference; burn's `op` otherwise.
