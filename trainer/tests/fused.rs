@@ -88,6 +88,52 @@ fn gelu_backward_matches_burn() {
     }
 }
 
+/// LayerNorm's own backward against burn's `LayerNorm` (ten ops through autodiff): the same
+/// values and gradients for `x`, `γ` and `β` within 1e-5, on tokens (`[B, T, D]`, `D` no
+/// multiple of the kernel's 8 lanes, rows far from zero mean) and on `g`'s `[B, D]` rows.
+#[test]
+fn layer_norm_backward_matches_burn() {
+    use burn::module::Param;
+    use burn::nn::LayerNormConfig;
+    let device = Device::flex().autodiff();
+    let fixed = |n: usize, scale: f32, offset: f32| -> Vec<f32> {
+        let v = (0..n).map(|i| ((i * 7919) % 1009) as f32 / 1009.0 - 0.5);
+        v.map(|x| x * scale + offset).collect()
+    };
+    for dims in [vec![2, 7, 45], vec![16, 64]] {
+        let d = *dims.last().unwrap();
+        let mut norm = LayerNormConfig::new(d).init(&device);
+        let param = |v: Vec<f32>| Param::from_tensor(Tensor::<1>::from_data(v.as_slice(), &device));
+        norm.gamma = param(fixed(d, 1.0, 1.0));
+        norm.beta = Some(param(fixed(d, 0.4, 0.1)));
+        let n = dims.iter().product();
+        let x = Tensor::<1>::from_data(fixed(n, 6.0, 20.0).as_slice(), &device).require_grad();
+        let w = Tensor::<1>::from_data(fixed(n, 2.0, 0.3).as_slice(), &device);
+        let run = |fused: bool| {
+            let xs = x.clone().reshape([n / d, d]);
+            let y = if fused {
+                fused::layer_norm(&norm, xs)
+            } else {
+                norm.forward(xs)
+            };
+            let y = y.reshape([n]);
+            let grads = (y.clone() * w.clone()).sum().backward();
+            let grad = |t: &Tensor<1>| -> Vec<f32> {
+                let g = t.grad(&grads).expect("takes part in the graph");
+                Tensor::<1>::from_inner(g).into_data().try_to_vec().unwrap()
+            };
+            let beta = norm.beta.as_ref().unwrap().val();
+            let y = y.into_data().try_to_vec::<f32>().unwrap();
+            [y, grad(&x), grad(&norm.gamma.val()), grad(&beta)]
+        };
+        let (ours, burn) = (run(true), run(false));
+        for (what, (a, b)) in ["y", "dx", "dγ", "dβ"].iter().zip(ours.iter().zip(&burn)) {
+            let diff = scaled_diff(a, b);
+            assert!(diff <= 1e-5, "{dims:?} {what}: {diff:e}");
+        }
+    }
+}
+
 /// The convolution of `E` on an RGB input (where the fallback appends zero channels): the
 /// gradients reach the input and the kernel as through burn's `conv2d` alone.
 #[test]

@@ -252,10 +252,12 @@ impl EncoderLayer {
 
     fn forward(&self, x: Tensor<3>, band: &Band, rope: &Rope) -> Tensor<3> {
         let x = x.clone()
-            + self
-                .dropout
-                .forward(self.attn.forward(self.norm1.forward(x), band, rope));
-        let h = self.norm2.forward(x.clone());
+            + self.dropout.forward(self.attn.forward(
+                fused::layer_norm(&self.norm1, x),
+                band,
+                rope,
+            ));
+        let h = fused::layer_norm(&self.norm2, x.clone());
         let h = self.ffn.fc2.forward(
             self.ffn
                 .dropout
@@ -312,7 +314,7 @@ impl ActionEncoder {
             let rope = rope.get_or_insert_with(|| layer.attn.rope(steps, &device));
             x = layer.forward(x, &band, rope);
         }
-        self.norm.forward(x)
+        fused::layer_norm(&self.norm, x)
     }
 
     /// `[B, D]`: the mean of the tokens of the real steps.

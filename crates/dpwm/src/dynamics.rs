@@ -5,6 +5,7 @@
 //! The paper says "feature-wise affine modulation whose scale and shift are computed from c";
 //! we write the scale as `1 + γ` so that a block starts near the plain residual MLP.
 
+use crate::fused;
 use burn::module::Module;
 use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::tensor::activation::silu;
@@ -24,7 +25,10 @@ pub struct FilmBlock {
 impl FilmBlock {
     pub fn forward(&self, h: Tensor<2>, c: Tensor<2>) -> Tensor<2> {
         let [_, width] = h.dims();
-        let x = silu(self.linear.forward(self.norm.forward(h.clone())));
+        let x = silu(
+            self.linear
+                .forward(fused::layer_norm(&self.norm, h.clone())),
+        );
         let gb = self.film.forward(c);
         let gamma = gb.clone().narrow(1, 0, width);
         let beta = gb.narrow(1, width, width);

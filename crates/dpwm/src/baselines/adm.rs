@@ -19,6 +19,7 @@ use burn::tensor::{Device, Tensor};
 use super::{action_features, action_space, endpoints};
 use crate::config::{ActionSpace, AdmConfig};
 use crate::dropout::Dropout;
+use crate::fused;
 use crate::init::Rng;
 use crate::input::ActionBatch;
 use crate::world_model::WorldModel;
@@ -80,7 +81,7 @@ impl ResBlock {
 
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
         let y = self.dropout.forward(silu(self.linear.forward(x.clone())));
-        self.norm.forward(x + y)
+        fused::layer_norm(&self.norm, x + y)
     }
 }
 

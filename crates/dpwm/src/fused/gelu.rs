@@ -13,7 +13,7 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::tensor::{Device, Tensor, TensorData, activation};
 
-use super::{erfc, exp, wide};
+use super::{contiguous, erfc, exp, wide};
 
 /// GELU as a backend operation: flex computes it here, autodiff (feature `autodiff`) adds the
 /// backward pass; the default bodies are burn's own ops.
@@ -69,15 +69,18 @@ impl GeluOps for Flex {
         }
         // Training: the backward node keeps `x`.
         let xs = &x.storage::<f32>()[..n];
-        let mut out = vec![0.0f32; n];
+        let mut out = Vec::with_capacity(n);
+        let ys = &mut out.spare_capacity_mut()[..n];
         wide(
             #[inline(always)]
             || {
-                for (y, &x) in out.iter_mut().zip(xs) {
-                    *y = x * cdf(x);
+                for (y, &x) in ys.iter_mut().zip(xs) {
+                    y.write(x * cdf(x));
                 }
             },
         );
+        // SAFETY: the loop above wrote all `n` values.
+        unsafe { out.set_len(n) };
         FlexTensor::from_data(TensorData::new(out, x.layout().shape().clone()))
     }
 
@@ -99,15 +102,6 @@ impl GeluOps for Flex {
             },
         );
         grad
-    }
-}
-
-/// `t` laid out contiguously from offset 0 (a copy only where it is a view).
-fn contiguous(t: FlexTensor) -> FlexTensor {
-    if t.is_contiguous() && t.layout().start_offset() == 0 {
-        t
-    } else {
-        t.to_contiguous()
     }
 }
 

@@ -7,16 +7,20 @@
 //! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`. Only
 //! burn-flex without autodiff takes this path; training and other devices run burn's ops, and
 //! `tests/fused.rs` holds the two to the same numbers. GELU (`gelu.rs`) is the exception: a
-//! backend extension with its own backward, so training on flex runs it too.
+//! backend extension with its own backward, so training on flex runs it too, and so is
+//! LayerNorm (`layer_norm.rs`, training only).
 
+use burn::backend::flex::FlexTensor;
 use burn::nn::GroupNorm;
 use burn::tensor::activation;
 use burn::tensor::{Bool, Device, Tensor};
 
 mod conv;
 mod gelu;
+mod layer_norm;
 pub use conv::{conv_transpose2d, conv2d};
 pub use gelu::{GeluOps, gelu};
+pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)
@@ -126,6 +130,15 @@ fn map<const D: usize>(
         || v.iter_mut().for_each(|x| *x = f(*x)),
     );
     Tensor::from_data(data, &device)
+}
+
+/// `t` laid out contiguously from offset 0 (a copy only where it is a view).
+fn contiguous(t: FlexTensor) -> FlexTensor {
+    if t.is_contiguous() && t.layout().start_offset() == 0 {
+        t
+    } else {
+        t.to_contiguous()
+    }
 }
 
 /// Runs `f` compiled for AVX-512 where the CPU has it, so the loops above vectorize 16 lanes wide
