@@ -69,9 +69,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--steps", type=int, default=10)
+    ap.add_argument("--presets", default=",".join(CONFIGS), help="comma-separated, of " + ", ".join(CONFIGS))
     args = ap.parse_args()
     print("| preset | batch | threads | samples/s (median) | min–max |\n|---|---:|---:|---:|---|")
-    for name, p in CONFIGS.items():
+    for name in args.presets.split(","):
+        p = CONFIGS[name]
         for threads in map(int, args.threads.split(",")):
             torch.set_num_threads(threads)
             torch.manual_seed(0)
