@@ -4,7 +4,8 @@
 //!
 //! The file tree follows the paper's Sec. 2.3: [`obs`] (`E`, `D`), [`action`] (`φ`),
 //! [`dynamics`] (`g`), [`model`] (the composition), [`baselines`], [`weights`]; [`fused`] holds
-//! the CPU inference kernels those modules call.
+//! the CPU kernels those modules call (inference, and GELU and LayerNorm with their own
+//! backward for training).
 
 // The README's Rust example is compiled and run as a doc test.
 #[doc = include_str!("../../../README.md")]
