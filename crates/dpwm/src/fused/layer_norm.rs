@@ -31,7 +31,9 @@ pub trait LayerNormOps: Backend {
 
 impl LayerNormOps for Flex {}
 
-/// `norm(x)`: on a flex autodiff device the op with its own backward; burn's elsewhere.
+/// `norm(x)`: on a flex autodiff device the op with its own backward; burn's elsewhere. For
+/// LayerNorms built with the default `ε` (`LayerNormConfig::new(d)`, as every one of the model
+/// crate): burn keeps `ε` private, so this cannot read another one.
 pub fn layer_norm<const D: usize>(norm: &LayerNorm, x: Tensor<D>) -> Tensor<D> {
     let device = x.device();
     let [width] = norm.gamma.dims();
@@ -40,7 +42,6 @@ pub fn layer_norm<const D: usize>(norm: &LayerNorm, x: Tensor<D>) -> Tensor<D> {
     let Some(beta) = norm.beta.as_ref().filter(|_| training && fits) else {
         return norm.forward(x);
     };
-    // burn keeps `ε` private; every LayerNorm in this crate has the default config's.
     let epsilon = LayerNormConfig::new(width).epsilon;
     Tensor::from_dispatch(<Dispatch as LayerNormOps>::fused_layer_norm(
         x.into_dispatch(),
