@@ -1,11 +1,16 @@
 //! Training goes through `dpwm::fused` too: on an autodiff device each function must be burn's
 //! own op, so the gradients reach its input (the fused CPU path leaves the graph), except GELU,
 //! whose flex kernel has its own backward (`fused::GeluOps`): it must give burn's gradients.
+//! `φ`'s attention at inference (`fused::local_attention`) is held to the tensor path that
+//! training runs.
 
 use burn::nn::GroupNormConfig;
 use burn::tensor::activation::{gelu, sigmoid, silu, softmax};
 use burn::tensor::{Bool, Device, Distribution, Tensor, TensorData};
-use dpwm::fused;
+use dpwm::action::ActionEncoder;
+use dpwm::config::ActionEncoderConfig;
+use dpwm::init::{Rng, reinit};
+use dpwm::{ActionBatch, ActionSpace, fused};
 
 type Op<'a> = &'a dyn Fn(Tensor<4>) -> Tensor<4>;
 
@@ -178,4 +183,40 @@ fn fused_conv_keeps_the_graph() {
         diff(&w_ours, &w_burn)
     );
     assert!(x_burn.iter().any(|&g| g.abs() > 1e-3) && w_burn.iter().any(|&g| g.abs() > 1e-3));
+}
+
+/// The encoder's tokens from the fused kernel (flex inference) against the tensor path (the same
+/// weights on an autodiff device, dropout off): a batch padded to 300 steps (banded path, chunk
+/// edges, sequences ending mid-chunk) and one of 30 (dense path, shorter than a query block).
+#[test]
+fn local_attention_matches_the_tensor_path() {
+    let config = ActionEncoderConfig {
+        dropout: 0.0,
+        ..Default::default()
+    };
+    let space = ActionSpace::Continuous { dim: 3 };
+    let mut rng = Rng::new(21);
+    let mut draw =
+        |n: usize| -> Vec<f32> { (0..n).map(|_| 2.0 * rng.uniform() as f32 - 1.0).collect() };
+    let (a, b, c, d) = (draw(300 * 3), draw(150 * 3), draw(47 * 3), draw(30 * 3));
+    let tokens = |device: &Device, seqs: &[&[f32]]| -> Vec<f32> {
+        let encoder = reinit(ActionEncoder::new(&config, space, device), 22);
+        let batch = ActionBatch::new(space, seqs, device).unwrap();
+        let lengths = batch.lengths.clone();
+        let x: Vec<f32> = encoder.tokens(&batch).into_data().try_to_vec().unwrap();
+        let (t, width) = (batch.steps(), config.d_model);
+        // The real steps only: padded ones are unspecified.
+        let real = |(n, len): (usize, &usize)| x[n * t * width..][..len * width].to_vec();
+        lengths.iter().enumerate().flat_map(real).collect()
+    };
+    for seqs in [vec![&a[..], &b, &c], vec![&d[..]]] {
+        let fused = tokens(&Device::flex(), &seqs);
+        let tensors = tokens(&Device::flex().autodiff(), &seqs);
+        let diff = scaled_diff(&fused, &tensors);
+        assert!(
+            diff < 1e-5,
+            "{} sequences: fused vs tensor path {diff:e}",
+            seqs.len()
+        );
+    }
 }

@@ -27,20 +27,26 @@ pub struct Rope {
     sin: Tensor<4>,
 }
 
+/// RoPE's `cos` and `sin` for positions `offset..offset + steps` and head size `d`, `[steps, d]`
+/// row-major (dims `i` and `i + d / 2` share a frequency).
+pub fn rope_tables(steps: usize, d: usize, offset: usize, theta: f32) -> (Vec<f32>, Vec<f32>) {
+    let freqs: Vec<f32> = (0..d / 2)
+        .map(|i| theta.powf(-2.0 * i as f32 / d as f32))
+        .collect();
+    let (mut cos, mut sin) = (Vec::with_capacity(steps * d), Vec::with_capacity(steps * d));
+    for p in offset..offset + steps {
+        let (s, c): (Vec<f32>, Vec<f32>) = freqs.iter().map(|f| (p as f32 * f).sin_cos()).unzip();
+        for _ in 0..2 {
+            cos.extend_from_slice(&c);
+            sin.extend_from_slice(&s);
+        }
+    }
+    (cos, sin)
+}
+
 impl Rope {
     pub fn new(steps: usize, d: usize, offset: usize, theta: f32, device: &Device) -> Self {
-        let freqs: Vec<f32> = (0..d / 2)
-            .map(|i| theta.powf(-2.0 * i as f32 / d as f32))
-            .collect();
-        let (mut cos, mut sin) = (Vec::with_capacity(steps * d), Vec::with_capacity(steps * d));
-        for p in offset..offset + steps {
-            let (s, c): (Vec<f32>, Vec<f32>) =
-                freqs.iter().map(|f| (p as f32 * f).sin_cos()).unzip();
-            for _ in 0..2 {
-                cos.extend_from_slice(&c);
-                sin.extend_from_slice(&s);
-            }
-        }
+        let (cos, sin) = rope_tables(steps, d, offset, theta);
         let table = |v| Tensor::<2>::from_data(TensorData::new(v, [steps, d]), device);
         Self {
             cos: table(cos).unsqueeze(),
@@ -151,21 +157,81 @@ pub struct LocalAttention {
     pub rope_theta: f32,
 }
 
+/// What every layer's attention shares in one forward pass (every layer has the config's heads,
+/// window and `θ`).
+#[allow(clippy::large_enum_variant)] // one per forward pass
+pub enum Span {
+    /// burn-flex inference: [`fused::local_attention`] with RoPE's tables.
+    Fused {
+        lengths: Vec<usize>,
+        half: usize,
+        cos: Vec<f32>,
+        sin: Vec<f32>,
+    },
+    /// Training and other devices: burn's ops over the band mask.
+    Tensors { band: Band, rope: Rope },
+}
+
+impl Span {
+    /// For a batch of `steps` padded steps with the real `lengths`, attended by `attn`.
+    pub fn new(
+        lengths: &[usize],
+        steps: usize,
+        window: usize,
+        attn: &LocalAttention,
+        device: &Device,
+    ) -> Self {
+        let dh = attn.q_proj.weight.dims()[1] / attn.heads;
+        if fused::on_cpu_inference(device) {
+            let (cos, sin) = rope_tables(steps, dh, 0, attn.rope_theta);
+            let (lengths, half) = (lengths.to_vec(), window / 2);
+            return Self::Fused {
+                lengths,
+                half,
+                cos,
+                sin,
+            };
+        }
+        Self::Tensors {
+            band: Band::new(lengths, steps, window, device),
+            rope: Rope::new(steps, dh, 0, attn.rope_theta, device),
+        }
+    }
+}
+
 impl LocalAttention {
-    /// The RoPE tables for `steps` positions at this layer's head size and `θ`.
-    pub fn rope(&self, steps: usize, device: &Device) -> Rope {
-        let d = self.q_proj.weight.dims()[1] / self.heads;
-        Rope::new(steps, d, 0, self.rope_theta, device)
+    /// `x: [B, T, D]` → `[B, T, D]`.
+    pub fn forward(&self, x: Tensor<3>, span: &Span) -> Tensor<3> {
+        let q = self.q_proj.forward(x.clone());
+        let k = self.k_proj.forward(x.clone());
+        let v = self.v_proj.forward(x);
+        let y = match span {
+            Span::Fused {
+                lengths,
+                half,
+                cos,
+                sin,
+            } => fused::local_attention(q, k, v, lengths, self.heads, *half, cos, sin),
+            Span::Tensors { band, rope } => self.attend_band(q, k, v, band, rope),
+        };
+        self.out_proj.forward(y)
     }
 
-    /// `x: [B, T, D]` → `[B, T, D]`.
-    pub fn forward(&self, x: Tensor<3>, band: &Band, rope: &Rope) -> Tensor<3> {
-        let [b, t, d] = x.dims();
+    /// The tensor path of [`Self::forward`], from the projections `q, k, v: [B, T, D]`.
+    fn attend_band(
+        &self,
+        q: Tensor<3>,
+        k: Tensor<3>,
+        v: Tensor<3>,
+        band: &Band,
+        rope: &Rope,
+    ) -> Tensor<3> {
+        let [b, t, d] = q.dims();
         let (h, dh) = (self.heads, d / self.heads);
         let split = |y: Tensor<3>| y.reshape([b, t, h, dh]).swap_dims(1, 2); // (B, H, T, dh)
-        let q = rope.apply(split(self.q_proj.forward(x.clone())));
-        let k = rope.apply(split(self.k_proj.forward(x.clone())));
-        let v = split(self.v_proj.forward(x));
+        let q = rope.apply(split(q));
+        let k = rope.apply(split(k));
+        let v = split(v);
         let y = match band.chunks {
             None => self.attend(q, k, v, &band.allowed),
             Some(chunks) => {
@@ -183,7 +249,7 @@ impl LocalAttention {
                 y.reshape([b, h, n, dh]).narrow(2, 0, t)
             }
         };
-        self.out_proj.forward(y.swap_dims(1, 2).reshape([b, t, d]))
+        y.swap_dims(1, 2).reshape([b, t, d])
     }
 
     /// Softmax attention of `q: [B, G, Q, dh]` over `k, v: [B, G, S, dh]`; `allowed` is
@@ -250,13 +316,11 @@ impl EncoderLayer {
         }
     }
 
-    fn forward(&self, x: Tensor<3>, band: &Band, rope: &Rope) -> Tensor<3> {
+    fn forward(&self, x: Tensor<3>, span: &Span) -> Tensor<3> {
         let x = x.clone()
-            + self.dropout.forward(self.attn.forward(
-                fused::layer_norm(&self.norm1, x),
-                band,
-                rope,
-            ));
+            + self
+                .dropout
+                .forward(self.attn.forward(fused::layer_norm(&self.norm1, x), span));
         let h = fused::layer_norm(&self.norm2, x.clone());
         let h = self.ffn.fc2.forward(
             self.ffn
@@ -308,11 +372,11 @@ impl ActionEncoder {
             _ => panic!("action kind does not match the encoder; ActionBatch::check guards this"),
         };
         let (steps, device) = (actions.steps(), actions.device());
-        let band = Band::new(&actions.lengths, steps, self.window, &device);
-        let mut rope = None; // every layer has the config's heads and θ: one table for all
-        for layer in &self.layers {
-            let rope = rope.get_or_insert_with(|| layer.attn.rope(steps, &device));
-            x = layer.forward(x, &band, rope);
+        if let Some(first) = self.layers.first() {
+            let span = Span::new(&actions.lengths, steps, self.window, &first.attn, &device);
+            for layer in &self.layers {
+                x = layer.forward(x, &span);
+            }
         }
         fused::layer_norm(&self.norm, x)
     }

@@ -15,16 +15,18 @@ use burn::nn::GroupNorm;
 use burn::tensor::activation;
 use burn::tensor::{Bool, Device, Tensor};
 
+mod attention;
 mod conv;
 mod gelu;
 mod layer_norm;
+pub use attention::local_attention;
 pub use conv::{conv_transpose2d, conv2d};
 pub use gelu::{GeluOps, gelu};
 pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)
-fn on_cpu_inference(device: &Device) -> bool {
+pub(crate) fn on_cpu_inference(device: &Device) -> bool {
     *device == Device::flex() && !device.is_autodiff()
 }
 
