@@ -1,7 +1,9 @@
 // Two builds of the npm package side by side in one Node process, calls alternating, so a noisy
 // machine slows both alike (docs/benchmarks.md):
 //   node benches/node/ab.mjs [--reps N] [--warmup-ms MS] PKG_A PKG_B [PONG.safetensors]
-// Prints, per Pong call, the median ms of each package and B / A. `--reps 1 --warmup-ms 0` is
+// Prints, per call, the median ms of each package and B / A: for a Pong model (the default) one
+// frame and a prefix trajectory, for a state model (e.g. target/bench/state-paper.safetensors)
+// `predict` at K = 1, 16, 100, 200, 400. `--reps 1 --warmup-ms 0` is
 // the smoke run of `make bench-smoke`.
 import { readFile } from "node:fs/promises";
 import { resolve } from "node:path";
@@ -22,17 +24,25 @@ const load = async (pkg) => {
   return m.WorldModel.fromBytes(bytes);
 };
 const [A, B] = [await load(pkgA), await load(pkgB)];
-const { height, width } = A.info.obsSpace;
-const frame = new Uint8Array(height * width * 3).fill(40);
-const actions = (k) => Uint8Array.from({ length: k }, (_, i) => i % 4);
-const [a16, a150, a70] = [actions(16), actions(150), actions(70)];
-const [sA, sB] = [A.encode(frame), B.encode(frame)];
-const cases = {
-  "predict 1 frame, K=16": (m) => m.predict(frame, a16),
-  "predictEncoded 1 frame, K=16": (m, s) => m.predictEncoded(s, a16),
-  "predictEncoded 1 frame, K=150": (m, s) => m.predictEncoded(s, a150),
-  "predictPrefixes 70 frames": (m) => m.predictPrefixes(frame, a70),
-};
+const { obsSpace, actionSpace } = A.info;
+const cases = {};
+let [sA, sB] = [];
+if (obsSpace.type === "pixels") {
+  const frame = new Uint8Array(obsSpace.height * obsSpace.width * 3).fill(40);
+  const actions = (k) => Uint8Array.from({ length: k }, (_, i) => i % 4);
+  const [a16, a150, a70] = [actions(16), actions(150), actions(70)];
+  [sA, sB] = [A.encode(frame), B.encode(frame)];
+  cases["predict 1 frame, K=16"] = (m) => m.predict(frame, a16);
+  cases["predictEncoded 1 frame, K=16"] = (m, s) => m.predictEncoded(s, a16);
+  cases["predictEncoded 1 frame, K=150"] = (m, s) => m.predictEncoded(s, a150);
+  cases["predictPrefixes 70 frames"] = (m) => m.predictPrefixes(frame, a70);
+} else {
+  const obs = Float32Array.from({ length: obsSpace.dim }, (_, i) => Math.cos(i));
+  for (const k of [1, 16, 100, 200, 400]) {
+    const actions = Float32Array.from({ length: k * actionSpace.dim }, (_, i) => Math.sin(i));
+    cases[`predict K=${k}`] = (m) => m.predict(obs, actions);
+  }
+}
 const median = (x) => x.sort((p, q) => p - q)[x.length >> 1];
 console.log(`| call | A ms (${pkgA}) | B ms (${pkgB}) | B / A |\n|---|---:|---:|---:|`);
 for (const [name, f] of Object.entries(cases)) {
