@@ -4,7 +4,8 @@
 //! Choices the paper leaves open, fixed here:
 //! - **Window**: token `i` attends to key `j` iff `|i − j| ≤ window / 2` and `j` is a real
 //!   (unpadded) step; with the paper's window 20 that is 10 steps back, itself, 10 ahead (≤ 21 keys).
-//!   Long sequences score only the keys near each query chunk ([`Band`]): cost linear in `K`.
+//!   Long sequences score only the keys near each query chunk ([`Band`]): cost linear in `K`; at
+//!   inference on burn-flex one kernel does all of it ([`fused::local_attention`]).
 //! - **Pre-norm** layers (`x + Attn(LN(x))`, `x + FFN(LN(x))`) and a final LayerNorm before pooling.
 //! - **RoPE** in the "rotate-half" form (GPT-NeoX / Hugging Face LLaMA): dims `[0, d/2)` pair with
 //!   `[d/2, d)`, frequencies `θ^(−2i/d)` with `θ = 10000`, on queries and keys of every head.

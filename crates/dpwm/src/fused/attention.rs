@@ -3,9 +3,10 @@
 //!
 //! The tensor path splits the heads out (`[B, T, D]` → `[B, H, T, dh]`, a copy), rotates queries
 //! and keys in six element-wise passes, cuts each query chunk's keys out of the sequence (more
-//! copies), scores them in a batch of small products and copies the heads back. Here each query
-//! scores its `≤ window + 1` keys in place: RoPE rotates `q` and `k` in their buffers, the
-//! scores live in one short row, and the weighted values go straight into the `[B, T, D]` output.
+//! copies), scores them in a batch of small products and copies the heads back. Here RoPE rotates
+//! `q` and `k` in their buffers, each block of 16 queries is scored against the keys of its
+//! windows only (the queries as vector lanes), and each query's softmax weights the values straight
+//! into the `[B, T, D]` output.
 
 use burn::tensor::{Tensor, TensorData};
 
