@@ -25,11 +25,11 @@ pub struct FilmBlock {
 impl FilmBlock {
     pub fn forward(&self, h: Tensor<2>, c: Tensor<2>) -> Tensor<2> {
         let [_, width] = h.dims();
-        let x = silu(
-            self.linear
-                .forward(fused::layer_norm(&self.norm, h.clone())),
-        );
-        let gb = self.film.forward(c);
+        let x = silu(fused::linear(
+            &self.linear,
+            fused::layer_norm(&self.norm, h.clone()),
+        ));
+        let gb = fused::linear(&self.film, c);
         let gamma = gb.clone().narrow(1, 0, width);
         let beta = gb.narrow(1, width, width);
         h + x * (gamma + 1.0) + beta
@@ -63,10 +63,10 @@ impl Dynamics {
     /// `(s_t: [B, L], z_a: [B, D_a])` → `[B, d_out]`.
     pub fn forward(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
         let c = Tensor::cat(vec![s, z], 1);
-        let mut h = silu(self.input.forward(c.clone()));
+        let mut h = silu(fused::linear(&self.input, c.clone()));
         for block in &self.blocks {
             h = block.forward(h, c.clone());
         }
-        self.head.forward(h)
+        fused::linear(&self.head, h)
     }
 }

@@ -2,7 +2,7 @@
 
 mod common;
 use burn::module::Param;
-use burn::nn::GroupNormConfig;
+use burn::nn::{GroupNormConfig, LinearConfig};
 use burn::tensor::activation::{gelu, sigmoid, silu, softmax};
 use burn::tensor::{Bool, Tensor, TensorData};
 use common::*;
@@ -168,5 +168,28 @@ fn conv_transpose2d_matches_burn() {
         assert_eq!(ours.dims(), burn.dims(), "{x_dims:?}");
         let diff = scaled_diff(ours, burn);
         assert!(diff < 1e-5, "{x_dims:?} → {c_out}: {diff}");
+    }
+}
+
+/// The few-rows product against burn's `Linear`: one to four rows (the kernel), five (burn's
+/// path behind the same call), inputs whose length is no multiple of the kernel's 4 rows of `W`.
+#[test]
+fn linear_matches_burn() {
+    let mut rng = Rng::new(31);
+    for (rows, n_in, n_out) in [(1, 512, 1024), (2, 7, 5), (4, 258, 33), (5, 64, 16)] {
+        let mut linear = LinearConfig::new(n_in, n_out).init(&device());
+        let w = values(&mut rng, n_in * n_out);
+        linear.weight = Param::from_tensor(Tensor::from_data(
+            TensorData::new(w, [n_in, n_out]),
+            &device(),
+        ));
+        let x = Tensor::<2>::from_data(
+            TensorData::new(values(&mut rng, rows * n_in), [rows, n_in]),
+            &device(),
+        );
+        let ours = fused::linear(&linear, x.clone()).unsqueeze::<4>();
+        let burn = linear.forward(x).unsqueeze::<4>();
+        let diff = scaled_diff(ours, burn);
+        assert!(diff < 1e-5, "{rows}×{n_in} by {n_in}×{n_out}: {diff:e}");
     }
 }

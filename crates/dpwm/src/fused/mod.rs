@@ -4,7 +4,8 @@
 //! and takes `exp` from the scalar `expf`; on the pixel model that is most of a frame. Here the
 //! values come out of the tensor once, the statistics take two passes and the output one, and
 //! `exp` is a branch-free polynomial that the compiler vectorizes (AVX-512 natively where the CPU
-//! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`. Only
+//! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`,
+//! `attention.rs` for `φ`'s windowed attention and `linear.rs` for `g`'s one-row products. Only
 //! burn-flex without autodiff takes this path; training and other devices run burn's ops, and
 //! `tests/fused.rs` holds the two to the same numbers. GELU (`gelu.rs`) is the exception: a
 //! backend extension with its own backward, so training on flex runs it too, and so is
@@ -19,10 +20,12 @@ mod attention;
 mod conv;
 mod gelu;
 mod layer_norm;
+mod linear;
 pub use attention::local_attention;
 pub use conv::{conv_transpose2d, conv2d};
 pub use gelu::{GeluOps, gelu};
 pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
+pub use linear::{LinearOps, linear};
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)

@@ -1,0 +1,88 @@
+//! `x·W + b` for a few rows on burn-flex inference: `g`'s products for one prediction (one row).
+//!
+//! With one row a product is one pass over the weights. Here `W` (`[in, out]`, row-major) is read
+//! in order, four of its rows per pass over the output rows (which stay in L1), each output adding
+//! its products in order of `k`. Against gemm's path a paper-size state prediction at K = 1 took
+//! 0.84–0.88× the time in wasm and the same within noise natively (docs/benchmarks.md).
+
+use burn::backend::flex::{Flex, FlexTensor};
+use burn::backend::tensor::FloatTensor;
+use burn::backend::{Backend, DType, Dispatch, backend_extension};
+use burn::nn::Linear;
+use burn::tensor::{Tensor, TensorData};
+
+use super::{contiguous, on_cpu_inference, wide};
+
+/// At most this many rows take the kernel; gemm's blocked products win on more.
+const MAX_ROWS: usize = 4;
+
+/// `x·W` as a backend operation: flex computes it here; the default body is burn's.
+#[backend_extension(Flex)]
+pub trait LinearOps: Backend {
+    /// `x: [M, in]` by `weight: [in, out]` → `[M, out]`.
+    fn rows_matmul(x: FloatTensor<Self>, weight: FloatTensor<Self>) -> FloatTensor<Self> {
+        Self::float_matmul(x, weight)
+    }
+}
+
+/// `linear.forward(x)` for `x: [M, in]`: the kernel for a few rows on burn-flex inference, burn's
+/// `Linear` otherwise.
+pub fn linear(linear: &Linear, x: Tensor<2>) -> Tensor<2> {
+    let weight = linear.weight.val();
+    let f32s = x.dtype() == DType::F32 && weight.dtype() == DType::F32;
+    if !on_cpu_inference(&x.device()) || x.dims()[0] > MAX_ROWS || !f32s {
+        return linear.forward(x);
+    }
+    let y = <Dispatch as LinearOps>::rows_matmul(x.into_dispatch(), weight.into_dispatch());
+    let y = Tensor::<2>::from_dispatch(y);
+    match &linear.bias {
+        Some(b) => y + b.val().unsqueeze(),
+        None => y,
+    }
+}
+
+impl LinearOps for Flex {
+    fn rows_matmul(x: FlexTensor, w: FlexTensor) -> FlexTensor {
+        let (x, w) = (contiguous(x), contiguous(w));
+        let [rows, n_in] = x.layout().shape().dims::<2>();
+        let n_out = w.layout().shape().dims::<2>()[1];
+        let xs = &x.storage::<f32>()[..rows * n_in];
+        let ws = &w.storage::<f32>()[..n_in * n_out];
+        let mut y = vec![0.0f32; rows * n_out];
+        wide(
+            #[inline(always)]
+            || {
+                // Four rows of `W` per pass over the outputs, added in order of `k`.
+                let blocks = ws.chunks_exact(4 * n_out);
+                let rest = blocks.remainder();
+                for (b, wb) in blocks.enumerate() {
+                    let (w0, w1, w2, w3) = (
+                        &wb[..n_out],
+                        &wb[n_out..2 * n_out],
+                        &wb[2 * n_out..3 * n_out],
+                        &wb[3 * n_out..],
+                    );
+                    for (xr, yr) in xs.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
+                        let x = &xr[4 * b..4 * b + 4];
+                        for (o, y) in yr.iter_mut().enumerate() {
+                            let mut acc = *y;
+                            acc += x[0] * w0[o];
+                            acc += x[1] * w1[o];
+                            acc += x[2] * w2[o];
+                            acc += x[3] * w3[o];
+                            *y = acc;
+                        }
+                    }
+                }
+                let first = n_in - rest.len() / n_out.max(1);
+                for (k, wr) in (first..).zip(rest.chunks_exact(n_out)) {
+                    for (xr, yr) in xs.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
+                        let xv = xr[k];
+                        yr.iter_mut().zip(wr).for_each(|(y, &w)| *y += xv * w);
+                    }
+                }
+            },
+        );
+        FlexTensor::from_data(TensorData::new(y, [rows, n_out]))
+    }
+}
