@@ -203,9 +203,9 @@ impl Span {
 impl LocalAttention {
     /// `x: [B, T, D]` → `[B, T, D]`.
     pub fn forward(&self, x: Tensor<3>, span: &Span) -> Tensor<3> {
-        let q = self.q_proj.forward(x.clone());
-        let k = self.k_proj.forward(x.clone());
-        let v = self.v_proj.forward(x);
+        let q = fused::linear(&self.q_proj, x.clone());
+        let k = fused::linear(&self.k_proj, x.clone());
+        let v = fused::linear(&self.v_proj, x);
         let y = match span {
             Span::Fused {
                 lengths,
@@ -215,7 +215,7 @@ impl LocalAttention {
             } => fused::local_attention(q, k, v, lengths, self.heads, *half, cos, sin),
             Span::Tensors { band, rope } => self.attend_band(q, k, v, band, rope),
         };
-        self.out_proj.forward(y)
+        fused::linear(&self.out_proj, y)
     }
 
     /// The tensor path of [`Self::forward`], from the projections `q, k, v: [B, T, D]`.
@@ -323,11 +323,8 @@ impl EncoderLayer {
                 .dropout
                 .forward(self.attn.forward(fused::layer_norm(&self.norm1, x), span));
         let h = fused::layer_norm(&self.norm2, x.clone());
-        let h = self.ffn.fc2.forward(
-            self.ffn
-                .dropout
-                .forward(fused::gelu(self.ffn.fc1.forward(h))),
-        );
+        let h = fused::gelu(fused::linear(&self.ffn.fc1, h));
+        let h = fused::linear(&self.ffn.fc2, self.ffn.dropout.forward(h));
         x + self.dropout.forward(h)
     }
 }

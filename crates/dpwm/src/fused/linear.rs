@@ -1,9 +1,12 @@
-//! `x·W + b` for a few rows on burn-flex inference: `g`'s products for one prediction (one row).
+//! `x·W + b` for a few rows on burn-flex inference: `g`'s products for one prediction (one row)
+//! and, in wasm, `φ`'s on a short action sequence (up to 32 tokens).
 //!
-//! With one row a product is one pass over the weights. Here `W` (`[in, out]`, row-major) is read
-//! in order, four of its rows per pass over the output rows (which stay in L1), each output adding
-//! its products in order of `k`. Against gemm's path a paper-size state prediction at K = 1 took
-//! 0.84–0.88× the time in wasm and the same within noise natively (docs/benchmarks.md).
+//! With a few rows a product is a pass over the weights. Here `W` (`[in, out]`, row-major) is read
+//! in order, four of its rows per pass over the output rows, each output adding its products in
+//! order of `k`. Against gemm's path a paper-size state prediction took, in wasm, 0.84–0.88× the
+//! time at K = 1 and 0.80–0.81× at K = 16 (`φ`'s 16-row products); natively the one-row products
+//! changed nothing within noise and gemm's blocked kernels win on 16 rows, hence the thresholds
+//! (docs/benchmarks.md).
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
@@ -13,8 +16,12 @@ use burn::tensor::{Tensor, TensorData};
 
 use super::{contiguous, on_cpu_inference, wide};
 
-/// At most this many rows take the kernel; gemm's blocked products win on more.
+/// At most this many rows take the kernel; gemm's blocked products win on more (natively on
+/// more than a few: AVX-512 with FMA).
+#[cfg(not(target_arch = "wasm32"))]
 const MAX_ROWS: usize = 4;
+#[cfg(target_arch = "wasm32")]
+const MAX_ROWS: usize = 32;
 
 /// `x·W` as a backend operation: flex computes it here; the default body is burn's.
 #[backend_extension(Flex)]
@@ -25,20 +32,27 @@ pub trait LinearOps: Backend {
     }
 }
 
-/// `linear.forward(x)` for `x: [M, in]`: the kernel for a few rows on burn-flex inference, burn's
-/// `Linear` otherwise.
-pub fn linear(linear: &Linear, x: Tensor<2>) -> Tensor<2> {
+/// `linear.forward(x)`: the kernel for a few rows on burn-flex inference, burn's `Linear`
+/// otherwise.
+pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
+    let dims = x.dims();
     let weight = linear.weight.val();
+    let [n_in, n_out] = weight.dims();
+    let rows = dims[..D - 1].iter().product::<usize>();
     let f32s = x.dtype() == DType::F32 && weight.dtype() == DType::F32;
-    if !on_cpu_inference(&x.device()) || x.dims()[0] > MAX_ROWS || !f32s {
+    if !on_cpu_inference(&x.device()) || rows > MAX_ROWS || !f32s {
         return linear.forward(x);
     }
-    let y = <Dispatch as LinearOps>::rows_matmul(x.into_dispatch(), weight.into_dispatch());
+    let x = x.reshape([rows, n_in]).into_dispatch();
+    let y = <Dispatch as LinearOps>::rows_matmul(x, weight.into_dispatch());
     let y = Tensor::<2>::from_dispatch(y);
-    match &linear.bias {
+    let y = match &linear.bias {
         Some(b) => y + b.val().unsqueeze(),
         None => y,
-    }
+    };
+    let mut out = dims;
+    out[D - 1] = n_out;
+    y.reshape(out)
 }
 
 impl LinearOps for Flex {

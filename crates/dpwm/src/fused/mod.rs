@@ -5,7 +5,7 @@
 //! values come out of the tensor once, the statistics take two passes and the output one, and
 //! `exp` is a branch-free polynomial that the compiler vectorizes (AVX-512 natively where the CPU
 //! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`,
-//! `attention.rs` for `φ`'s windowed attention and `linear.rs` for `g`'s one-row products. Only
+//! `attention.rs` for `φ`'s windowed attention and `linear.rs` for products of a few rows. Only
 //! burn-flex without autodiff takes this path; training and other devices run burn's ops, and
 //! `tests/fused.rs` holds the two to the same numbers. GELU (`gelu.rs`) is the exception: a
 //! backend extension with its own backward, so training on flex runs it too, and so is
