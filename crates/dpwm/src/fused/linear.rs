@@ -5,8 +5,8 @@
 //! in order, four of its rows per pass over the output rows, each output adding its products in
 //! order of `k`. Against gemm's path a paper-size state prediction took, in wasm, 0.84–0.88× the
 //! time at K = 1 and 0.80–0.81× at K = 16 (`φ`'s 16-row products); natively the one-row products
-//! changed nothing within noise and gemm's blocked kernels win on 16 rows, hence the thresholds
-//! (docs/benchmarks.md).
+//! changed nothing within noise, and with `φ`'s 16 rows too K = 16 took 2–3× the time (gemm's
+//! AVX-512 kernels win there), hence the thresholds (docs/benchmarks.md).
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
