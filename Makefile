@@ -67,6 +67,7 @@ bench: pkg $(REF) bench-models
 	cd benches/node && ONNXRUNTIME_NODE_INSTALL=skip npm install --no-audit --no-fund --no-package-lock --silent
 	node benches/node/predict.mjs $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/onnx.mjs $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
+	cargo bench -p dpwm --bench onnx -- $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
 
 # One iteration of every benchmark that needs no PyTorch (run by .ci/run, so they cannot rot).
 bench-smoke: pkg bench-models
