@@ -172,7 +172,7 @@ fn conv_transpose2d_matches_burn() {
 }
 
 /// The few-rows product against burn's `Linear`: one to four rows (the kernel), five (burn's
-/// path behind the same call), inputs whose length is no multiple of the kernel's 4 rows of `W`.
+/// path behind the same call), inputs whose length is no multiple of the kernel's 8 rows of `W`.
 #[test]
 fn linear_matches_burn() {
     let mut rng = Rng::new(31);

@@ -2,11 +2,13 @@
 //! and, in wasm, `φ`'s on a short action sequence (up to 32 tokens).
 //!
 //! With a few rows a product is a pass over the weights. Here `W` (`[in, out]`, row-major) is read
-//! in order, four of its rows per pass over the output rows, each output adding its products in
-//! order of `k`. Against gemm's path a paper-size state prediction took, in wasm, 0.84–0.88× the
-//! time at K = 1 and 0.80–0.81× at K = 16 (`φ`'s 16-row products); natively the one-row products
-//! changed nothing within noise, and with `φ`'s 16 rows too K = 16 took 2–3× the time (gemm's
-//! AVX-512 kernels win there), hence the thresholds (docs/benchmarks.md).
+//! in order, eight of its rows per pass over the output rows, each output adding its products in
+//! order of `k`. Against gemm's path a paper-size state prediction took (four rows of `W` per
+//! pass), in wasm, 0.84–0.88× the time at K = 1 and 0.80–0.81× at K = 16 (`φ`'s 16-row products);
+//! natively the one-row products changed nothing within noise, and with `φ`'s 16 rows too K = 16
+//! took 2–3× the time (gemm's AVX-512 kernels win there), hence the thresholds. Eight rows of `W`
+//! per pass instead of four: natively 0.84–0.95× the time at K = 1 and 16, in wasm 0.88–1.00×
+//! (docs/benchmarks.md).
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
@@ -22,6 +24,9 @@ use super::{contiguous, on_cpu_inference, wide};
 const MAX_ROWS: usize = 4;
 #[cfg(target_arch = "wasm32")]
 const MAX_ROWS: usize = 32;
+
+/// Rows of `W` per pass over the outputs (16 took 1.00–1.04× the time of 8 natively).
+const ROWS_OF_W: usize = 8;
 
 /// `x·W` as a backend operation: flex computes it here; the default body is burn's.
 #[backend_extension(Flex)]
@@ -65,38 +70,37 @@ impl LinearOps for Flex {
         let mut y = vec![0.0f32; rows * n_out];
         wide(
             #[inline(always)]
-            || {
-                // Four rows of `W` per pass over the outputs, added in order of `k`.
-                let blocks = ws.chunks_exact(4 * n_out);
-                let rest = blocks.remainder();
-                for (b, wb) in blocks.enumerate() {
-                    let (w0, w1, w2, w3) = (
-                        &wb[..n_out],
-                        &wb[n_out..2 * n_out],
-                        &wb[2 * n_out..3 * n_out],
-                        &wb[3 * n_out..],
-                    );
-                    for (xr, yr) in xs.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
-                        let x = &xr[4 * b..4 * b + 4];
-                        for (o, y) in yr.iter_mut().enumerate() {
-                            let mut acc = *y;
-                            acc += x[0] * w0[o];
-                            acc += x[1] * w1[o];
-                            acc += x[2] * w2[o];
-                            acc += x[3] * w3[o];
-                            *y = acc;
-                        }
-                    }
-                }
-                let first = n_in - rest.len() / n_out.max(1);
-                for (k, wr) in (first..).zip(rest.chunks_exact(n_out)) {
-                    for (xr, yr) in xs.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
-                        let xv = xr[k];
-                        yr.iter_mut().zip(wr).for_each(|(y, &w)| *y += xv * w);
-                    }
-                }
-            },
+            || few_rows(xs, ws, [n_in, n_out], &mut y),
         );
         FlexTensor::from_data(TensorData::new(y, [rows, n_out]))
+    }
+}
+
+/// `y += x·W` for the rows of `x` (`n_in` values each): `ROWS_OF_W` rows of `W` per pass over
+/// each output row, each output adding its products in order of `k`, then the remainder rows of
+/// `W` one at a time.
+#[inline(always)]
+fn few_rows(x: &[f32], w: &[f32], [n_in, n_out]: [usize; 2], y: &mut [f32]) {
+    let blocks = w.chunks_exact(ROWS_OF_W * n_out);
+    let rest = blocks.remainder();
+    for (b, wb) in blocks.enumerate() {
+        let w: [&[f32]; ROWS_OF_W] = std::array::from_fn(|i| &wb[i * n_out..][..n_out]);
+        for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
+            let x = &xr[ROWS_OF_W * b..][..ROWS_OF_W];
+            for (o, y) in yr.iter_mut().enumerate() {
+                let mut acc = *y;
+                for (x, w) in x.iter().zip(&w) {
+                    acc += x * w[o];
+                }
+                *y = acc;
+            }
+        }
+    }
+    let first = n_in - rest.len() / n_out.max(1);
+    for (k, wr) in (first..).zip(rest.chunks_exact(n_out)) {
+        for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
+            let xv = xr[k];
+            yr.iter_mut().zip(wr).for_each(|(y, &w)| *y += xv * w);
+        }
     }
 }
