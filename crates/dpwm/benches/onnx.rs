@@ -30,11 +30,12 @@ type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 fn main() -> Result<()> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let rounds = match args.iter().position(|a| a == "--rounds") {
-        Some(at) => args
-            .drain(at..at + 2)
-            .nth(1)
-            .ok_or("--rounds needs a number")?
-            .parse()?,
+        Some(at) => {
+            let n = args.get(at + 1).and_then(|n| n.parse().ok());
+            let n = n.ok_or("--rounds needs a whole number")?;
+            args.drain(at..at + 2);
+            n
+        }
         None => 5,
     };
     args.retain(|a| !a.starts_with("--")); // `cargo bench` adds `--bench`
@@ -80,7 +81,7 @@ fn main() -> Result<()> {
             let outputs = session.run(inputs)?;
             Ok(outputs["next"].try_extract_tensor::<f32>()?.1.to_vec())
         };
-        let ours = || model.predict(&obs, &[&actions]);
+        let mut ours = || Ok(model.predict(&obs, &[&actions])?);
         let diff = ours()?
             .iter()
             .zip(ort_predict()?)
@@ -92,20 +93,8 @@ fn main() -> Result<()> {
         // phases of the machine.
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for _ in 0..rounds {
-            for i in 0..WARM + BLOCK {
-                let start = Instant::now();
-                ours()?;
-                if i >= WARM {
-                    a.push(start.elapsed().as_secs_f64() * 1e3);
-                }
-            }
-            for i in 0..WARM + BLOCK {
-                let start = Instant::now();
-                ort_predict()?;
-                if i >= WARM {
-                    b.push(start.elapsed().as_secs_f64() * 1e3);
-                }
-            }
+            turn(&mut ours, &mut a)?;
+            turn(&mut ort_predict, &mut b)?;
         }
         let (a, b) = (summary(a), summary(b));
         println!(
@@ -114,6 +103,18 @@ fn main() -> Result<()> {
             b.1,
             a.0 / b.0
         );
+    }
+    Ok(())
+}
+
+/// `f` called `WARM + BLOCK` times, the last `BLOCK` calls timed into `times` (ms).
+fn turn(mut f: impl FnMut() -> Result<Vec<f32>>, times: &mut Vec<f64>) -> Result<()> {
+    for i in 0..WARM + BLOCK {
+        let start = Instant::now();
+        f()?;
+        if i >= WARM {
+            times.push(start.elapsed().as_secs_f64() * 1e3);
+        }
     }
     Ok(())
 }
