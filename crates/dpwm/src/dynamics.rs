@@ -8,7 +8,6 @@
 use crate::fused;
 use burn::module::Module;
 use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::silu;
 use burn::tensor::{Device, Tensor};
 
 use crate::config::DynamicsConfig;
@@ -25,7 +24,7 @@ pub struct FilmBlock {
 impl FilmBlock {
     pub fn forward(&self, h: Tensor<2>, c: Tensor<2>) -> Tensor<2> {
         let [_, width] = h.dims();
-        let x = silu(fused::linear(
+        let x = fused::silu(fused::linear(
             &self.linear,
             fused::layer_norm(&self.norm, h.clone()),
         ));
@@ -63,7 +62,7 @@ impl Dynamics {
     /// `(s_t: [B, L], z_a: [B, D_a])` → `[B, d_out]`.
     pub fn forward(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
         let c = Tensor::cat(vec![s, z], 1);
-        let mut h = silu(fused::linear(&self.input, c.clone()));
+        let mut h = fused::silu(fused::linear(&self.input, c.clone()));
         for block in &self.blocks {
             h = block.forward(h, c.clone());
         }

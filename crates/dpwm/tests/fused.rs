@@ -71,6 +71,14 @@ fn sigmoid_matches_burn() {
     assert!(d <= 1e-6, "{d:e}");
 }
 
+#[test]
+fn silu_matches_burn() {
+    let mut rng = Rng::new(9);
+    let x = tensor(&mut rng, [2, 3, 40, 40], 30.0, 0.0);
+    let d = scaled_diff(fused::silu(x.clone()), silu(x));
+    assert!(d <= 1e-6, "{d:e}");
+}
+
 /// `SiLU(GroupNorm(x))` with statistics and arithmetic in f64.
 fn exact(norm: &burn::nn::GroupNorm, x: Tensor<4>) -> Tensor<4> {
     let dims = x.dims();

@@ -73,6 +73,13 @@ pub fn group_norm_silu(norm: &GroupNorm, x: Tensor<4>) -> Tensor<4> {
     Tensor::from_data(data, &device)
 }
 
+/// `SiLU(x) = x / (1 + e^{−x})`, `g`'s activation (Sec. 2.3): one pass instead of burn-flex's
+/// scalar `expf` (4.6 µs against 0.3 for one row of 512; a paper-size state prediction 0.98–0.99×
+/// the time at K = 1 and 16, natively).
+pub fn silu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    map(x, activation::silu, |x| x / (1.0 + exp(-x)))
+}
+
 /// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
 pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     map(x, activation::sigmoid, |x| 1.0 / (1.0 + exp(-x)))
