@@ -1,31 +1,51 @@
-# The README's two commands: `make demo` (the main job) and `make test` (every test).
+# The README's two commands: `make demo` (the main job) and `make test` (every test). Both start
+# with scripts/setup.sh, which installs what is missing on a fresh machine.
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg reference bench-torch bench bench-smoke bench-models
+.PHONY: test repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
 
-venv: $(PY)
-$(PY): trainer/collect/requirements.txt
-	python3 -m venv .venv
-	$(PY) -m pip install --quiet -r trainer/collect/requirements.txt
-	touch $(PY)
+# wasm builds: .cargo/config.toml's flags plus the source paths remapped, so that the package's
+# bytes do not depend on where the checkout and the cargo home are (pkg/ is committed; CI
+# rebuilds it and fails when the bytes differ).
+CARGO_HOME ?= $(HOME)/.cargo
+export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS := -C target-feature=+simd128 \
+  --remap-path-prefix=$(CARGO_HOME)=/cargo --remap-path-prefix=$(CURDIR)=/dpwm
+
+venv:
+	bash scripts/setup.sh venv
 
 # Native tests (incl. the golden fixtures), the same fixtures in wasm, the npm package in Node
-# (imported as a user would), and the Pong demo in headless Chromium. Release: the benches and the
-# trainer share that build, and a debug build with full debug info is 12 GB of test binaries.
-test: venv www/pkg
+# (imported as a user would), and the Pong demo in headless Chromium, against a fresh build of
+# pkg/. Release: the benches and the trainer share that build, and a debug build with full debug
+# info is 12 GB of test binaries.
+test:
+	bash scripts/setup.sh test
+	$(MAKE) --no-print-directory pkg www/pkg
 	cargo test --workspace --release
 	wasm-pack test --node --release crates/dpwm-wasm
 	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test
-	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && node --test
+	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && \
+	  CHROMIUM="$$(bash ../../scripts/setup.sh browser)" node --test
 
-# The npm package `dpwm` in pkg/ (wasm-pack, release, simd128).
+# Format and lint, natively and for the browser (the model crate is shared by every target).
+lint:
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets -- -D warnings
+
+# The npm package `dpwm` in pkg/ (wasm-pack, release, simd128), committed so that the demo needs
+# no Rust build.
 pkg:
+	bash scripts/setup.sh pkg
 	bash scripts/build-pkg.sh
 
-# The Pong demo: the package beside the page, then a static server on http://127.0.0.1:8080.
-www/pkg: pkg
+# The Pong demo: the committed package beside the page, then a static server on
+# http://127.0.0.1:8080 (`make pkg` first to serve a package built from the sources).
+www/pkg:
 	rm -rf www/pkg.tmp && cp -r pkg www/pkg.tmp && rm -rf www/pkg && mv www/pkg.tmp www/pkg
 
-demo: www/pkg
+demo:
+	bash scripts/setup.sh demo
+	$(MAKE) --no-print-directory www/pkg
 	@echo "Pong demo on http://127.0.0.1:8080 (Ctrl-C stops)"
 	python3 -m http.server 8080 --bind 127.0.0.1 --directory www
 

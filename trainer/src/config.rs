@@ -33,6 +33,12 @@ pub struct ModelSpec {
     #[serde(default = "paper")]
     pub preset: String,
     pub config: Option<ModelConfig>,
+    /// DPWM options beyond the paper, over the preset (docs/results.md, "CPU recipe"): the
+    /// residual state output (and its gate), the horizon code's width and φ's dropout.
+    pub residual: Option<bool>,
+    pub residual_gate: Option<bool>,
+    pub horizon_code: Option<usize>,
+    pub dropout: Option<f64>,
 }
 
 fn paper() -> String {
@@ -48,6 +54,8 @@ pub struct TrainConfig {
     pub lr: f64,
     /// End of the cosine schedule.
     pub lr_min: f64,
+    /// Steps of linear warm-up from 0 to `lr` before the cosine (0: none, the paper's).
+    pub warmup: u64,
     /// Largest training horizon: 100 for DPWM, 1 for the one-step model, `m` for ADM.
     pub k_max: usize,
     pub horizon: HorizonDist,
@@ -72,6 +80,7 @@ impl Default for TrainConfig {
             batch: 256,
             lr: 3e-4,
             lr_min: 1e-10,
+            warmup: 0,
             k_max: 100,
             horizon: HorizonDist::Uniform,
             clip: 1.0,
@@ -164,6 +173,26 @@ impl RunConfig {
             Some(c) => c.clone(),
             None => ModelConfig::preset(&self.model.kind, &self.model.preset, &data.meta.env)?,
         };
+        let m = &self.model;
+        match &mut c {
+            ModelConfig::Dpwm(d) => {
+                d.residual = m.residual.unwrap_or(d.residual);
+                d.residual_gate = m.residual_gate.unwrap_or(d.residual_gate);
+                let a = &mut d.action_encoder;
+                a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
+                a.dropout = m.dropout.unwrap_or(a.dropout);
+            }
+            _ if m.residual.is_some()
+                || m.residual_gate.is_some()
+                || m.horizon_code.is_some()
+                || m.dropout.is_some() =>
+            {
+                bail!(
+                    "model.residual, model.residual_gate, model.horizon_code and model.dropout are DPWM options"
+                )
+            }
+            _ => {}
+        }
         match &mut c {
             ModelConfig::Adm(AdmConfig { m, .. }) => *m = self.train.k_max,
             ModelConfig::Mosim(m) => {

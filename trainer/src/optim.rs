@@ -10,9 +10,13 @@ use std::collections::BTreeMap;
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::tensor::{Gradients, Tensor};
 
-/// `lr_min + ½ (lr − lr_min)(1 + cos(π · step / total))`.
-pub fn cosine_lr(step: u64, total: u64, lr: f64, lr_min: f64) -> f64 {
-    let progress = (step as f64 / total.max(1) as f64).min(1.0);
+/// `lr_min + ½ (lr − lr_min)(1 + cos(π · step / total))`; with `warmup > 0` (beyond the
+/// paper), first `lr · (step + 1) / warmup`, then the cosine over the remaining steps.
+pub fn cosine_lr(step: u64, total: u64, warmup: u64, lr: f64, lr_min: f64) -> f64 {
+    if step < warmup {
+        return lr * (step + 1) as f64 / warmup as f64;
+    }
+    let progress = ((step - warmup) as f64 / total.saturating_sub(warmup).max(1) as f64).min(1.0);
     lr_min + 0.5 * (lr - lr_min) * (1.0 + (core::f64::consts::PI * progress).cos())
 }
 

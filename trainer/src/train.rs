@@ -216,7 +216,7 @@ pub fn train(
             normalizer.as_ref(),
             &device,
         );
-        let lr = cosine_lr(step, t.steps, t.lr, t.lr_min);
+        let lr = cosine_lr(step, t.steps, t.warmup, t.lr, t.lr_min);
         let (updated, loss, grad_norm) = train_step(net, &mut adam, &shards, seed, lr, t.clip);
         net = updated;
         let rate = ((step - start + 1) as usize * t.batch) as f64 / clock.elapsed().as_secs_f64();

@@ -18,6 +18,9 @@ pub enum HorizonDist {
     /// `K = ⌊exp(u · ln(K_max + 1))⌋`, `u ~ U[0, 1)`, clamped to `1..=K_max`: as many samples per
     /// octave of `K`.
     LogUniform,
+    /// Each sample uniform or log-uniform with probability ½ (beyond the paper: short horizons
+    /// get ~8× the uniform share, long ones keep half of theirs).
+    Mix,
 }
 
 pub fn sample_k(rng: &mut Rng, dist: HorizonDist, k_max: usize) -> usize {
@@ -27,6 +30,10 @@ pub fn sample_k(rng: &mut Rng, dist: HorizonDist, k_max: usize) -> usize {
             let k = (rng.uniform() * ((k_max + 1) as f64).ln()).exp().floor() as usize;
             k.clamp(1, k_max)
         }
+        HorizonDist::Mix => match rng.uniform() < 0.5 {
+            true => sample_k(rng, HorizonDist::Uniform, k_max),
+            false => sample_k(rng, HorizonDist::LogUniform, k_max),
+        },
     }
 }
 

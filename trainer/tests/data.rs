@@ -257,7 +257,11 @@ fn copy_dir(from: &Path, to: &Path) {
 
 #[test]
 fn horizons_cover_one_to_k_max() {
-    for dist in [HorizonDist::Uniform, HorizonDist::LogUniform] {
+    for dist in [
+        HorizonDist::Uniform,
+        HorizonDist::LogUniform,
+        HorizonDist::Mix,
+    ] {
         let mut rng = Rng::new(5);
         let ks: Vec<usize> = (0..20_000).map(|_| sample_k(&mut rng, dist, 100)).collect();
         assert!(ks.iter().all(|&k| (1..=100).contains(&k)));
@@ -266,6 +270,7 @@ fn horizons_cover_one_to_k_max() {
         match dist {
             HorizonDist::Uniform => assert!((short - 0.10).abs() < 0.02, "{short}"),
             HorizonDist::LogUniform => assert!(short > 0.45, "{short}"),
+            HorizonDist::Mix => assert!((0.25..0.35).contains(&short), "{short}"),
         }
     }
 }

@@ -51,6 +51,10 @@ fn tiny(data: &Dataset, kind: &str, k_max: usize, steps: u64) -> RunConfig {
             kind: kind.into(),
             preset: "cpu-small".into(),
             config,
+            residual: None,
+            residual_gate: None,
+            horizon_code: None,
+            dropout: None,
         },
         train: TrainConfig {
             steps,
@@ -258,4 +262,49 @@ fn fine_tuning_starts_from_the_init_weights() {
     ] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// The options beyond the paper (residual output, horizon code, no dropout, K mix, warm-up)
+/// reach the saved model and keep the run exactly resumable; on another kind they are refused.
+#[test]
+fn recipe_options_train_and_resume_bit_for_bit() {
+    let data = dataset("options");
+    let mut c = tiny(&data, "dpwm", 50, 6);
+    (c.model.residual, c.model.horizon_code, c.model.dropout) = (Some(true), Some(8), Some(0.0));
+    c.train.horizon = dpwm_trainer::windows::HorizonDist::Mix;
+    c.train.warmup = 2;
+    let (a, b) = (tmp("options-a"), tmp("options-b"));
+    let straight = train::train(&c, &data, &a, &flex(), false, None).unwrap();
+    let ModelConfig::Dpwm(d) = straight.model.config() else {
+        unreachable!()
+    };
+    assert!(d.residual && d.action_encoder.horizon_code == 8 && d.action_encoder.dropout == 0.0);
+    train::train(&c, &data, &b, &flex(), false, Some(3)).unwrap();
+    let resumed = train::train(&c, &data, &b, &flex(), true, None).unwrap();
+    assert_eq!(
+        resumed.model.to_bytes().unwrap(),
+        straight.model.to_bytes().unwrap()
+    );
+
+    let mut adm = tiny(&data, "adm", 3, 2);
+    adm.model.residual = Some(true);
+    let e = adm.model_config(&data).unwrap_err().to_string();
+    assert!(e.contains("DPWM options"), "{e}");
+    for d in [a, b, data.dir] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn warm_up_rises_linearly_then_follows_the_cosine() {
+    use dpwm_trainer::optim::cosine_lr;
+    let lr = |s| cosine_lr(s, 110, 10, 1e-3, 0.0);
+    assert!((lr(0) - 1e-4).abs() < 1e-12 && (lr(9) - 1e-3).abs() < 1e-12);
+    assert!((lr(10) - 1e-3).abs() < 1e-12, "the cosine starts at lr");
+    assert!((lr(60) - 5e-4).abs() < 1e-12 && lr(110) < 1e-12);
+    assert_eq!(
+        cosine_lr(0, 100, 0, 1e-3, 0.0),
+        1e-3,
+        "no warm-up: the paper's schedule"
+    );
 }

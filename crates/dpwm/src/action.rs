@@ -11,6 +11,10 @@
 //!   `[d/2, d)`, frequencies `θ^(−2i/d)` with `θ = 10000`, on queries and keys of every head.
 //! - **Dropout** 0.1 on attention probabilities, the FFN hidden layer and both residual branches
 //!   (as PyTorch's `TransformerEncoderLayer`); only active on an autodiff (training) device.
+//!
+//! Beyond the paper (off by default): the mean pool tells `K` apart only through the window's
+//! boundary tokens, so `horizon_code > 0` appends a fixed code of `ln K` to `z_a`
+//! ([`horizon_code`]).
 
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
@@ -339,6 +343,23 @@ pub struct ActionEncoder {
     pub layers: Vec<EncoderLayer>,
     pub norm: LayerNorm,
     pub window: usize,
+    /// Width of the horizon code appended to `z_a` (0: none, the paper's φ).
+    pub horizon_code: usize,
+}
+
+/// The horizon code of each sample, `[B, n]`: `sin(ω_i ln K)` and `cos(ω_i ln K)` for the `n / 2`
+/// frequencies `ω_i = 2^i / 4` (the slowest turns 1.7 rad over `K = 1..1000`, so no two horizons
+/// of a prediction share a code).
+pub fn horizon_code(lengths: &[usize], n: usize, device: &Device) -> Tensor<2> {
+    let mut v = Vec::with_capacity(lengths.len() * n);
+    for &k in lengths {
+        let u = (k as f32).ln();
+        for i in 0..n / 2 {
+            let (s, c) = (u * (1u32 << i) as f32 / 4.0).sin_cos();
+            v.extend([s, c]);
+        }
+    }
+    Tensor::from_data(TensorData::new(v, [lengths.len(), n]), device)
 }
 
 impl ActionEncoder {
@@ -359,6 +380,7 @@ impl ActionEncoder {
                 .collect(),
             norm: LayerNormConfig::new(c.d_model).init(device),
             window: c.window,
+            horizon_code: c.horizon_code,
         }
     }
 
@@ -379,11 +401,19 @@ impl ActionEncoder {
         fused::layer_norm(&self.norm, x)
     }
 
-    /// `[B, D]`: the mean of the tokens of the real steps.
+    /// `[B, D]`: the mean of the tokens of the real steps (then the horizon code, if any:
+    /// `[B, D + horizon_code]`).
     pub fn forward(&self, actions: &ActionBatch) -> Tensor<2> {
         let tokens = self.tokens(actions);
         let mask = actions.mask().float().unsqueeze_dim::<3>(2); // (B, T, 1)
         let lengths = mask.clone().sum_dim(1); // (B, 1, 1)
-        (tokens * mask).sum_dim(1).div(lengths).squeeze_dim::<2>(1)
+        let z = (tokens * mask).sum_dim(1).div(lengths).squeeze_dim::<2>(1);
+        match self.horizon_code {
+            0 => z,
+            n => Tensor::cat(
+                vec![z, horizon_code(&actions.lengths, n, &actions.device())],
+                1,
+            ),
+        }
     }
 }

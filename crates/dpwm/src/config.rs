@@ -123,6 +123,18 @@ pub struct ActionEncoderConfig {
     /// Local attention window: a token attends to keys at distance `≤ window / 2`.
     pub window: usize,
     pub rope_theta: f32,
+    /// Beyond the paper (0 = off, the paper's φ): width of a fixed sinusoidal code of `ln K`
+    /// concatenated to the pooled `z_a`, so that `g` is told the horizon (see [`crate::action`]).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub horizon_code: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl Default for ActionEncoderConfig {
@@ -135,6 +147,7 @@ impl Default for ActionEncoderConfig {
             dropout: 0.1,
             window: 20,
             rope_theta: 10_000.0,
+            horizon_code: 0,
         }
     }
 }
@@ -172,6 +185,15 @@ pub struct DpwmConfig {
     pub action_encoder: ActionEncoderConfig,
     #[serde(default)]
     pub dynamics: DynamicsConfig,
+    /// Beyond the paper (off by default): for states, `g`'s head predicts the change,
+    /// `x̂_{t+K} = x_t + head(h)` in normalized space, as the one-step model and ADM do.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub residual: bool,
+    /// Beyond the paper, with `residual`: `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`, the head giving both
+    /// `Δ` and a per-dimension gate `γ` on `x_t`, so that far horizons can let go of `x_t`
+    /// (the gate starts near 1: `σ(3) ≈ 0.95`).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub residual_gate: bool,
 }
 
 fn default_latent() -> usize {
@@ -189,14 +211,24 @@ impl DpwmConfig {
             pixel_codec: Default::default(),
             action_encoder: Default::default(),
             dynamics: Default::default(),
+            residual: false,
+            residual_gate: false,
         }
     }
 
-    /// A named preset: `paper` (Tab. `tab:hparams`) or `cpu-small` (sized for 2 CPU cores).
+    /// A named preset: `paper` (Tab. `tab:hparams`), `cpu-small` (sized for 2 CPU cores), or
+    /// `cpu-recipe`: cpu-small with the options that won at CPU scale (docs/results.md): the
+    /// residual output (states), a 16-wide horizon code and no dropout.
     pub fn preset(name: &str, obs: ObsSpace, actions: ActionSpace) -> Result<Self> {
         let mut c = Self::new(obs, actions);
         match name {
             "paper" => {}
+            "cpu-recipe" => {
+                c = Self::preset("cpu-small", obs, actions)?;
+                c.residual = matches!(obs, ObsSpace::State { .. });
+                c.action_encoder.horizon_code = 16;
+                c.action_encoder.dropout = 0.0;
+            }
             "cpu-small" => {
                 c.latent = 128;
                 c.state_encoder.width = 128;
@@ -211,7 +243,7 @@ impl DpwmConfig {
                     blocks: 4,
                 };
             }
-            other => return Err(unknown_preset(other)),
+            other => return Err(unknown_preset(other, "paper, cpu-small, cpu-recipe")),
         }
         Ok(c)
     }
@@ -241,7 +273,7 @@ impl OneStepConfig {
         let (width, layers) = match name {
             "paper" => (default_one_step_width(), default_one_step_layers()),
             "cpu-small" => (256, 3),
-            other => return Err(unknown_preset(other)),
+            other => return Err(unknown_preset(other, "paper, cpu-small")),
         };
         Ok(Self {
             obs,
@@ -295,7 +327,7 @@ impl AdmConfig {
                 default_adm_blocks(),
             ),
             "cpu-small" => (128, 2, 2),
-            other => return Err(unknown_preset(other)),
+            other => return Err(unknown_preset(other, "paper, cpu-small")),
         };
         Ok(Self {
             obs,
@@ -400,6 +432,18 @@ impl ModelConfig {
                 if !(0.0..1.0).contains(&a.dropout) {
                     return bad(format!("dropout {} must be in [0, 1)", a.dropout));
                 }
+                if a.horizon_code % 2 != 0 || a.horizon_code > 256 {
+                    return bad(format!(
+                        "horizon_code {} must be an even width of at most 256",
+                        a.horizon_code
+                    ));
+                }
+                if c.residual && !matches!(c.obs, ObsSpace::State { .. }) {
+                    return bad("the residual output is for state observations".into());
+                }
+                if c.residual_gate && !c.residual {
+                    return bad("residual_gate needs residual = true".into());
+                }
                 if let ObsSpace::Pixels { height, width, .. } = c.obs {
                     let n = c.pixel_codec.channels.len() as u32;
                     let f = 1usize << n;
@@ -439,10 +483,10 @@ impl ModelConfig {
 fn unknown_preset_check(name: &str) -> Result<()> {
     match name {
         "paper" | "cpu-small" => Ok(()),
-        other => Err(unknown_preset(other)),
+        other => Err(unknown_preset(other, "paper, cpu-small")),
     }
 }
 
-fn unknown_preset(name: &str) -> Error {
-    Error::Config(format!("unknown preset '{name}' (known: paper, cpu-small)"))
+fn unknown_preset(name: &str, known: &str) -> Error {
+    Error::Config(format!("unknown preset '{name}' (known: {known})"))
 }

@@ -1,6 +1,11 @@
 //! DPWM, the composition of Eq. (`eq:pipeline`): `ô_{t+K} = D(g(E(o_t), φ(a_{t:t+K−1})))`.
+//!
+//! Beyond the paper (off by default): with `residual`, a state model predicts the change,
+//! `x̂_{t+K} = x_t + g(E(x_t), φ(a))`; its encoding then carries `x_t` beside `E(x_t)`. With
+//! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`.
 
 use burn::module::Module;
+use burn::tensor::activation::sigmoid;
 use burn::tensor::{Device, Tensor};
 
 use crate::action::ActionEncoder;
@@ -24,6 +29,10 @@ pub struct Dpwm {
     obs_channels: usize,
     obs_height: usize,
     obs_width: usize,
+    /// `x̂_{t+K} = x_t + g(…)` (states only).
+    residual: bool,
+    /// `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`, `[Δ, γ] = g(…)`.
+    residual_gate: bool,
 }
 
 impl Dpwm {
@@ -31,6 +40,7 @@ impl Dpwm {
     /// [`crate::Model::new`] does) for seeded weights.
     pub fn new(c: &DpwmConfig, device: &Device) -> Self {
         let (d_out, [obs_channels, obs_height, obs_width]) = match c.obs {
+            ObsSpace::State { dim } if c.residual_gate => (2 * dim, [dim, 1, 1]),
             ObsSpace::State { dim } => (dim, [dim, 1, 1]),
             ObsSpace::Pixels {
                 channels,
@@ -43,7 +53,7 @@ impl Dpwm {
             action_encoder: ActionEncoder::new(&c.action_encoder, c.actions, device),
             dynamics: Dynamics::new(
                 &c.dynamics,
-                c.latent + c.action_encoder.d_model,
+                c.latent + c.action_encoder.d_model + c.action_encoder.horizon_code,
                 d_out,
                 device,
             ),
@@ -51,6 +61,8 @@ impl Dpwm {
             obs_channels,
             obs_height,
             obs_width,
+            residual: c.residual,
+            residual_gate: c.residual_gate,
         }
     }
 
@@ -79,14 +91,31 @@ impl WorldModel for Dpwm {
         self.forward(obs, actions)
     }
 
-    /// `s_t = E(o_t)`.
+    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`.
     fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
-        self.obs_encoder.forward(obs, &self.obs_space())
+        let s = self.obs_encoder.forward(obs.clone(), &self.obs_space());
+        match self.residual {
+            true => Tensor::cat(vec![s, obs], 1),
+            false => s,
+        }
     }
 
-    /// `D(g(s_t, φ(a_{t:t+K−1})))`.
+    /// `D(g(s_t, φ(a_{t:t+K−1})))`; with `residual`, `x_t + g(s_t, φ(a_{t:t+K−1}))` (or its gated
+    /// form, module docs).
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         let z = self.action_encoder.forward(actions);
+        if self.residual {
+            let (width, dim) = (s.dims()[1], self.obs_channels);
+            let x = s.clone().narrow(1, width - dim, dim);
+            let out = self.dynamics.forward(s.narrow(1, 0, width - dim), z);
+            return match self.residual_gate {
+                false => x + out,
+                true => {
+                    let gate = sigmoid(out.clone().narrow(1, dim, dim) + 3.0);
+                    x * gate + out.narrow(1, 0, dim)
+                }
+            };
+        }
         let s_next = self.dynamics.forward(s, z);
         match &self.decoder {
             Some(decoder) => decoder.forward(s_next, &self.obs_space()),

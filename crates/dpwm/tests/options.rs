@@ -1,0 +1,140 @@
+//! DPWM's options beyond the paper (`residual`, `horizon_code`, the `cpu-recipe` preset): what
+//! each computes, that they survive a save, and that the paper's config stays as it was.
+
+mod common;
+use burn::module::Param;
+use burn::tensor::Tensor;
+use common::*;
+use dpwm::action::horizon_code;
+use dpwm::init::Rng;
+use dpwm::{Model, ModelConfig, Network};
+
+#[test]
+fn the_horizon_code_tells_every_k_apart() {
+    let ks: Vec<usize> = (1..=1000).collect();
+    let code: Vec<f32> = horizon_code(&ks, 16, &device())
+        .into_data()
+        .try_to_vec()
+        .unwrap();
+    // K = 1: ln K = 0, so every sine is 0 and every cosine 1.
+    let first: Vec<f32> = (0..16)
+        .map(|i| if i % 2 == 0 { 0.0 } else { 1.0 })
+        .collect();
+    assert_eq!(code[..16], first[..]);
+    for (i, row) in code.chunks(16).enumerate().skip(1) {
+        let prev = &code[(i - 1) * 16..i * 16];
+        assert!(
+            max_abs_diff(row, prev) > 1e-4,
+            "K = {} and {} share a code",
+            i,
+            i + 1
+        );
+    }
+}
+
+#[test]
+fn the_horizon_code_changes_the_prediction_only_through_k() {
+    let m = model("dpwm", "cpu-recipe", "cheetah-run", 3);
+    let mut rng = Rng::new(4);
+    let obs = values(&mut rng, 18);
+    // The same action at every step: tokens far from the ends look alike for any K.
+    let step = values(&mut rng, 6);
+    let (a40, a41) = (step.repeat(40), step.repeat(41));
+    let p = m.predict(&obs.repeat(2), &[&a40, &a41]).unwrap();
+    assert!(max_abs_diff(&p[..18], &p[18..]) > 1e-4);
+    // Padding a batch never changes a sample's prediction, code included.
+    assert_eq!(m.predict(&obs, &[&a40]).unwrap(), p[..18]);
+}
+
+/// With `g`'s head at zero, a residual model predicts "no change" at every horizon.
+#[test]
+fn a_residual_model_starts_from_no_change() {
+    let mut m = model("dpwm", "cpu-recipe", "hopper-hop", 5);
+    let Network::Dpwm(d) = &mut m.network else {
+        unreachable!()
+    };
+    let head = &mut d.dynamics.head;
+    head.weight = Param::from_tensor(Tensor::zeros(head.weight.dims(), &device()));
+    let bias = head.bias.as_mut().unwrap();
+    *bias = Param::from_tensor(Tensor::zeros(bias.dims(), &device()));
+    let mut rng = Rng::new(6);
+    let obs = values(&mut rng, 14);
+    for k in [1, 37, 400] {
+        let a = values(&mut rng, 4 * k);
+        assert_eq!(m.predict(&obs, &[&a]).unwrap(), obs, "K = {k}");
+    }
+    // An encoding carries the observation: predicting from it is the same computation.
+    let a = values(&mut rng, 4 * 9);
+    let enc = m.encode(&obs).unwrap();
+    assert_eq!(m.predict_encoded(&enc, &[&a]).unwrap(), obs);
+}
+
+#[test]
+fn options_survive_a_save_and_the_paper_config_does_not_name_them() {
+    let m = model("dpwm", "cpu-recipe", "walker-run", 7);
+    let ModelConfig::Dpwm(c) = m.config() else {
+        unreachable!()
+    };
+    assert!(c.residual && c.action_encoder.horizon_code == 16 && c.action_encoder.dropout == 0.0);
+    let again = Model::from_bytes(&m.to_bytes().unwrap(), &device()).unwrap();
+    assert_eq!(again.config(), m.config());
+    let mut rng = Rng::new(8);
+    let (obs, a) = (values(&mut rng, 18), values(&mut rng, 6 * 30));
+    assert_eq!(
+        again.predict(&obs, &[&a]).unwrap(),
+        m.predict(&obs, &[&a]).unwrap()
+    );
+
+    // The paper's metadata is unchanged by the options' existence (files stay byte-identical).
+    let paper = ModelConfig::preset("dpwm", "cpu-small", "walker-run").unwrap();
+    let json = serde_json::to_string(&paper).unwrap();
+    assert!(
+        !json.contains("residual") && !json.contains("horizon_code"),
+        "{json}"
+    );
+}
+
+#[test]
+fn the_residual_output_is_refused_for_pixels() {
+    let pong = |edit: fn(&mut dpwm::DpwmConfig)| {
+        let mut c = ModelConfig::preset("dpwm", "cpu-recipe", "pong").unwrap();
+        let ModelConfig::Dpwm(d) = &mut c else {
+            unreachable!()
+        };
+        assert!(!d.residual, "cpu-recipe keeps pixels direct");
+        edit(d);
+        c.validate().map_err(|e| e.to_string())
+    };
+    assert!(pong(|_| {}).is_ok());
+    let e = pong(|d| d.residual = true).unwrap_err();
+    assert!(e.contains("residual"), "{e}");
+    let e = pong(|d| d.action_encoder.horizon_code = 7).unwrap_err();
+    assert!(e.contains("horizon_code 7"), "{e}");
+    let e = pong(|d| d.residual_gate = true).unwrap_err();
+    assert!(e.contains("residual_gate"), "{e}");
+}
+
+/// The gated form starts near "no change" too: the gate is σ(3) ≈ 0.95 with a zero head.
+#[test]
+fn a_gated_residual_model_starts_near_no_change() {
+    let mut c = ModelConfig::preset("dpwm", "cpu-recipe", "hopper-hop").unwrap();
+    let ModelConfig::Dpwm(d) = &mut c else {
+        unreachable!()
+    };
+    d.residual_gate = true;
+    let mut m = Model::new(c, "hopper-hop", 9, &device()).unwrap();
+    let Network::Dpwm(d) = &mut m.network else {
+        unreachable!()
+    };
+    let head = &mut d.dynamics.head;
+    assert_eq!(head.weight.dims()[1], 28, "Δ and γ for each of 14 values");
+    head.weight = Param::from_tensor(Tensor::zeros(head.weight.dims(), &device()));
+    let bias = head.bias.as_mut().unwrap();
+    *bias = Param::from_tensor(Tensor::zeros(bias.dims(), &device()));
+    let mut rng = Rng::new(10);
+    let obs = values(&mut rng, 14);
+    let a = values(&mut rng, 4 * 20);
+    let gate = 1.0 / (1.0 + (-3.0f32).exp());
+    let want: Vec<f32> = obs.iter().map(|x| x * gate).collect();
+    assert!(max_abs_diff(&m.predict(&obs, &[&a]).unwrap(), &want) < 1e-6);
+}

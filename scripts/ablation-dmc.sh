@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The CPU-scale DPWM ablation of docs/results.md: each option alone and the CPU recipe on
+# cheetah-run and hopper-hop random at the study's budget (~5 min of one core), the paper's
+# DPWM and the recipe at ~20 min, and the recipe on walker-run and humanoid-walk random. Two runs
+# at a time, one thread each; finished runs (an eval.json) are skipped, so it resumes. Collects
+# the datasets it needs. DPWM=path picks another build of the binary.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+make venv
+for task in cheetah-run hopper-hop walker-run humanoid-walk; do
+  [ -f "data/dmc/$task/random/meta.json" ] || (cd trainer && ../.venv/bin/python -m collect dmc \
+    --task "$task" --policy random --episodes 100 --eval-episodes 10 --seed 0 --out "../data/dmc/$task/random")
+done
+[ -n "${DPWM:-}" ] || { cargo build --release -p dpwm-trainer --bin dpwm; DPWM=target/release/dpwm; }
+export DPWM
+train() { # config
+  local run="runs/${1#trainer/configs/}"; run="${run%.toml}"
+  [ -f "$run/eval.json" ] && return
+  mkdir -p "$(dirname "$run")"
+  RAYON_NUM_THREADS=1 "$DPWM" train --config "$1" --out "$run" --resume > "$run.log" 2>&1 \
+    && echo "done $run ($(grep -o 'trained in [0-9]* s' "$run.log" || true))" \
+    || { echo "FAILED $run: see $run.log"; return 1; }
+}
+export -f train
+{
+  for task in cheetah-run hopper-hop; do
+    for m in dpwm dpwm_recipe dpwm_b16 dpwm_residual dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup; do
+      echo "trainer/configs/dmc/$task/random/$m.toml"
+    done
+  done
+  echo trainer/configs/dmc/walker-run/random/dpwm_recipe.toml
+  echo trainer/configs/dmc/humanoid-walk/random/dpwm_recipe.toml
+  for task in cheetah-run hopper-hop; do
+    echo "trainer/configs/dmc/$task/random/dpwm_recipe_20min.toml"
+  done
+  echo trainer/configs/dmc/cheetah-run/random/dpwm_20min.toml
+} | xargs -P "${JOBS:-2}" -I{} bash -c 'train "$1"' _ {}
