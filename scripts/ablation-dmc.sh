@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The CPU-scale DPWM ablation of docs/results.md: each option alone and the CPU recipe on
-# cheetah-run and hopper-hop random at the study's budget (~5 min of one core), the paper's
-# DPWM and the recipe at ~20 min, and the recipe on walker-run and humanoid-walk random. Two runs
+# The CPU-scale DPWM ablation of docs/results.md: each option alone on cheetah-run and
+# hopper-hop random at the study's config (400 × 64), the CPU recipe and the paper's DPWM at the
+# same ~5 min of one core on all four random datasets, and both at ~20 min on cheetah-run. Two runs
 # at a time, one thread each; finished runs (an eval.json) are skipped, so it resumes. Collects
 # the datasets it needs. DPWM=path picks another build of the binary.
 set -euo pipefail
@@ -24,14 +24,22 @@ train() { # config
 export -f train
 {
   for task in cheetah-run hopper-hop; do
-    for m in dpwm dpwm_recipe dpwm_b16 dpwm_residual dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup; do
-      echo "trainer/configs/dmc/$task/random/$m.toml"
-    done
+    echo "trainer/configs/dmc/$task/random/dpwm_recipe.toml"
+    echo "trainer/configs/dmc/$task/random/dpwm_5min.toml"
   done
-  echo trainer/configs/dmc/walker-run/random/dpwm_recipe.toml
-  echo trainer/configs/dmc/humanoid-walk/random/dpwm_recipe.toml
-  for task in cheetah-run hopper-hop; do
-    echo "trainer/configs/dmc/$task/random/dpwm_recipe_20min.toml"
+  for m in dpwm_residual dpwm_gate dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup dpwm_b16 dpwm_combo1; do
+    echo "trainer/configs/dmc/hopper-hop/random/$m.toml"
   done
-  echo trainer/configs/dmc/cheetah-run/random/dpwm_20min.toml
+  for task in walker-run humanoid-walk; do
+    echo "trainer/configs/dmc/$task/random/dpwm_recipe.toml"
+    echo "trainer/configs/dmc/$task/random/dpwm_5min.toml"
+  done
+  echo trainer/configs/dmc/cheetah-run/random/dpwm_recipe_20min.toml
+  echo trainer/configs/dmc/cheetah-run/random/dpwm_paper_20min.toml
+  # The first round on cheetah-run (skipped when done).
+  for m in dpwm dpwm_b16 dpwm_residual dpwm_gate dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup \
+    dpwm_b16_nodrop dpwm_b16_gate dpwm_b16_gate_hcode dpwm_b16_gate_k200 dpwm_combo1; do
+    echo "trainer/configs/dmc/cheetah-run/random/$m.toml"
+  done
+  echo trainer/configs/dmc/hopper-hop/random/dpwm.toml
 } | xargs -P "${JOBS:-2}" -I{} bash -c 'train "$1"' _ {}

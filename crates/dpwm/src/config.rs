@@ -218,7 +218,7 @@ impl DpwmConfig {
 
     /// A named preset: `paper` (Tab. `tab:hparams`), `cpu-small` (sized for 2 CPU cores), or
     /// `cpu-recipe`: cpu-small with the options that won at CPU scale (docs/results.md): the
-    /// residual output (states), a 16-wide horizon code and no dropout.
+    /// gated residual output (states), a 16-wide horizon code and no dropout.
     pub fn preset(name: &str, obs: ObsSpace, actions: ActionSpace) -> Result<Self> {
         let mut c = Self::new(obs, actions);
         match name {
@@ -226,6 +226,7 @@ impl DpwmConfig {
             "cpu-recipe" => {
                 c = Self::preset("cpu-small", obs, actions)?;
                 c.residual = matches!(obs, ObsSpace::State { .. });
+                c.residual_gate = c.residual;
                 c.action_encoder.horizon_code = 16;
                 c.action_encoder.dropout = 0.0;
             }

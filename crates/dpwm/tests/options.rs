@@ -49,7 +49,12 @@ fn the_horizon_code_changes_the_prediction_only_through_k() {
 /// With `g`'s head at zero, a residual model predicts "no change" at every horizon.
 #[test]
 fn a_residual_model_starts_from_no_change() {
-    let mut m = model("dpwm", "cpu-recipe", "hopper-hop", 5);
+    let mut c = ModelConfig::preset("dpwm", "cpu-small", "hopper-hop").unwrap();
+    let ModelConfig::Dpwm(d) = &mut c else {
+        unreachable!()
+    };
+    d.residual = true;
+    let mut m = Model::new(c, "hopper-hop", 5, &device()).unwrap();
     let Network::Dpwm(d) = &mut m.network else {
         unreachable!()
     };
@@ -75,7 +80,8 @@ fn options_survive_a_save_and_the_paper_config_does_not_name_them() {
     let ModelConfig::Dpwm(c) = m.config() else {
         unreachable!()
     };
-    assert!(c.residual && c.action_encoder.horizon_code == 16 && c.action_encoder.dropout == 0.0);
+    assert!(c.residual && c.residual_gate);
+    assert!(c.action_encoder.horizon_code == 16 && c.action_encoder.dropout == 0.0);
     let again = Model::from_bytes(&m.to_bytes().unwrap(), &device()).unwrap();
     assert_eq!(again.config(), m.config());
     let mut rng = Rng::new(8);
@@ -117,12 +123,7 @@ fn the_residual_output_is_refused_for_pixels() {
 /// The gated form starts near "no change" too: the gate is σ(3) ≈ 0.95 with a zero head.
 #[test]
 fn a_gated_residual_model_starts_near_no_change() {
-    let mut c = ModelConfig::preset("dpwm", "cpu-recipe", "hopper-hop").unwrap();
-    let ModelConfig::Dpwm(d) = &mut c else {
-        unreachable!()
-    };
-    d.residual_gate = true;
-    let mut m = Model::new(c, "hopper-hop", 9, &device()).unwrap();
+    let mut m = model("dpwm", "cpu-recipe", "hopper-hop", 9);
     let Network::Dpwm(d) = &mut m.network else {
         unreachable!()
     };

@@ -1,0 +1,108 @@
+"""Tables and plots of the CPU-scale DPWM ablation (scripts/ablation-dmc.sh) for docs/results.md.
+
+Reads runs/dmc/<task>/random/<variant>/{eval.json,metrics.csv,config.toml} for every DPWM variant
+that finished, copies each eval.json (with its training time) to docs/results/dmc/, and writes
+docs/results/dmc/ablation.md: raw and normalized MSE per variant next to the study's one-step and
+ADM_{K=3} runs (docs/results/dmc/<task>/random/*.json, the same data and evaluation windows) and
+the copy / mean references, with each variant's ratio to the paper's DPWM; one plot per task with
+`dpwm report`.
+"""
+
+import csv
+import json
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+RUNS = ROOT / "runs" / "dmc"
+OUT = ROOT / "docs" / "results" / "dmc"
+IMG = ROOT / "docs" / "img"
+DPWM = ROOT / "target" / "release" / "dpwm"
+HORIZONS = [1, 16, 100, 200]
+VARIANTS = {  # name: what differs from the paper's DPWM (400 × 64, cpu-small, K uniform 1..100)
+    "dpwm": "DPWM (paper): 400 × 64",
+    "dpwm_b16": "batch 16 × 2200 (4× the updates)",
+    "dpwm_residual": "residual output",
+    "dpwm_gate": "gated residual output",
+    "dpwm_hcode": "horizon code (16)",
+    "dpwm_nodrop": "no dropout",
+    "dpwm_mix": "K mix (½ uniform, ½ log-uniform)",
+    "dpwm_warmup": "100 warm-up steps",
+    "dpwm_b16_nodrop": "b16 + no dropout",
+    "dpwm_b16_gate": "b16 + no dropout + gated residual",
+    "dpwm_b16_gate_hcode": "b16 + no dropout + gated residual + horizon code",
+    "dpwm_b16_gate_k200": "b16 + no dropout + gated residual, K_max 200",
+    "dpwm_combo1": "b16 + no dropout + residual + horizon code + K mix + warm-up",
+    "dpwm_recipe": "**DPWM (cpu recipe)**",
+    "dpwm_20min": "DPWM (paper), 20-min budget",
+    "dpwm_recipe_20min": "**DPWM (cpu recipe)**, 20-min budget",
+}
+BASELINES = {"one_step": "one-step MLP (study)", "adm3": "ADM_{K=3} (study)"}
+
+
+def num(v):
+    return f"{v:.3e}" if v != 0 and not 1e-2 <= abs(v) < 1e4 else f"{v:.4f}"
+
+
+def load(run):
+    r = json.loads((run / "eval.json").read_text())
+    rows = list(csv.DictReader((run / "metrics.csv").open()))
+    cfg = (run / "config.toml").read_text()
+    batch = int(next(l for l in cfg.splitlines() if l.startswith("batch")).split("=")[1])
+    r["train_seconds"] = len(rows) * batch / float(rows[-1]["samples_per_s"])
+    r["train_batch"] = batch
+    return r
+
+
+def scores(r, field):
+    s = {x["k"]: x for x in r["scores"]}
+    return [s[k][field] for k in HORIZONS]
+
+
+def main():
+    md = ["# The CPU-scale DPWM ablation: generated tables", "",
+          "Written by `scripts/ablation-results.py` from runs/dmc/ (`bash scripts/ablation-dmc.sh`).",
+          "Held-out episodes, 128 windows per K (the study's); the ratio is to DPWM (paper) in the",
+          "same table; one-step and ADM_{K=3} are the study's runs (docs/results/dmc/, same data and",
+          "windows).", ""]
+    for task in ["cheetah-run", "hopper-hop", "walker-run", "humanoid-walk"]:
+        runs = {m: RUNS / task / "random" / m for m in VARIANTS}
+        runs = {m: d for m, d in runs.items() if (d / "eval.json").exists()}
+        if not runs:
+            continue
+        results = {m: load(d) for m, d in runs.items()}
+        for m, r in results.items():
+            (OUT / task / "random" / f"{m}.json").write_text(json.dumps(r, indent=1))
+        base = {m: json.loads((OUT / task / "random" / f"{m}.json").read_text()) for m in BASELINES}
+        first = next(iter(results.values()))
+        paper = results.get("dpwm")
+        for field, title in [("mse_raw", "raw MSE"), ("mse_normalized", "normalized MSE")]:
+            md += [f"## {task}, random: {title}", "",
+                   "| variant | " + " | ".join(f"K = {k}" for k in HORIZONS) + " | steps × batch | train s |",
+                   "|---|" + "---:|" * (len(HORIZONS) + 2)]
+            for m, r in results.items():
+                v = scores(r, field)
+                cells = [num(x) + (f" ({x / p:.2f}×)" if paper and m != "dpwm" else "")
+                         for x, p in zip(v, scores(paper, field) if paper else v)]
+                md.append(f"| {VARIANTS[m]} | " + " | ".join(cells)
+                          + f" | {r['train_steps']} × {r['train_batch']} | {r['train_seconds']:.0f} |")
+            for m, title_b in BASELINES.items():
+                r = base[m]
+                md.append(f"| {title_b} | " + " | ".join(num(x) for x in scores(r, field))
+                          + f" | {r['train_steps']} × {r['train_batch']} | {r['train_seconds']:.0f} |")
+            for ref, name in [("copy_", "copy o_t"), ("mean_", "mean o")]:
+                md.append(f"| {name} | " + " | ".join(num(x) for x in scores(first, ref + field)) + " | | |")
+            md.append("")
+        plot = [runs[m] for m in ["dpwm", "dpwm_b16", "dpwm_recipe", "dpwm_recipe_20min"] if m in runs]
+        stem = IMG / f"dmc-ablation-{task}"
+        subprocess.run([str(DPWM), "report", *map(str, plot), "--out", str(stem)], check=True,
+                       stdout=subprocess.DEVNULL)
+        stem.with_suffix(".md").unlink(missing_ok=True)
+        md.append(f"![{task} random: DPWM variants](../../img/dmc-ablation-{task}.png)\n")
+    (OUT / "ablation.md").write_text("\n".join(md))
+    print(f"wrote {OUT / 'ablation.md'}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
