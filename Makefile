@@ -3,12 +3,13 @@
 PY := .venv/bin/python
 .PHONY: test repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
 
-# wasm builds: .cargo/config.toml's flags plus the source paths remapped, so that the package's
-# bytes do not depend on where the checkout and the cargo home are (pkg/ is committed; CI
-# rebuilds it and fails when the bytes differ).
+# wasm builds: .cargo/config.toml's flags plus the cargo home remapped in the dependencies'
+# source paths (panic messages), so that the package's bytes do not depend on where the cargo
+# home is (pkg/ is committed; CI rebuilds it and fails when the bytes differ). The workspace's
+# own paths are relative already.
 CARGO_HOME ?= $(HOME)/.cargo
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS := -C target-feature=+simd128 \
-  --remap-path-prefix=$(CARGO_HOME)=/cargo --remap-path-prefix=$(CURDIR)=/dpwm
+  --remap-path-prefix=$(CARGO_HOME)=/cargo
 
 venv:
 	bash scripts/setup.sh venv

@@ -88,7 +88,11 @@ pkg() {
   if [ "$(wasm-bindgen --version 2>/dev/null | cut -d' ' -f2)" != "$bindgen" ]; then
     cargo install wasm-bindgen-cli --version "$bindgen" --force
   fi
-  command -v wasm-pack >/dev/null || cargo install wasm-pack
+  # wasm-pack writes pkg/package.json: a pinned version keeps the committed pkg/ reproducible.
+  local pack=0.15.1
+  if [ "$(wasm-pack --version 2>/dev/null | cut -d' ' -f2)" != "$pack" ]; then
+    cargo install wasm-pack --version "$pack" --force
+  fi
 }
 
 venv() {

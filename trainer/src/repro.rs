@@ -1,5 +1,6 @@
 //! `dpwm repro --quick`: the newcomer's main job. Collects a small real cheetah-run random
-//! dataset, trains DPWM_{K=100}, the one-step model, ADM_{K=3} and MoSim at the cpu-small preset with
+//! dataset, trains DPWM_{K=100} (the paper's and the CPU recipe), the one-step model, ADM_{K=3}
+//! and MoSim at the cpu-small preset with
 //! the embedded configs (`trainer/configs/quick/`), evaluates them on the same windows and writes
 //! one table and one plot.
 
@@ -11,8 +12,9 @@ use crate::config::RunConfig;
 use crate::data::Dataset;
 use crate::{python, report, train};
 
-const CONFIGS: [(&str, &str); 4] = [
+const CONFIGS: [(&str, &str); 5] = [
     ("dpwm", include_str!("../configs/quick/dpwm.toml")),
+    ("dpwm_recipe", include_str!("../configs/quick/dpwm_recipe.toml")),
     ("one_step", include_str!("../configs/quick/one_step.toml")),
     ("adm", include_str!("../configs/quick/adm.toml")),
     ("mosim", include_str!("../configs/quick/mosim.toml")),
