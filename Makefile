@@ -58,17 +58,19 @@ params:
 
 # The PyTorch reference (tests/reference/) against the native golden outputs. Not in `make test`:
 # PyPI's torch is the ~4 GB CUDA build.
+# (The stamp, not the interpreter: .venv-ref/bin/python is a link to the system's Python.)
 REF := .venv-ref/bin/python
-$(REF): tests/reference/requirements.txt
+REF_STAMP := .venv-ref/.installed
+$(REF_STAMP): tests/reference/requirements.txt
 	python3 -m venv .venv-ref
 	$(REF) -m pip install --quiet -r tests/reference/requirements.txt
-	touch $(REF)
+	touch $(REF_STAMP)
 
-reference: $(REF)
+reference: $(REF_STAMP)
 	$(REF) tests/reference/parity.py
 
 # PyTorch's training throughput on the step `cargo bench -p dpwm-trainer --bench train_step` times.
-bench-torch: $(REF)
+bench-torch: $(REF_STAMP)
 	$(REF) tests/reference/train_speed.py --threads 1,2
 
 # The benchmarks' models, freshly initialized: the paper-size state DPWM and the cpu-small Pong one.
@@ -79,7 +81,7 @@ bench-models:
 
 # Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
 BENCH := target/bench
-bench: pkg $(REF) bench-models
+bench: pkg $(REF_STAMP) bench-models
 	cargo bench -p dpwm --bench predict                              # one thread: every kernel on the caller
 	RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict --features rayon  # burn's rayon kernels, one worker
 	cargo bench -p dpwm-trainer --bench train_step

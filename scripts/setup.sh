@@ -97,13 +97,13 @@ pkg() {
 
 venv() {
   need_python
-  local py=.venv/bin/python req=trainer/collect/requirements.txt
-  if [ ! -x "$py" ] || [ "$req" -nt "$py" ]; then
+  local stamp=.venv/.installed req=trainer/collect/requirements.txt
+  if [ ! -f "$stamp" ] || [ "$req" -nt "$stamp" ]; then
     python3 -c 'import venv, ensurepip' 2>/dev/null ||
       die "Python's venv module is missing: install it (e.g. apt-get install python3-venv)"
     python3 -m venv .venv
-    "$py" -m pip install --quiet -r "$req"
-    touch "$py"
+    .venv/bin/python -m pip install --quiet -r "$req"
+    touch "$stamp"
   fi
 }
 

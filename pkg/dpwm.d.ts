@@ -1,0 +1,106 @@
+/* tslint:disable */
+/* eslint-disable */
+
+/**
+ * Observations through the model's encoder (`model.encode`), for `model.predictEncoded`.
+ */
+export class EncodedObservation {
+    private constructor();
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * How many observations it holds.
+     */
+    readonly length: number;
+}
+
+/**
+ * A trained world model.
+ */
+export class WorldModel {
+    private constructor();
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * `E(o)` for one observation or several back to back, computed once for many predictions
+     * (`predictEncoded`): a replay or a planner that queries the same start again and again.
+     */
+    encode(obs: any): EncodedObservation;
+    /**
+     * Loads a `.safetensors` weights file written by `dpwm train`.
+     */
+    static fromBytes(bytes: Uint8Array | number[]): WorldModel;
+    /**
+     * `B` endpoint predictions in one batched pass (e.g. candidate plans): `obs` is one
+     * observation shared by every sequence (encoded once) or `B` of them back to back,
+     * `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
+     * predictions back to back.
+     */
+    predictBatch(obs: any, sequences: Array<any>): any;
+    /**
+     * `predict` (one action sequence) or `predictBatch` (an array of them) from `encode`'s
+     * result: one encoded observation shared by every sequence, or one per sequence. The same
+     * values as `predict` / `predictBatch`, without running `E` again.
+     */
+    predictEncoded(encoded: EncodedObservation, actions: any): any;
+    /**
+     * Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
+     * back to back (`T` states, or `T` RGBA frames).
+     */
+    predictPrefixes(obs: any, actions: any): any;
+    /**
+     * One endpoint prediction `o_{t+K}` from `obs` and `K` actions. States come back as a
+     * `Float32Array`; frames as `H×W×4` RGBA bytes (`Uint8ClampedArray`, for `ImageData`).
+     */
+    predict(obs: any, actions: any): any;
+    /**
+     * The model's metadata as a plain object.
+     */
+    readonly info: any;
+}
+
+export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembly.Module;
+
+export interface InitOutput {
+    readonly memory: WebAssembly.Memory;
+    readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
+    readonly __wbg_worldmodel_free: (a: number, b: number) => void;
+    readonly encodedobservation_length: (a: number) => number;
+    readonly worldmodel_encode: (a: number, b: any) => [number, number, number];
+    readonly worldmodel_fromBytes: (a: number, b: number) => [number, number, number];
+    readonly worldmodel_info: (a: number) => [number, number, number];
+    readonly worldmodel_predict: (a: number, b: any, c: any) => [number, number, number];
+    readonly worldmodel_predictBatch: (a: number, b: any, c: any) => [number, number, number];
+    readonly worldmodel_predictEncoded: (a: number, b: number, c: any) => [number, number, number];
+    readonly worldmodel_predictPrefixes: (a: number, b: any, c: any) => [number, number, number];
+    readonly __wbindgen_malloc: (a: number, b: number) => number;
+    readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;
+    readonly __wbindgen_free: (a: number, b: number, c: number) => void;
+    readonly __wbindgen_exn_store: (a: number) => void;
+    readonly __externref_table_alloc: () => number;
+    readonly __wbindgen_externrefs: WebAssembly.Table;
+    readonly __externref_table_dealloc: (a: number) => void;
+    readonly __wbindgen_start: () => void;
+}
+
+export type SyncInitInput = BufferSource | WebAssembly.Module;
+
+/**
+ * Instantiates the given `module`, which can either be bytes or
+ * a precompiled `WebAssembly.Module`.
+ *
+ * @param {{ module: SyncInitInput }} module - Passing `SyncInitInput` directly is deprecated.
+ *
+ * @returns {InitOutput}
+ */
+export function initSync(module: { module: SyncInitInput } | SyncInitInput): InitOutput;
+
+/**
+ * If `module_or_path` is {RequestInfo} or {URL}, makes a request and
+ * for everything else, calls `WebAssembly.instantiate` directly.
+ *
+ * @param {{ module_or_path: InitInput | Promise<InitInput> }} module_or_path - Passing `InitInput` directly is deprecated.
+ *
+ * @returns {Promise<InitOutput>}
+ */
+export default function __wbg_init (module_or_path?: { module_or_path: InitInput | Promise<InitInput> } | InitInput | Promise<InitInput>): Promise<InitOutput>;
