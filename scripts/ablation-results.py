@@ -1,7 +1,8 @@
 """Tables and plots of the CPU-scale DPWM ablation (scripts/ablation-dmc.sh) for docs/results.md.
 
 Reads runs/dmc/<task>/random/<variant>/{eval.json,metrics.csv,config.toml} for every DPWM variant
-that finished, copies each eval.json (with its training time) to docs/results/dmc/, and writes
+that finished, copies each eval.json (with its training time) to
+docs/results/dmc/<task>/random/ablation/, and writes
 docs/results/dmc/ablation.md: raw and normalized MSE per variant next to the study's one-step and
 ADM_{K=3} runs (docs/results/dmc/<task>/random/*.json, the same data and evaluation windows) and
 the copy / mean references, with each variant's ratio to the paper's DPWM; one plot per task with
@@ -20,23 +21,26 @@ OUT = ROOT / "docs" / "results" / "dmc"
 IMG = ROOT / "docs" / "img"
 DPWM = ROOT / "target" / "release" / "dpwm"
 HORIZONS = [1, 16, 100, 200]
-VARIANTS = {  # name: what differs from the paper's DPWM (400 × 64, cpu-small, K uniform 1..100)
-    "dpwm": "DPWM (paper): 400 × 64",
-    "dpwm_b16": "batch 16 × 2200 (4× the updates)",
-    "dpwm_residual": "residual output",
-    "dpwm_gate": "gated residual output",
-    "dpwm_hcode": "horizon code (16)",
-    "dpwm_nodrop": "no dropout",
-    "dpwm_mix": "K mix (½ uniform, ½ log-uniform)",
-    "dpwm_warmup": "100 warm-up steps",
-    "dpwm_b16_nodrop": "b16 + no dropout",
-    "dpwm_b16_gate": "b16 + no dropout + gated residual",
-    "dpwm_b16_gate_hcode": "b16 + no dropout + gated residual + horizon code",
-    "dpwm_b16_gate_k200": "b16 + no dropout + gated residual, K_max 200",
-    "dpwm_combo1": "b16 + no dropout + residual + horizon code + K mix + warm-up",
-    "dpwm_recipe": "**DPWM (cpu recipe)**",
-    "dpwm_20min": "DPWM (paper), 20-min budget",
-    "dpwm_recipe_20min": "**DPWM (cpu recipe)**, 20-min budget",
+# name: (what differs from the paper's DPWM at the study's config, 400 × 64, cpu-small, K uniform
+# on 1..100; the run its ratios are to: the same budget)
+VARIANTS = {
+    "dpwm": ("DPWM (paper), the study's config: 400 × 64", None),
+    "dpwm_b16": ("batch 16 × 2200 (4× the updates)", "dpwm"),
+    "dpwm_residual": ("residual output", "dpwm"),
+    "dpwm_gate": ("gated residual output", "dpwm"),
+    "dpwm_hcode": ("horizon code (16)", "dpwm"),
+    "dpwm_nodrop": ("no dropout", "dpwm"),
+    "dpwm_mix": ("K mix (½ uniform, ½ log-uniform)", "dpwm"),
+    "dpwm_warmup": ("100 warm-up steps", "dpwm"),
+    "dpwm_b16_nodrop": ("b16 + no dropout", "dpwm"),
+    "dpwm_b16_gate": ("b16 + no dropout + gated residual", "dpwm"),
+    "dpwm_b16_gate_hcode": ("b16 + no dropout + gated residual + horizon code", "dpwm"),
+    "dpwm_b16_gate_k200": ("b16 + no dropout + gated residual, K_max 200", "dpwm"),
+    "dpwm_combo1": ("b16 + no dropout + residual + horizon code + K mix + warm-up", "dpwm"),
+    "dpwm_5min": ("**DPWM (paper)**, 800 × 64: the recipe's budget", None),
+    "dpwm_recipe": ("**DPWM (cpu recipe)**, 1800 × 16", "dpwm_5min"),
+    "dpwm_paper_20min": ("**DPWM (paper)**, 3200 × 64: 20-min budget", None),
+    "dpwm_recipe_20min": ("**DPWM (cpu recipe)**, 7200 × 16: 20-min budget", "dpwm_paper_20min"),
 }
 BASELINES = {"one_step": "one-step MLP (study)", "adm3": "ADM_{K=3} (study)"}
 
@@ -63,29 +67,33 @@ def scores(r, field):
 def main():
     md = ["# The CPU-scale DPWM ablation: generated tables", "",
           "Written by `scripts/ablation-results.py` from runs/dmc/ (`bash scripts/ablation-dmc.sh`).",
-          "Held-out episodes, 128 windows per K (the study's); the ratio is to DPWM (paper) in the",
-          "same table; one-step and ADM_{K=3} are the study's runs (docs/results/dmc/, same data and",
-          "windows).", ""]
+          "Held-out episodes, 128 windows per K (the study's). The ratio in parentheses is to the",
+          "paper's DPWM at the same budget: the study's config (400 × 64) for each option alone, 800 × 64",
+          "for the recipe's 5 minutes, 3200 × 64 for its 20. One-step and ADM_{K=3} are the study's runs",
+          "(docs/results/dmc/, the same data and windows). `train s` is samples over the run's last",
+          "rate in metrics.csv (for a resumed run, its last part's rate), with other work on the machine.",
+          ""]
     for task in ["cheetah-run", "hopper-hop", "walker-run", "humanoid-walk"]:
         runs = {m: RUNS / task / "random" / m for m in VARIANTS}
         runs = {m: d for m, d in runs.items() if (d / "eval.json").exists()}
         if not runs:
             continue
         results = {m: load(d) for m, d in runs.items()}
+        (OUT / task / "random" / "ablation").mkdir(parents=True, exist_ok=True)
         for m, r in results.items():
-            (OUT / task / "random" / f"{m}.json").write_text(json.dumps(r, indent=1))
+            (OUT / task / "random" / "ablation" / f"{m}.json").write_text(json.dumps(r, indent=1))
         base = {m: json.loads((OUT / task / "random" / f"{m}.json").read_text()) for m in BASELINES}
         first = next(iter(results.values()))
-        paper = results.get("dpwm")
         for field, title in [("mse_raw", "raw MSE"), ("mse_normalized", "normalized MSE")]:
             md += [f"## {task}, random: {title}", "",
                    "| variant | " + " | ".join(f"K = {k}" for k in HORIZONS) + " | steps × batch | train s |",
                    "|---|" + "---:|" * (len(HORIZONS) + 2)]
             for m, r in results.items():
                 v = scores(r, field)
-                cells = [num(x) + (f" ({x / p:.2f}×)" if paper and m != "dpwm" else "")
-                         for x, p in zip(v, scores(paper, field) if paper else v)]
-                md.append(f"| {VARIANTS[m]} | " + " | ".join(cells)
+                same = results.get(VARIANTS[m][1])
+                cells = [num(x) + (f" ({x / b:.2f}×)" if same else "")
+                         for x, b in zip(v, scores(same, field) if same else v)]
+                md.append(f"| {VARIANTS[m][0]} | " + " | ".join(cells)
                           + f" | {r['train_steps']} × {r['train_batch']} | {r['train_seconds']:.0f} |")
             for m, title_b in BASELINES.items():
                 r = base[m]
@@ -94,7 +102,7 @@ def main():
             for ref, name in [("copy_", "copy o_t"), ("mean_", "mean o")]:
                 md.append(f"| {name} | " + " | ".join(num(x) for x in scores(first, ref + field)) + " | | |")
             md.append("")
-        plot = [runs[m] for m in ["dpwm", "dpwm_b16", "dpwm_recipe", "dpwm_recipe_20min"] if m in runs]
+        plot = [runs[m] for m in ["dpwm_5min", "dpwm_recipe", "dpwm_paper_20min", "dpwm_recipe_20min"] if m in runs]
         stem = IMG / f"dmc-ablation-{task}"
         subprocess.run([str(DPWM), "report", *map(str, plot), "--out", str(stem)], check=True,
                        stdout=subprocess.DEVNULL)

@@ -21,8 +21,8 @@ IMG = ROOT / "docs" / "img"
 DPWM = ROOT / "target" / "release" / "dpwm"
 TASKS = ["cheetah-run", "humanoid-walk", "hopper-hop", "walker-run"]
 HORIZONS = [1, 16, 100, 200]
-MODELS = ["dpwm", "one_step", "adm3", "adm100", "mosim"]
-TITLES = {"dpwm": "DPWM_{K=100}", "one_step": "one-step MLP", "adm3": "ADM_{K=3}",
+MODELS = ["dpwm", "dpwm_recipe", "one_step", "adm3", "adm100", "mosim"]
+TITLES = {"dpwm": "DPWM_{K=100} (paper)", "dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step MLP", "adm3": "ADM_{K=3}",
           "adm100": "ADM_{K=100}", "mosim": "MoSim", "dpwm_k50": "DPWM_{K=50}",
           "dpwm_k400": "DPWM_{K=400}", "dpwm_20min": "DPWM_{K=100}, 4× budget",
           "adm3_20min": "ADM_{K=3}, 4× budget"}
@@ -116,7 +116,7 @@ def main():
             paper = {m: v[half] for m, v in PAPER_TAB1.get(task, {}).items()}
             md.append(table(results, "mse_raw", paper,
                             f"## {task}, {data} train / {data} eval: raw MSE (Tab. 1 layout)"))
-            tab2 = {m: results[m] for m in ["dpwm", "adm100", "adm3"] if m in results}
+            tab2 = {m: results[m] for m in ["dpwm", "dpwm_recipe", "adm100", "adm3"] if m in results}
             p2 = PAPER_TAB2 if task == "humanoid-walk" and data == "intermix" else None
             if tab2:
                 md.append(table(tab2, "mse_normalized", p2,
