@@ -14,7 +14,10 @@ use crate::{python, report, train};
 
 const CONFIGS: [(&str, &str); 5] = [
     ("dpwm", include_str!("../configs/quick/dpwm.toml")),
-    ("dpwm_recipe", include_str!("../configs/quick/dpwm_recipe.toml")),
+    (
+        "dpwm_recipe",
+        include_str!("../configs/quick/dpwm_recipe.toml"),
+    ),
     ("one_step", include_str!("../configs/quick/one_step.toml")),
     ("adm", include_str!("../configs/quick/adm.toml")),
     ("mosim", include_str!("../configs/quick/mosim.toml")),
