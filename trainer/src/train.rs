@@ -61,11 +61,7 @@ pub fn train_step(
                 let fork = net.clone().fork(&device);
                 let loss = parts
                     .iter()
-                    .map(|p| {
-                        (fork.forward(p.obs.clone(), &p.actions) - p.target.clone())
-                            .powi_scalar(2)
-                            .sum()
-                    })
+                    .map(|p| fork.endpoint_loss(p.obs.clone(), &p.actions, p.target.clone()))
                     .reduce(|a, b| a + b)
                     .expect("a shard has at least one part")
                     / n as f64;

@@ -34,6 +34,12 @@ pub trait WorldModel {
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.rollout(s, actions)
     }
+    /// The endpoint objective (Eq. `eq:k_step_loss`) of these samples, summed:
+    /// `Σ_b ‖forward(o_b, a_b) − o_{b,t+K_b}‖²` in normalized space, `[1]`. The trainer divides
+    /// the sum over a batch's parts by the batch's values.
+    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Tensor<2>) -> Tensor<1> {
+        (self.forward(obs, actions) - target).powi_scalar(2).sum()
+    }
 }
 
 /// One of the networks this crate builds.
