@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
+use std::sync::OnceLock;
 
 use anyhow::{Context, Result, bail};
 use plotters::prelude::*;
@@ -101,14 +102,27 @@ fn number(v: f64) -> String {
     }
 }
 
+/// Registers the labels' font with plotters, which keeps a `&'static` reference: the file is
+/// read once per process, not leaked once per plot.
+fn register_font() -> Result<()> {
+    static FONT_BYTES: OnceLock<Vec<u8>> = OnceLock::new();
+    let bytes = match FONT_BYTES.get() {
+        Some(bytes) => bytes,
+        None => {
+            let bytes = std::fs::read(FONT).with_context(|| {
+                format!("plot labels need {FONT} (apt-get install fonts-dejavu-core)")
+            })?;
+            FONT_BYTES.get_or_init(|| bytes)
+        }
+    };
+    plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+        .map_err(|_| anyhow::anyhow!("{FONT} is not a usable font"))
+}
+
 /// Writes `stem.png` and `stem.svg`: normalized endpoint MSE against K, log y, one line per run
 /// and the first run's two trivial references dashed.
 pub fn plot(results: &[EvalResult], stem: &Path) -> Result<()> {
-    let font = std::fs::read(FONT)
-        .with_context(|| format!("plot labels need {FONT} (apt-get install fonts-dejavu-core)"))?;
-    let font: &'static [u8] = Box::leak(font.into_boxed_slice());
-    plotters::style::register_font("sans-serif", FontStyle::Normal, font)
-        .map_err(|_| anyhow::anyhow!("{FONT} is not a usable font"))?;
+    register_font()?;
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     draw(

@@ -7,7 +7,7 @@
 //! threads and for trainings side by side in one process.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -135,7 +135,6 @@ fn part(
 
 pub struct Trained {
     pub model: Model,
-    pub dir: PathBuf,
     pub seconds: f64,
 }
 
@@ -251,7 +250,6 @@ pub fn train(
     }
     Ok(Trained {
         model,
-        dir: dir.to_path_buf(),
         seconds: clock.elapsed().as_secs_f64(),
     })
 }
