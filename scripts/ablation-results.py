@@ -9,7 +9,7 @@ the copy / mean references, with each variant's ratio to the paper's DPWM; one p
 `dpwm report`.
 """
 
-import csv
+import importlib.util
 import json
 import pathlib
 import subprocess
@@ -45,18 +45,11 @@ VARIANTS = {
 BASELINES = {"one_step": "one-step MLP (study)", "adm3": "ADM_{K=3} (study)"}
 
 
-def num(v):
-    return f"{v:.3e}" if v != 0 and not 1e-2 <= abs(v) < 1e4 else f"{v:.4f}"
-
-
-def load(run):
-    r = json.loads((run / "eval.json").read_text())
-    rows = list(csv.DictReader((run / "metrics.csv").open()))
-    cfg = (run / "config.toml").read_text()
-    batch = int(next(l for l in cfg.splitlines() if l.startswith("batch")).split("=")[1])
-    r["train_seconds"] = len(rows) * batch / float(rows[-1]["samples_per_s"])
-    r["train_batch"] = batch
-    return r
+# The study's number format and run loader (train time and batch from metrics.csv / config.toml).
+_spec = importlib.util.spec_from_file_location("dmc_results", ROOT / "scripts" / "dmc-results.py")
+_study = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_study)
+num, load = _study.num, _study.load
 
 
 def scores(r, field):
