@@ -38,6 +38,7 @@ fn inputs(device: &Device, batch: usize, shards: usize) -> Vec<Vec<Part>> {
                         obs: values(chunk.len()),
                         actions,
                         target: values(chunk.len()),
+                        horizons: None,
                     }
                 })
                 .collect()

@@ -34,10 +34,13 @@ pub struct ModelSpec {
     pub preset: String,
     pub config: Option<ModelConfig>,
     /// DPWM options beyond the paper, over the preset (docs/results.md, "CPU recipe"): the
-    /// residual state output (and its gate), the horizon code's width and φ's dropout.
+    /// residual state output (and its gate), the horizon code's width, the last-token readout,
+    /// the causal window and φ's dropout.
     pub residual: Option<bool>,
     pub residual_gate: Option<bool>,
     pub horizon_code: Option<usize>,
+    pub last_token: Option<bool>,
+    pub causal: Option<bool>,
     pub dropout: Option<f64>,
 }
 
@@ -59,6 +62,10 @@ pub struct TrainConfig {
     /// Largest training horizon: 100 for DPWM, 1 for the one-step model, `m` for ADM.
     pub k_max: usize,
     pub horizon: HorizonDist,
+    /// Horizons each window supervises (1: its own `K`, the paper's objective): `K` and
+    /// `prefix_targets − 1` prefixes drawn uniformly from `1..=K` (beyond the paper; a causal
+    /// DPWM encodes them in one pass of φ, docs/results.md).
+    pub prefix_targets: usize,
     /// Global gradient-norm clipping.
     pub clip: f64,
     pub seed: u64,
@@ -83,6 +90,7 @@ impl Default for TrainConfig {
             warmup: 0,
             k_max: 100,
             horizon: HorizonDist::Uniform,
+            prefix_targets: 1,
             clip: 1.0,
             seed: 0,
             checkpoint_every: 200,
@@ -141,6 +149,12 @@ impl RunConfig {
 
     fn check(&self) -> Result<()> {
         let t = &self.train;
+        if !(1..=256).contains(&t.prefix_targets) {
+            bail!(
+                "train.prefix_targets must be in 1..=256 (got {})",
+                t.prefix_targets
+            );
+        }
         if t.k_max < 1 {
             bail!("train.k_max must be at least 1 (got {})", t.k_max);
         }
@@ -180,15 +194,19 @@ impl RunConfig {
                 d.residual_gate = m.residual_gate.unwrap_or(d.residual_gate);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
+                a.last_token = m.last_token.unwrap_or(a.last_token);
+                a.causal = m.causal.unwrap_or(a.causal);
                 a.dropout = m.dropout.unwrap_or(a.dropout);
             }
             _ if m.residual.is_some()
                 || m.residual_gate.is_some()
                 || m.horizon_code.is_some()
+                || m.last_token.is_some()
+                || m.causal.is_some()
                 || m.dropout.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code and model.dropout are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal and model.dropout are DPWM options"
                 )
             }
             _ => {}

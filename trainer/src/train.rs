@@ -24,7 +24,7 @@ use crate::data::Dataset;
 use crate::eval::{EvalResult, evaluate};
 use crate::optim::{Adam, Grads, cosine_lr};
 use crate::report::write_run;
-use crate::windows::{Window, batch, sample_k, sample_window};
+use crate::windows::{Window, batch, observations, sample_k, sample_window};
 
 /// A stream seed for `(seed, step)`.
 pub fn step_seed(seed: u64, step: u64) -> u64 {
@@ -61,7 +61,12 @@ pub fn train_step(
                 let fork = net.clone().fork(&device);
                 let loss = parts
                     .iter()
-                    .map(|p| fork.endpoint_loss(p.obs.clone(), &p.actions, p.target.clone()))
+                    .map(|p| match &p.horizons {
+                        None => fork.endpoint_loss(p.obs.clone(), &p.actions, p.target.clone()),
+                        Some(h) => {
+                            fork.horizons_loss(p.obs.clone(), &p.actions, h, p.target.clone())
+                        }
+                    })
                     .reduce(|a, b| a + b)
                     .expect("a shard has at least one part")
                     / n as f64;
@@ -78,29 +83,49 @@ pub fn train_step(
     (net, loss, grad_norm)
 }
 
-/// Normalized start observations, actions and normalized endpoint targets of some samples.
+/// Normalized start observations, actions and normalized endpoint targets of some samples; with
+/// `horizons`, `P` targets per sample ([`WorldModel::horizons_loss`]).
 pub struct Part {
     pub obs: Tensor<2>,
     pub actions: ActionBatch,
     pub target: Tensor<2>,
+    pub horizons: Option<Vec<usize>>,
 }
 
-/// Deals `windows`, sorted by `K`, into `shards` shards of equal size and like `K` (window `i`
+/// A training window and the horizons it supervises: its own `K` alone (the paper), or also
+/// `train.prefix_targets − 1` more prefixes.
+#[derive(Clone, Debug)]
+pub struct Sample {
+    pub window: Window,
+    /// Empty: the endpoint only.
+    pub extra: Vec<usize>,
+}
+
+impl From<Window> for Sample {
+    fn from(window: Window) -> Self {
+        Self {
+            window,
+            extra: vec![],
+        }
+    }
+}
+
+/// Deals `samples`, sorted by `K`, into `shards` shards of equal size and like `K` (window `i`
 /// to shard `i mod shards`), and cuts each into `buckets` parts of similar length, so that short
 /// sequences are not padded to the batch's longest (same loss, less compute).
 pub fn shards(
     data: &Dataset,
-    mut windows: Vec<Window>,
+    mut samples: Vec<Sample>,
     shards: usize,
     buckets: usize,
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Vec<Vec<Part>> {
-    windows.sort_by_key(|w| w.k);
-    let shards = shards.clamp(1, windows.len().max(1));
+    samples.sort_by_key(|s| s.window.k);
+    let shards = shards.clamp(1, samples.len().max(1));
     (0..shards)
         .map(|s| {
-            let mine: Vec<Window> = windows.iter().skip(s).step_by(shards).cloned().collect();
+            let mine: Vec<Sample> = samples.iter().skip(s).step_by(shards).cloned().collect();
             let size = mine.len().div_ceil(buckets.max(1));
             mine.chunks(size)
                 .map(|chunk| part(data, chunk, normalizer, device))
@@ -111,25 +136,32 @@ pub fn shards(
 
 fn part(
     data: &Dataset,
-    windows: &[Window],
+    samples: &[Sample],
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Part {
-    let b = batch(
-        &data.train,
-        windows,
-        data.obs_space,
-        data.action_space,
-        device,
-    );
+    let windows: Vec<Window> = samples.iter().map(|s| s.window).collect();
+    let (space, train) = (data.obs_space, &data.train);
+    let b = batch(train, &windows, space, data.action_space, device);
+    // Every sample supervises as many horizons (the extra ones, then its own K).
+    let horizons = (samples.iter().any(|s| !s.extra.is_empty())).then(|| {
+        (samples.iter())
+            .flat_map(|s| s.extra.iter().copied().chain([s.window.k]))
+            .collect::<Vec<usize>>()
+    });
+    let target = match &horizons {
+        None => b.target,
+        Some(h) => observations(train, &windows, h, space, device),
+    };
     let (obs, target) = match normalizer {
-        Some(n) => (n.normalize(b.obs), n.normalize(b.target)),
-        None => (b.obs, b.target),
+        Some(n) => (n.normalize(b.obs), n.normalize(target)),
+        None => (b.obs, target),
     };
     Part {
         obs,
         actions: b.actions,
         target,
+        horizons,
     }
 }
 
@@ -196,16 +228,18 @@ pub fn train(
     for step in start..end {
         let seed = step_seed(t.seed, step);
         let mut rng = Rng::new(seed);
-        let windows: Vec<Window> = (0..t.batch)
+        let samples: Vec<Sample> = (0..t.batch)
             .map(|_| {
                 let k = sample_k(&mut rng, t.horizon, t.k_max);
-                sample_window(&mut rng, &data.train, k)
-                    .with_context(|| format!("no training episode is longer than K = {k} steps"))
+                let window = sample_window(&mut rng, &data.train, k)
+                    .with_context(|| format!("no training episode is longer than K = {k} steps"))?;
+                let extra = (1..t.prefix_targets).map(|_| rng.range(1, k)).collect();
+                Ok(Sample { window, extra })
             })
             .collect::<Result<_>>()?;
         let shards = shards(
             data,
-            windows,
+            samples,
             t.shards,
             t.buckets,
             normalizer.as_ref(),

@@ -106,6 +106,25 @@ pub fn observation(e: &Episode, t: usize, space: ObsSpace) -> Vec<f32> {
     }
 }
 
+/// `[B · P, D]` raw observations: row `b · P + p` is window `b`'s `horizons[b · P + p]` steps
+/// after its start.
+pub fn observations(
+    episodes: &[Episode],
+    windows: &[Window],
+    horizons: &[usize],
+    obs: ObsSpace,
+    device: &Device,
+) -> Tensor<2> {
+    let p = horizons.len() / windows.len();
+    let v: Vec<f32> = (horizons.iter().enumerate())
+        .flat_map(|(i, &k)| {
+            let w = &windows[i / p];
+            observation(&episodes[w.episode], w.start + k, obs)
+        })
+        .collect();
+    Tensor::from_data(TensorData::new(v, [horizons.len(), obs.numel()]), device)
+}
+
 /// A batch on the device: raw start observations, padded actions, and raw endpoint targets.
 pub struct Batch {
     pub obs: Tensor<2>,

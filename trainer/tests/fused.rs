@@ -187,13 +187,20 @@ fn fused_conv_keeps_the_graph() {
 
 /// The encoder's tokens from the fused kernel (flex inference) against the tensor path (the same
 /// weights on an autodiff device, dropout off): a batch padded to 300 steps (banded path, chunk
-/// edges, sequences ending mid-chunk) and one of 30 (dense path, shorter than a query block).
+/// edges, sequences ending mid-chunk) and one of 30 (dense path, shorter than a query block);
+/// the paper's window and the causal one.
 #[test]
 fn local_attention_matches_the_tensor_path() {
-    let config = ActionEncoderConfig {
-        dropout: 0.0,
-        ..Default::default()
-    };
+    for causal in [false, true] {
+        local_attention_matches(ActionEncoderConfig {
+            dropout: 0.0,
+            causal,
+            ..Default::default()
+        });
+    }
+}
+
+fn local_attention_matches(config: ActionEncoderConfig) {
     let space = ActionSpace::Continuous { dim: 3 };
     let mut rng = Rng::new(21);
     let mut draw =
@@ -215,8 +222,9 @@ fn local_attention_matches_the_tensor_path() {
         let diff = scaled_diff(&fused, &tensors);
         assert!(
             diff < 1e-5,
-            "{} sequences: fused vs tensor path {diff:e}",
-            seqs.len()
+            "{} sequences, causal {}: fused vs tensor path {diff:e}",
+            seqs.len(),
+            config.causal
         );
     }
 }

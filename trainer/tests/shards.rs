@@ -65,7 +65,7 @@ impl Setup {
 
     fn shards(&self, n: usize) -> Vec<Vec<Part>> {
         let normalizer = self.data.normalizer().unwrap();
-        let w = self.windows.clone();
+        let w = self.windows.iter().map(|&w| w.into()).collect();
         shards(&self.data, w, n, 2, normalizer.as_ref(), &self.device)
     }
 

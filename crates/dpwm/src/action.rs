@@ -4,6 +4,8 @@
 //! Choices the paper leaves open, fixed here:
 //! - **Window**: token `i` attends to key `j` iff `|i − j| ≤ window / 2` and `j` is a real
 //!   (unpadded) step; with the paper's window 20 that is 10 steps back, itself, 10 ahead (≤ 21 keys).
+//!   Beyond the paper, `causal` makes it `i − window ≤ j ≤ i` (as many keys, none ahead), so the
+//!   tokens of a prefix do not depend on the steps after it ([`ActionEncoder::prefix_codes`]).
 //!   Long sequences score only the keys near each query chunk ([`Band`]): cost linear in `K`; at
 //!   inference on burn-flex one kernel does all of it ([`fused::local_attention`]).
 //! - **Pre-norm** layers (`x + Attn(LN(x))`, `x + FFN(LN(x))`) and a final LayerNorm before pooling.
@@ -14,7 +16,10 @@
 //!
 //! Beyond the paper (off by default): the mean pool tells `K` apart only through the window's
 //! boundary tokens, so `horizon_code > 0` appends a fixed code of `ln K` to `z_a`
-//! ([`horizon_code`]).
+//! ([`horizon_code`]); and the mean weighs each step `1 / K`, so the actions just before the
+//! predicted state (the ones a forgetful system's state depends on) fade as `K` grows:
+//! `last_token` appends the final real step's token, which sees the last `window / 2 · layers`
+//! steps.
 
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
@@ -89,36 +94,46 @@ pub struct Band {
     allowed: Tensor<4, Bool>,
     /// Banded path: the number of chunks.
     chunks: Option<usize>,
-    half: usize,
+    /// Keys before and after each query ([`ActionEncoderConfig::reach`]).
+    back: usize,
+    ahead: usize,
 }
 
 impl Band {
-    pub fn new(lengths: &[usize], steps: usize, window: usize, device: &Device) -> Self {
-        let half = window / 2;
+    /// For `lengths` real steps padded to `steps`, each query seeing `back` keys before it and
+    /// `ahead` after it.
+    pub fn new(
+        lengths: &[usize],
+        steps: usize,
+        (back, ahead): (usize, usize),
+        device: &Device,
+    ) -> Self {
         let b = lengths.len();
-        if steps <= DENSE_MAX || half > CHUNK {
+        let sees = |i: usize, j: usize, len: usize| j < len && j + back >= i && j <= i + ahead;
+        if steps <= DENSE_MAX || back.max(ahead) > CHUNK {
             let mut m = Vec::with_capacity(b * steps * steps);
             for &len in lengths {
                 for i in 0..steps {
-                    m.extend((0..steps).map(|j| j < len && i.abs_diff(j) <= half));
+                    m.extend((0..steps).map(|j| sees(i, j, len)));
                 }
             }
             let allowed = Tensor::from_data(TensorData::new(m, [b, 1, steps, steps]), device);
             return Self {
                 allowed,
                 chunks: None,
-                half,
+                back,
+                ahead,
             };
         }
         let chunks = steps.div_ceil(CHUNK);
-        let keys = CHUNK + 2 * half;
+        let keys = CHUNK + back + ahead;
         let mut m = Vec::with_capacity(b * chunks * CHUNK * keys);
         for &len in lengths {
             for i in 0..chunks * CHUNK {
                 let first = (i / CHUNK) * CHUNK;
                 m.extend((0..keys).map(|s| {
-                    let j = (first + s).checked_sub(half);
-                    j.is_some_and(|j| j < len && i.abs_diff(j) <= half)
+                    let j = (first + s).checked_sub(back);
+                    j.is_some_and(|j| sees(i, j, len))
                 }));
             }
         }
@@ -126,13 +141,14 @@ impl Band {
         Self {
             allowed,
             chunks: Some(chunks),
-            half,
+            back,
+            ahead,
         }
     }
 
-    /// `x: [B, H, T, dh]` → `[B, H · chunks, CHUNK + window, dh]`, the keys (or values) of each
-    /// query chunk: the last `window / 2` steps of the block before, the block, the first
-    /// `window / 2` of the block after (zeros beyond the sequence).
+    /// `x: [B, H, T, dh]` → `[B, H · chunks, back + CHUNK + ahead, dh]`, the keys (or values) of
+    /// each query chunk: the last `back` steps of the block before, the block, the first `ahead`
+    /// of the block after (zeros beyond the sequence).
     fn windows(&self, x: Tensor<4>, chunks: usize) -> Tensor<4> {
         let [b, h, t, dh] = x.dims();
         let device = x.device();
@@ -140,13 +156,21 @@ impl Band {
         // Blocks 0 and chunks + 1 are padding, so every chunk has a block on each side.
         let blocks = Tensor::cat(vec![zeros(CHUNK), x, zeros((chunks + 1) * CHUNK - t)], 2)
             .reshape([b, h, chunks + 2, CHUNK, dh]);
-        let before = blocks
-            .clone()
-            .narrow(2, 0, chunks)
-            .narrow(3, CHUNK - self.half, self.half);
-        let after = blocks.clone().narrow(2, 2, chunks).narrow(3, 0, self.half);
-        let own = blocks.narrow(2, 1, chunks);
-        Tensor::cat(vec![before, own, after], 3).reshape([b, h * chunks, CHUNK + 2 * self.half, dh])
+        let (back, ahead) = (self.back, self.ahead);
+        let mut parts = Vec::with_capacity(3);
+        if back > 0 {
+            parts.push(
+                blocks
+                    .clone()
+                    .narrow(2, 0, chunks)
+                    .narrow(3, CHUNK - back, back),
+            );
+        }
+        parts.push(blocks.clone().narrow(2, 1, chunks));
+        if ahead > 0 {
+            parts.push(blocks.narrow(2, 2, chunks).narrow(3, 0, ahead));
+        }
+        Tensor::cat(parts, 3).reshape([b, h * chunks, back + CHUNK + ahead, dh])
     }
 }
 
@@ -169,7 +193,7 @@ pub enum Span {
     /// burn-flex inference: [`fused::local_attention`] with RoPE's tables.
     Fused {
         lengths: Vec<usize>,
-        half: usize,
+        reach: (usize, usize),
         cos: Vec<f32>,
         sin: Vec<f32>,
     },
@@ -178,27 +202,28 @@ pub enum Span {
 }
 
 impl Span {
-    /// For a batch of `steps` padded steps with the real `lengths`, attended by `attn`.
+    /// For a batch of `steps` padded steps with the real `lengths`, attended by `attn` with
+    /// `reach` keys before and after each query.
     pub fn new(
         lengths: &[usize],
         steps: usize,
-        window: usize,
+        reach: (usize, usize),
         attn: &LocalAttention,
         device: &Device,
     ) -> Self {
         let dh = attn.q_proj.weight.dims()[1] / attn.heads;
         if fused::on_cpu_inference(device) {
             let (cos, sin) = rope_tables(steps, dh, 0, attn.rope_theta);
-            let (lengths, half) = (lengths.to_vec(), window / 2);
+            let lengths = lengths.to_vec();
             return Self::Fused {
                 lengths,
-                half,
+                reach,
                 cos,
                 sin,
             };
         }
         Self::Tensors {
-            band: Band::new(lengths, steps, window, device),
+            band: Band::new(lengths, steps, reach, device),
             rope: Rope::new(steps, dh, 0, attn.rope_theta, device),
         }
     }
@@ -213,10 +238,10 @@ impl LocalAttention {
         let y = match span {
             Span::Fused {
                 lengths,
-                half,
+                reach,
                 cos,
                 sin,
-            } => fused::local_attention(q, k, v, lengths, self.heads, *half, cos, sin),
+            } => fused::local_attention(q, k, v, lengths, self.heads, *reach, cos, sin),
             Span::Tensors { band, rope } => self.attend_band(q, k, v, band, rope),
         };
         fused::linear(&self.out_proj, y)
@@ -342,9 +367,12 @@ pub struct ActionEncoder {
     pub embed: Option<Embedding>,
     pub layers: Vec<EncoderLayer>,
     pub norm: LayerNorm,
-    pub window: usize,
+    /// Keys each token sees before and after itself ([`ActionEncoderConfig::reach`]).
+    pub reach: (usize, usize),
     /// Width of the horizon code appended to `z_a` (0: none, the paper's φ).
     pub horizon_code: usize,
+    /// Append the last real step's token to the mean (false: the paper's φ).
+    pub last_token: bool,
 }
 
 /// The horizon code of each sample, `[B, n]`: `sin(ω_i ln K)` and `cos(ω_i ln K)` for the `n / 2`
@@ -379,8 +407,9 @@ impl ActionEncoder {
                 .map(|_| EncoderLayer::new(c, device))
                 .collect(),
             norm: LayerNormConfig::new(c.d_model).init(device),
-            window: c.window,
+            reach: c.reach(),
             horizon_code: c.horizon_code,
+            last_token: c.last_token,
         }
     }
 
@@ -393,7 +422,7 @@ impl ActionEncoder {
         };
         let (steps, device) = (actions.steps(), actions.device());
         if let Some(first) = self.layers.first() {
-            let span = Span::new(&actions.lengths, steps, self.window, &first.attn, &device);
+            let span = Span::new(&actions.lengths, steps, self.reach, &first.attn, &device);
             for layer in &self.layers {
                 x = layer.forward(x, &span);
             }
@@ -401,19 +430,60 @@ impl ActionEncoder {
         fused::layer_norm(&self.norm, x)
     }
 
-    /// `[B, D]`: the mean of the tokens of the real steps (then the horizon code, if any:
-    /// `[B, D + horizon_code]`).
+    /// `[B, D]`: the mean of the tokens of the real steps (then, if on, the last real step's
+    /// token and the horizon code: `[B, z_width]`, [`ActionEncoderConfig::z_width`]).
     pub fn forward(&self, actions: &ActionBatch) -> Tensor<2> {
         let tokens = self.tokens(actions);
         let mask = actions.mask().float().unsqueeze_dim::<3>(2); // (B, T, 1)
         let lengths = mask.clone().sum_dim(1); // (B, 1, 1)
-        let z = (tokens * mask).sum_dim(1).div(lengths).squeeze_dim::<2>(1);
-        match self.horizon_code {
-            0 => z,
-            n => Tensor::cat(
-                vec![z, horizon_code(&actions.lengths, n, &actions.device())],
-                1,
-            ),
-        }
+        let mean = (tokens.clone() * mask)
+            .sum_dim(1)
+            .div(lengths)
+            .squeeze_dim::<2>(1);
+        let last = (self.last_token).then(|| pool(tokens, &actions.lengths, last_weight));
+        self.code(mean, last, &actions.lengths)
     }
+
+    /// `z_a` of `P = horizons.len() / B` prefixes of each sample from one pass over the whole
+    /// sequences, `[B · P, z_width]` in [`ActionBatch::prefixes_of`]'s order. Only a `causal` φ
+    /// gives what [`Self::forward`] gives on those prefixes (its tokens do not see ahead).
+    pub fn prefix_codes(&self, actions: &ActionBatch, horizons: &[usize]) -> Tensor<2> {
+        let tokens = self.tokens(actions);
+        let mean = pool(tokens.clone(), horizons, mean_weight);
+        let last = (self.last_token).then(|| pool(tokens, horizons, last_weight));
+        self.code(mean, last, horizons)
+    }
+
+    /// `[mean, last, code(K)]`, each row's `z_a`.
+    fn code(&self, mean: Tensor<2>, last: Option<Tensor<2>>, horizons: &[usize]) -> Tensor<2> {
+        let device = mean.device();
+        let mut z = vec![mean];
+        z.extend(last);
+        if self.horizon_code > 0 {
+            z.push(horizon_code(horizons, self.horizon_code, &device));
+        }
+        Tensor::cat(z, 1)
+    }
+}
+
+/// `Σ_i w(k, i) · token_i` for each of the `P = horizons.len() / B` prefix lengths `k` of each
+/// sample of `tokens: [B, T, D]`: `[B · P, D]`.
+fn pool(tokens: Tensor<3>, horizons: &[usize], w: fn(usize, usize) -> f32) -> Tensor<2> {
+    let [b, t, d] = tokens.dims();
+    let p = horizons.len() / b;
+    let w: Vec<f32> = (horizons.iter())
+        .flat_map(|&k| (0..t).map(move |i| w(k, i)))
+        .collect();
+    let w = Tensor::<3>::from_data(TensorData::new(w, [b, p, t]), &tokens.device());
+    w.matmul(tokens).reshape([b * p, d])
+}
+
+/// The mean over the first `k` steps.
+fn mean_weight(k: usize, i: usize) -> f32 {
+    if i < k { 1.0 / k as f32 } else { 0.0 }
+}
+
+/// Step `k − 1` alone.
+fn last_weight(k: usize, i: usize) -> f32 {
+    (i + 1 == k) as u8 as f32
 }

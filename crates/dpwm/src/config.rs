@@ -127,6 +127,15 @@ pub struct ActionEncoderConfig {
     /// concatenated to the pooled `z_a`, so that `g` is told the horizon (see [`crate::action`]).
     #[serde(skip_serializing_if = "is_zero")]
     pub horizon_code: usize,
+    /// Beyond the paper (off: the paper's φ): the last real step's token concatenated to the
+    /// mean, so that the end state's recent actions are not diluted by `1 / K` (see
+    /// [`crate::action`]).
+    #[serde(skip_serializing_if = "is_false")]
+    pub last_token: bool,
+    /// Beyond the paper (off: the paper's φ): token `i` sees `i − window ..= i` instead of
+    /// `|i − j| ≤ window / 2`, so one pass encodes every prefix (see [`crate::action`]).
+    #[serde(skip_serializing_if = "is_false")]
+    pub causal: bool,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -135,6 +144,21 @@ fn is_zero(n: &usize) -> bool {
 
 fn is_false(b: &bool) -> bool {
     !*b
+}
+
+impl ActionEncoderConfig {
+    /// The width of `z_a`: the pooled embedding and the options appended to it.
+    pub fn z_width(&self) -> usize {
+        self.d_model * (1 + self.last_token as usize) + self.horizon_code
+    }
+
+    /// The keys a token sees before and after itself.
+    pub fn reach(&self) -> (usize, usize) {
+        match self.causal {
+            false => (self.window / 2, self.window / 2),
+            true => (self.window, 0),
+        }
+    }
 }
 
 impl Default for ActionEncoderConfig {
@@ -148,6 +172,8 @@ impl Default for ActionEncoderConfig {
             window: 20,
             rope_theta: 10_000.0,
             horizon_code: 0,
+            last_token: false,
+            causal: false,
         }
     }
 }

@@ -143,6 +143,30 @@ impl ActionBatch {
         Self { values, lengths }
     }
 
+    /// `P = horizons.len() / B` prefixes of each sample: row `b · P + p` is sample `b`'s first
+    /// `horizons[b · P + p]` steps (each in `1..=` its length).
+    pub fn prefixes_of(&self, horizons: &[usize]) -> Self {
+        let (b, device) = (self.batch_size(), self.device());
+        let p = horizons.len() / b;
+        let rows: Vec<i64> = (0..b as i64)
+            .flat_map(|i| std::iter::repeat_n(i, p))
+            .collect();
+        let rows = Tensor::<1, Int>::from_data(TensorData::new(rows, [b * p]), &device);
+        let steps = horizons.iter().copied().max().unwrap_or(1);
+        let values = match &self.values {
+            ActionValues::Continuous(t) => {
+                ActionValues::Continuous(t.clone().narrow(1, 0, steps).select(0, rows))
+            }
+            ActionValues::Discrete(t) => {
+                ActionValues::Discrete(t.clone().narrow(1, 0, steps).select(0, rows))
+            }
+        };
+        Self {
+            values,
+            lengths: horizons.to_vec(),
+        }
+    }
+
     /// `[B, T, A]` real features per step: the actions themselves, or one-hot codes of `n`.
     pub fn features(&self, space: ActionSpace) -> Tensor<3> {
         match (&self.values, space) {
@@ -176,6 +200,12 @@ impl ActionBatch {
             None => Ok(()),
         }
     }
+}
+
+/// Each row of `x: [B, W]` `p` times in a row: `[B · p, W]`.
+pub fn repeat_rows(x: Tensor<2>, p: usize) -> Tensor<2> {
+    let [b, w] = x.dims();
+    x.unsqueeze_dim::<3>(1).repeat_dim(1, p).reshape([b * p, w])
 }
 
 /// Per-dimension state statistics; models see `(s − mean) / std` (paper Sec. 3.1: training in

@@ -11,11 +11,12 @@ use burn::tensor::{Device, Tensor};
 use crate::action::ActionEncoder;
 use crate::config::{DpwmConfig, ObsSpace};
 use crate::dynamics::Dynamics;
-use crate::input::ActionBatch;
+use crate::input::{ActionBatch, repeat_rows};
 use crate::obs::{Decoder, ObsEncoder};
-use crate::world_model::WorldModel;
+use crate::world_model::{WorldModel, per_prefix_loss};
 
-/// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores.
+/// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
+/// the decoded frames.
 const PREFIX_CHUNK: usize = 32;
 
 #[derive(Module, Debug)]
@@ -53,7 +54,7 @@ impl Dpwm {
             action_encoder: ActionEncoder::new(&c.action_encoder, c.actions, device),
             dynamics: Dynamics::new(
                 &c.dynamics,
-                c.latent + c.action_encoder.d_model + c.action_encoder.horizon_code,
+                c.latent + c.action_encoder.z_width(),
                 d_out,
                 device,
             ),
@@ -103,7 +104,60 @@ impl WorldModel for Dpwm {
     /// `D(g(s_t, φ(a_{t:t+K−1})))`; with `residual`, `x_t + g(s_t, φ(a_{t:t+K−1}))` (or its gated
     /// form, module docs).
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let z = self.action_encoder.forward(actions);
+        self.predict_from(s, self.action_encoder.forward(actions))
+    }
+
+    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong
+    /// figure); `E(o_0)` is computed once, and with a causal φ so are the tokens.
+    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        let t = actions.lengths[0];
+        let s = self.encode(obs);
+        let causal = self.causal();
+        let z = causal.then(|| {
+            let actions = actions.slice_steps(0..t);
+            self.action_encoder
+                .prefix_codes(&actions, &(1..=t).collect::<Vec<_>>())
+        });
+        let mut out = Vec::new();
+        for start in (1..=t).step_by(PREFIX_CHUNK) {
+            let end = (start + PREFIX_CHUNK - 1).min(t);
+            let (n, s) = (end - start + 1, s.clone().repeat_dim(0, end - start + 1));
+            out.push(match &z {
+                Some(z) => self.predict_from(s, z.clone().narrow(0, start - 1, n)),
+                None => {
+                    let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
+                    self.rollout_encoded(s, &chunk)
+                }
+            });
+        }
+        Tensor::cat(out, 0)
+    }
+
+    /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.
+    fn horizons_loss(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+        target: Tensor<2>,
+    ) -> Tensor<1> {
+        if !self.causal() {
+            return per_prefix_loss(self, obs, actions, horizons, target);
+        }
+        let p = horizons.len() / obs.dims()[0];
+        let s = repeat_rows(self.encode(obs), p);
+        let z = self.action_encoder.prefix_codes(actions, horizons);
+        (self.predict_from(s, z) - target).powi_scalar(2).sum()
+    }
+}
+
+impl Dpwm {
+    fn causal(&self) -> bool {
+        self.action_encoder.reach.1 == 0
+    }
+
+    /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms.
+    fn predict_from(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
         if self.residual {
             let (width, dim) = (s.dims()[1], self.obs_channels);
             let x = s.clone().narrow(1, width - dim, dim);
@@ -121,20 +175,5 @@ impl WorldModel for Dpwm {
             Some(decoder) => decoder.forward(s_next, &self.obs_space()),
             None => s_next,
         }
-    }
-
-    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong
-    /// figure); `E(o_0)` is computed once.
-    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let t = actions.lengths[0];
-        let s = self.encode(obs);
-        let mut out = Vec::new();
-        for start in (1..=t).step_by(PREFIX_CHUNK) {
-            let end = (start + PREFIX_CHUNK - 1).min(t);
-            let n = end - start + 1;
-            let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
-            out.push(self.rollout_encoded(s.clone().repeat_dim(0, n), &chunk));
-        }
-        Tensor::cat(out, 0)
     }
 }

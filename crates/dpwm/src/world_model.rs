@@ -7,7 +7,7 @@ use crate::baselines::{Adm, MoSim, OneStep};
 use crate::config::{ModelConfig, ObsSpace};
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::init::reinit;
-use crate::input::{ActionBatch, Normalizer};
+use crate::input::{ActionBatch, Normalizer, repeat_rows};
 use crate::model::Dpwm;
 use crate::weights::{Metadata, Provenance};
 
@@ -40,6 +40,31 @@ pub trait WorldModel {
     fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Tensor<2>) -> Tensor<1> {
         (self.forward(obs, actions) - target).powi_scalar(2).sum()
     }
+    /// The endpoint objective at `P = horizons.len() / B` horizons of each sample, summed: row
+    /// `b · P + p` of `target` is sample `b`'s observation `horizons[b · P + p]` steps on. By
+    /// default one prediction per prefix ([`ActionBatch::prefixes_of`]); DPWM with a causal φ
+    /// shares one pass of φ between a sample's prefixes.
+    fn horizons_loss(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+        target: Tensor<2>,
+    ) -> Tensor<1> {
+        per_prefix_loss(self, obs, actions, horizons, target)
+    }
+}
+
+/// [`WorldModel::horizons_loss`] with one prediction per prefix.
+pub fn per_prefix_loss<M: WorldModel + ?Sized>(
+    model: &M,
+    obs: Tensor<2>,
+    actions: &ActionBatch,
+    horizons: &[usize],
+    target: Tensor<2>,
+) -> Tensor<1> {
+    let p = horizons.len() / obs.dims()[0];
+    model.endpoint_loss(repeat_rows(obs, p), &actions.prefixes_of(horizons), target)
 }
 
 /// One of the networks this crate builds.

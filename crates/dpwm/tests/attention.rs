@@ -8,24 +8,29 @@ use dpwm::config::ActionEncoderConfig;
 use dpwm::init::{Rng, reinit};
 use dpwm::{ActionBatch, ActionSpace};
 
-/// Dense (T ≤ 128) and banded (longer) attention paths, changes at and around chunk edges.
+/// Dense (T ≤ 128) and banded (longer) lengths, changes at and around chunk edges, for the
+/// paper's window (`|i − j| ≤ 10`) and the causal one (`i − 20 ≤ j ≤ i`). On flex these run the
+/// fused kernel; trainer/tests/fused.rs holds the tensor path to it.
 #[test]
 fn one_layer_token_sees_exactly_its_window() {
-    for (t, j) in [
-        (60, 30),
-        (150, 95),
-        (150, 96),
-        (150, 3),
-        (150, 149),
-        (160, 159),
-    ] {
-        token_sees_its_window(t, j);
+    for causal in [false, true] {
+        for (t, j) in [
+            (60, 30),
+            (150, 95),
+            (150, 96),
+            (150, 3),
+            (150, 149),
+            (160, 159),
+        ] {
+            token_sees_its_window(causal, t, j);
+        }
     }
 }
 
-fn token_sees_its_window(t: usize, j: usize) {
+fn token_sees_its_window(causal: bool, t: usize, j: usize) {
     let config = ActionEncoderConfig {
         layers: 1,
+        causal,
         ..Default::default()
     };
     let space = ActionSpace::Continuous { dim: 3 };
@@ -46,11 +51,14 @@ fn token_sees_its_window(t: usize, j: usize) {
     let d = config.d_model;
     for i in 0..t {
         let diff = max_abs_diff(&before[i * d..(i + 1) * d], &after[i * d..(i + 1) * d]);
-        let inside = i.abs_diff(j) <= config.window / 2;
+        let inside = match causal {
+            false => i.abs_diff(j) <= config.window / 2,
+            true => j <= i && i - j <= config.window,
+        };
         assert_eq!(
             diff > 0.0,
             inside,
-            "token {i}, changed action {j}: diff {diff}"
+            "causal {causal}, token {i}, changed action {j}: diff {diff}"
         );
     }
 }

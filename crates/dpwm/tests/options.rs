@@ -1,4 +1,5 @@
-//! DPWM's options beyond the paper (`residual`, `horizon_code`, the `cpu-recipe` preset): what
+//! DPWM's options beyond the paper (`residual`, `horizon_code`, `last_token`, the `cpu-recipe`
+//! preset): what
 //! each computes, that they survive a save, and that the paper's config stays as it was.
 
 mod common;
@@ -7,7 +8,9 @@ use burn::tensor::Tensor;
 use common::*;
 use dpwm::action::horizon_code;
 use dpwm::init::Rng;
-use dpwm::{Model, ModelConfig, Network};
+use dpwm::input::ActionBatch;
+use dpwm::world_model::per_prefix_loss;
+use dpwm::{ActionSpace, Model, ModelConfig, Network, WorldModel};
 
 #[test]
 fn the_horizon_code_tells_every_k_apart() {
@@ -44,6 +47,108 @@ fn the_horizon_code_changes_the_prediction_only_through_k() {
     assert!(max_abs_diff(&p[..18], &p[18..]) > 1e-4);
     // Padding a batch never changes a sample's prediction, code included.
     assert_eq!(m.predict(&obs, &[&a40]).unwrap(), p[..18]);
+}
+
+/// `z_a = [mean, token of step K − 1, code]` for every row of a ragged batch, and `g` takes it.
+#[test]
+fn the_last_token_is_the_final_real_steps_token() {
+    let mut c = ModelConfig::preset("dpwm", "cpu-recipe", "cheetah-run").unwrap();
+    let ModelConfig::Dpwm(d) = &mut c else {
+        unreachable!()
+    };
+    d.action_encoder.last_token = true;
+    let m = Model::new(c, "cheetah-run", 11, &device()).unwrap();
+    let Network::Dpwm(net) = &m.network else {
+        unreachable!()
+    };
+    let mut rng = Rng::new(12);
+    let (a3, a9) = (values(&mut rng, 6 * 3), values(&mut rng, 6 * 9));
+    let batch =
+        ActionBatch::new(ActionSpace::Continuous { dim: 6 }, &[&a3, &a9], &device()).unwrap();
+    let z: Vec<f32> = net
+        .action_encoder
+        .forward(&batch)
+        .into_data()
+        .to_vec()
+        .unwrap();
+    let tokens: Vec<f32> = net
+        .action_encoder
+        .tokens(&batch)
+        .into_data()
+        .to_vec()
+        .unwrap();
+    let (dm, width) = (128, 128 * 2 + 16);
+    assert_eq!(z.len(), 2 * width);
+    for (row, k) in [(0, 3), (1, 9)] {
+        let token = &tokens[(row * 9 + k - 1) * dm..(row * 9 + k) * dm];
+        assert_eq!(
+            &z[row * width + dm..row * width + 2 * dm],
+            token,
+            "row {row}"
+        );
+    }
+    // Padding a batch changes a sample's prediction only by the GEMMs' summation order (3 rows
+    // alone, 18 in the batch).
+    let obs = values(&mut rng, 18);
+    let p = m.predict(&obs.repeat(2), &[&a3, &a9]).unwrap();
+    assert!(max_abs_diff(&m.predict(&obs, &[&a3]).unwrap(), &p[..18]) < 1e-5);
+}
+
+/// A causal φ encodes every prefix in one pass: its codes, its summed loss and its prefix
+/// predictions are those of one prediction per prefix (up to summation order); the paper's φ sees
+/// ahead, so its prefixes differ.
+#[test]
+fn a_causal_phi_shares_one_pass_between_prefixes() {
+    for causal in [true, false] {
+        let mut c = ModelConfig::preset("dpwm", "cpu-recipe", "cheetah-run").unwrap();
+        let ModelConfig::Dpwm(d) = &mut c else {
+            unreachable!()
+        };
+        (d.action_encoder.last_token, d.action_encoder.causal) = (true, causal);
+        let m = Model::new(c, "cheetah-run", 13, &device()).unwrap();
+        let Network::Dpwm(net) = &m.network else {
+            unreachable!()
+        };
+        let mut rng = Rng::new(14);
+        let (a5, a40) = (values(&mut rng, 6 * 5), values(&mut rng, 6 * 40));
+        let space = ActionSpace::Continuous { dim: 6 };
+        let batch = ActionBatch::new(space, &[&a5, &a40], &device()).unwrap();
+        let horizons = [2, 5, 5, 1, 17, 40];
+        let shared = net.action_encoder.prefix_codes(&batch, &horizons);
+        let each = net.action_encoder.forward(&batch.prefixes_of(&horizons));
+        let (shared, each) = (
+            shared.into_data().to_vec().unwrap(),
+            each.into_data().to_vec().unwrap(),
+        );
+        assert_eq!(
+            causal,
+            max_abs_diff(&shared, &each) < 1e-5,
+            "causal {causal}"
+        );
+        if !causal {
+            continue;
+        }
+        let obs = values(&mut rng, 2 * 18);
+        let obs = Tensor::<2>::from_data(burn::tensor::TensorData::new(obs, [2, 18]), &device());
+        let target = Tensor::<2>::zeros([6, 18], &device());
+        let loss = |l: Tensor<1>| l.into_scalar::<f32>();
+        let shared = loss(net.horizons_loss(obs.clone(), &batch, &horizons, target.clone()));
+        let each = loss(per_prefix_loss(net, obs.clone(), &batch, &horizons, target));
+        assert!((shared - each).abs() < 1e-5 * each, "{shared} vs {each}");
+        let x0 = obs.narrow(0, 1, 1);
+        let one = ActionBatch::new(space, &[&a40], &device()).unwrap();
+        let prefixes: Vec<f32> = net.prefixes(x0.clone(), &one).into_data().to_vec().unwrap();
+        for k in [1, 17, 40] {
+            let prefix = ActionBatch::new(space, &[&a40[..6 * k]], &device()).unwrap();
+            let direct: Vec<f32> = net
+                .rollout(x0.clone(), &prefix)
+                .into_data()
+                .to_vec()
+                .unwrap();
+            let row = &prefixes[(k - 1) * 18..k * 18];
+            assert!(max_abs_diff(row, &direct) < 1e-5, "prefix {k}");
+        }
+    }
 }
 
 /// With `g`'s head at zero, a residual model predicts "no change" at every horizon.
@@ -95,7 +200,9 @@ fn options_survive_a_save_and_the_paper_config_does_not_name_them() {
     let paper = ModelConfig::preset("dpwm", "cpu-small", "walker-run").unwrap();
     let json = serde_json::to_string(&paper).unwrap();
     assert!(
-        !json.contains("residual") && !json.contains("horizon_code"),
+        !json.contains("residual")
+            && !json.contains("horizon_code")
+            && !json.contains("last_token"),
         "{json}"
     );
 }

@@ -17,9 +17,9 @@ const BLOCK: usize = 16;
 /// Keys scored together in [`score`]: independent sums, so the adds do not wait on each other.
 const KEYS: usize = 4;
 
-/// Softmax attention of query `i` over the keys `j` with `|i − j| ≤ half` and `j < lengths[b]`,
-/// queries and keys rotated by RoPE (`cos`, `sin`: `[T, dh]` tables of `action::Rope`), scores
-/// divided by `√dh`. `q, k, v: [B, T, D]` with the `heads` side by side in `D` → `[B, T, D]`.
+/// Softmax attention of query `i` over the keys `j` with `i − back ≤ j ≤ i + ahead` and
+/// `j < lengths[b]`, queries and keys rotated by RoPE (`cos`, `sin`: `[T, dh]` tables of
+/// `action::Rope`), scores divided by `√dh`. `q, k, v: [B, T, D]` with the `heads` side by side in `D` → `[B, T, D]`.
 /// Padded queries (`i ≥ lengths[b]`), which no real token sees and the pooling drops, come out 0.
 /// Takes the values out of the tensors: for burn-flex inference (the caller checks).
 #[allow(clippy::too_many_arguments)] // the projections, the window, the tables
@@ -29,7 +29,7 @@ pub fn local_attention(
     v: Tensor<3>,
     lengths: &[usize],
     heads: usize,
-    half: usize,
+    (back, ahead): (usize, usize),
     cos: &[f32],
     sin: &[f32],
 ) -> Tensor<3> {
@@ -48,8 +48,8 @@ pub fn local_attention(
             rotate(&mut k, d, dh, t, cos, sin);
             // One head's queries, dims major; one block's scores, `[keys, BLOCK]`; one query's row.
             let mut qt = vec![0.0f32; dh * t.div_ceil(BLOCK) * BLOCK];
-            let mut scores = vec![0.0f32; (BLOCK + 2 * half).next_multiple_of(KEYS) * BLOCK];
-            let mut row = vec![0.0f32; 2 * half + 1];
+            let mut scores = vec![0.0f32; (BLOCK + back + ahead).next_multiple_of(KEYS) * BLOCK];
+            let mut row = vec![0.0f32; back + ahead + 1];
             for (batch, &len) in lengths.iter().enumerate() {
                 let len = len.min(t);
                 let at = |i: usize, h: usize| (batch * t + i) * d + h * dh;
@@ -64,8 +64,8 @@ pub fn local_attention(
                         // The block's queries see keys `lo..lo + keys`; the last group of `KEYS`
                         // may run past the sequence and repeats its last key (scores unused).
                         let n = BLOCK.min(len - first);
-                        let lo = first.saturating_sub(half);
-                        let keys = (first + n + half).min(len) - lo;
+                        let lo = first.saturating_sub(back);
+                        let keys = (first + n + ahead).min(len) - lo;
                         let groups = keys.div_ceil(KEYS);
                         for (g, lanes) in scores
                             .chunks_exact_mut(KEYS * BLOCK)
@@ -78,7 +78,7 @@ pub fn local_attention(
                         }
                         for c in 0..n {
                             let i = first + c;
-                            let (from, to) = (i.saturating_sub(half), (i + half).min(len - 1));
+                            let (from, to) = (i.saturating_sub(back), (i + ahead).min(len - 1));
                             let row = &mut row[..=to - from];
                             for (s, j) in row.iter_mut().zip(from..) {
                                 *s = scores[(j - lo) * BLOCK + c] / temperature;
