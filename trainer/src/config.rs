@@ -26,7 +26,7 @@ pub struct RunConfig {
 
 /// `kind` and `preset` build the model for the dataset's environment; `config` (a full
 /// `dpwm::ModelConfig`) replaces the preset when given.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
     pub kind: String,

@@ -51,10 +51,7 @@ fn tiny(data: &Dataset, kind: &str, k_max: usize, steps: u64) -> RunConfig {
             kind: kind.into(),
             preset: "cpu-small".into(),
             config,
-            residual: None,
-            residual_gate: None,
-            horizon_code: None,
-            dropout: None,
+            ..Default::default()
         },
         train: TrainConfig {
             steps,

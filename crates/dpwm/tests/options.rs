@@ -69,13 +69,13 @@ fn the_last_token_is_the_final_real_steps_token() {
         .action_encoder
         .forward(&batch)
         .into_data()
-        .to_vec()
+        .try_to_vec::<f32>()
         .unwrap();
     let tokens: Vec<f32> = net
         .action_encoder
         .tokens(&batch)
         .into_data()
-        .to_vec()
+        .try_to_vec::<f32>()
         .unwrap();
     let (dm, width) = (128, 128 * 2 + 16);
     assert_eq!(z.len(), 2 * width);
@@ -117,8 +117,8 @@ fn a_causal_phi_shares_one_pass_between_prefixes() {
         let shared = net.action_encoder.prefix_codes(&batch, &horizons);
         let each = net.action_encoder.forward(&batch.prefixes_of(&horizons));
         let (shared, each) = (
-            shared.into_data().to_vec().unwrap(),
-            each.into_data().to_vec().unwrap(),
+            shared.into_data().try_to_vec::<f32>().unwrap(),
+            each.into_data().try_to_vec::<f32>().unwrap(),
         );
         assert_eq!(
             causal,
@@ -137,13 +137,17 @@ fn a_causal_phi_shares_one_pass_between_prefixes() {
         assert!((shared - each).abs() < 1e-5 * each, "{shared} vs {each}");
         let x0 = obs.narrow(0, 1, 1);
         let one = ActionBatch::new(space, &[&a40], &device()).unwrap();
-        let prefixes: Vec<f32> = net.prefixes(x0.clone(), &one).into_data().to_vec().unwrap();
+        let prefixes: Vec<f32> = net
+            .prefixes(x0.clone(), &one)
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap();
         for k in [1, 17, 40] {
             let prefix = ActionBatch::new(space, &[&a40[..6 * k]], &device()).unwrap();
             let direct: Vec<f32> = net
                 .rollout(x0.clone(), &prefix)
                 .into_data()
-                .to_vec()
+                .try_to_vec::<f32>()
                 .unwrap();
             let row = &prefixes[(k - 1) * 18..k * 18];
             assert!(max_abs_diff(row, &direct) < 1e-5, "prefix {k}");
