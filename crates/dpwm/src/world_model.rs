@@ -122,6 +122,18 @@ impl WorldModel for Network {
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.inner().rollout_encoded(s, actions)
     }
+    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Tensor<2>) -> Tensor<1> {
+        self.inner().endpoint_loss(obs, actions, target)
+    }
+    fn horizons_loss(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+        target: Tensor<2>,
+    ) -> Tensor<1> {
+        self.inner().horizons_loss(obs, actions, horizons, target)
+    }
 }
 
 /// Observations already through the model's encoder ([`Model::encode`]): predictions from them
