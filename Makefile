@@ -32,6 +32,8 @@ lint:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets -- -D warnings
+	python3 scripts/module-graph.py crates/dpwm/src
+	python3 scripts/module-graph.py trainer/src
 
 # The npm package `dpwm` in pkg/ (wasm-pack, release, simd128), committed so that the demo needs
 # no Rust build.

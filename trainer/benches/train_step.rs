@@ -5,7 +5,7 @@
 
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{ActionBatch, ActionSpace, ModelConfig, Network};
 use dpwm_trainer::optim::Adam;
 use dpwm_trainer::train::{Part, train_step};

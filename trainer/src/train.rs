@@ -13,7 +13,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, WorldModel};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;

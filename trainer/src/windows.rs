@@ -2,8 +2,8 @@
 //! boundary, and their assembly into batches.
 
 use burn::tensor::{Device, Tensor, TensorData};
-use dpwm::init::Rng;
 use dpwm::input::frame_to_chw;
+use dpwm::rng::Rng;
 use dpwm::{ActionBatch, ActionSpace, ActionValues, ObsSpace};
 use serde::{Deserialize, Serialize};
 

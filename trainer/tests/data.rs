@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{ActionSpace, ObsSpace};
 use dpwm_trainer::data::{Dataset, Frames};
 use dpwm_trainer::python;

@@ -5,11 +5,12 @@
 //! training runs.
 
 use burn::nn::GroupNormConfig;
-use burn::tensor::activation::{gelu, sigmoid, silu, softmax};
-use burn::tensor::{Bool, Device, Distribution, Tensor, TensorData};
+use burn::tensor::activation::{gelu, sigmoid, silu};
+use burn::tensor::{Device, Distribution, Tensor, TensorData};
 use dpwm::action::ActionEncoder;
 use dpwm::config::ActionEncoderConfig;
-use dpwm::init::{Rng, reinit};
+use dpwm::init::reinit;
+use dpwm::rng::Rng;
 use dpwm::{ActionBatch, ActionSpace, fused};
 
 type Op<'a> = &'a dyn Fn(Tensor<4>) -> Tensor<4>;
@@ -33,18 +34,11 @@ fn fused_functions_keep_the_graph() {
     device.seed(11);
     let x = Tensor::<4>::random([2, 8, 6, 6], Distribution::Normal(0.0, 2.0), &device);
     let norm = GroupNormConfig::new(4, 8).init(&device);
-    let mask = (0..2 * 6 * 6).map(|i| i % 3 != 0).collect();
-    let allowed = Tensor::<4, Bool>::from_data(TensorData::new(mask, [2, 1, 6, 6]), &device);
-    let forbidden = allowed.clone().bool_not().expand([2, 8, 6, 6]);
-    let pairs: [(Op, Op); 3] = [
+    let pairs: [(Op, Op); 2] = [
         (&|x| fused::group_norm_silu(&norm, x), &|x| {
             silu(norm.forward(x))
         }),
         (&fused::sigmoid, &sigmoid),
-        (
-            &|x| fused::masked_softmax(x, &allowed, 2.0),
-            &|x: Tensor<4>| softmax((x / 2.0).mask_fill(forbidden.clone(), -1.0e9), 3),
-        ),
     ];
     for (i, (ours, burn)) in pairs.iter().enumerate() {
         device.seed(12);

@@ -3,7 +3,7 @@
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{ModelConfig, Network};
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::optim::Adam;

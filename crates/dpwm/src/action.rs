@@ -23,56 +23,14 @@
 
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
+use burn::tensor::activation::softmax;
 use burn::tensor::{Bool, Device, Tensor, TensorData};
 
 use crate::config::{ActionEncoderConfig, ActionSpace};
 use crate::dropout::Dropout;
 use crate::fused;
 use crate::input::{ActionBatch, ActionValues};
-
-/// RoPE's rotation (module docs) for positions `offset..offset + T` and head size `d`: the cos
-/// and sin tables, `[1, 1, T, d]`, built once per forward pass and shared by every layer.
-pub struct Rope {
-    cos: Tensor<4>,
-    sin: Tensor<4>,
-}
-
-/// RoPE's `cos` and `sin` for positions `offset..offset + steps` and head size `d`, `[steps, d]`
-/// row-major (dims `i` and `i + d / 2` share a frequency).
-pub fn rope_tables(steps: usize, d: usize, offset: usize, theta: f32) -> (Vec<f32>, Vec<f32>) {
-    let freqs: Vec<f32> = (0..d / 2)
-        .map(|i| theta.powf(-2.0 * i as f32 / d as f32))
-        .collect();
-    let (mut cos, mut sin) = (Vec::with_capacity(steps * d), Vec::with_capacity(steps * d));
-    for p in offset..offset + steps {
-        let (s, c): (Vec<f32>, Vec<f32>) = freqs.iter().map(|f| (p as f32 * f).sin_cos()).unzip();
-        for _ in 0..2 {
-            cos.extend_from_slice(&c);
-            sin.extend_from_slice(&s);
-        }
-    }
-    (cos, sin)
-}
-
-impl Rope {
-    pub fn new(steps: usize, d: usize, offset: usize, theta: f32, device: &Device) -> Self {
-        let (cos, sin) = rope_tables(steps, d, offset, theta);
-        let table = |v| Tensor::<2>::from_data(TensorData::new(v, [steps, d]), device);
-        Self {
-            cos: table(cos).unsqueeze(),
-            sin: table(sin).unsqueeze(),
-        }
-    }
-
-    /// Rotates `x: [B, H, T, d]`.
-    pub fn apply(&self, x: Tensor<4>) -> Tensor<4> {
-        let half = x.dims()[3] / 2;
-        let x1 = x.clone().narrow(3, 0, half);
-        let x2 = x.clone().narrow(3, half, half);
-        let rotated = Tensor::cat(vec![x2.neg(), x1], 3);
-        x * self.cos.clone() + rotated * self.sin.clone()
-    }
-}
+use crate::rope::Rope;
 
 /// Query chunk length of the banded attention path (see [`Band`]).
 const CHUNK: usize = 32;
@@ -186,19 +144,14 @@ pub struct LocalAttention {
     pub rope_theta: f32,
 }
 
-/// What every layer's attention shares in one forward pass (every layer has the config's heads,
-/// window and `θ`).
-#[allow(clippy::large_enum_variant)] // one per forward pass
-pub enum Span {
-    /// burn-flex inference: [`fused::local_attention`] with RoPE's tables.
-    Fused {
-        lengths: Vec<usize>,
-        reach: (usize, usize),
-        cos: Vec<f32>,
-        sin: Vec<f32>,
-    },
-    /// Training and other devices: burn's ops over the band mask.
-    Tensors { band: Band, rope: Rope },
+/// What every layer's attention shares in one forward pass: the real lengths and the reach
+/// (every layer has the config's heads, window and `θ`), and on the tensor path the band mask and
+/// RoPE's tables, built once.
+pub struct Span {
+    lengths: Vec<usize>,
+    reach: (usize, usize),
+    /// `None` on burn-flex inference, where [`fused::local_attention`] does all of it.
+    tensors: Option<(Band, Rope)>,
 }
 
 impl Span {
@@ -212,19 +165,14 @@ impl Span {
         device: &Device,
     ) -> Self {
         let dh = attn.q_proj.weight.dims()[1] / attn.heads;
-        if fused::on_cpu_inference(device) {
-            let (cos, sin) = rope_tables(steps, dh, 0, attn.rope_theta);
-            let lengths = lengths.to_vec();
-            return Self::Fused {
-                lengths,
-                reach,
-                cos,
-                sin,
-            };
-        }
-        Self::Tensors {
-            band: Band::new(lengths, steps, reach, device),
-            rope: Rope::new(steps, dh, 0, attn.rope_theta, device),
+        let tensors = (!fused::on_cpu_inference(device)).then(|| {
+            let band = Band::new(lengths, steps, reach, device);
+            (band, Rope::new(steps, dh, 0, attn.rope_theta, device))
+        });
+        Self {
+            lengths: lengths.to_vec(),
+            reach,
+            tensors,
         }
     }
 }
@@ -235,14 +183,12 @@ impl LocalAttention {
         let q = fused::linear(&self.q_proj, x.clone());
         let k = fused::linear(&self.k_proj, x.clone());
         let v = fused::linear(&self.v_proj, x);
-        let y = match span {
-            Span::Fused {
-                lengths,
-                reach,
-                cos,
-                sin,
-            } => fused::local_attention(q, k, v, lengths, self.heads, *reach, cos, sin),
-            Span::Tensors { band, rope } => self.attend_band(q, k, v, band, rope),
+        let y = match &span.tensors {
+            None => {
+                let (heads, theta) = (self.heads, self.rope_theta);
+                fused::local_attention(q, k, v, &span.lengths, heads, span.reach, theta)
+            }
+            Some((band, rope)) => self.attend_band(q, k, v, band, rope),
         };
         fused::linear(&self.out_proj, y)
     }
@@ -296,7 +242,9 @@ impl LocalAttention {
         let scores = q.matmul(k.swap_dims(2, 3));
         let rows = allowed.dims()[2];
         let scores = scores.reshape([b, g * nq / rows, rows, s]);
-        let probs = fused::masked_softmax(scores, allowed, (dh as f32).sqrt());
+        let forbidden = allowed.clone().bool_not().expand(scores.dims());
+        let scores = (scores / (dh as f32).sqrt()).mask_fill(forbidden, -1.0e9);
+        let probs = softmax(scores, 3);
         let probs = self.dropout.forward(probs).reshape([b, g, nq, s]);
         probs.matmul(v)
     }

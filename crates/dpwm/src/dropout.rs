@@ -12,7 +12,7 @@ use std::cell::RefCell;
 use burn::module::Module;
 use burn::tensor::{Tensor, TensorData};
 
-use crate::init::Rng;
+use crate::rng::Rng;
 
 thread_local! {
     static STREAM: RefCell<Rng> = RefCell::new(Rng::new(0));

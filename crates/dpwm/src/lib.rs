@@ -3,9 +3,10 @@
 //! [`WorldModel`] trait and one self-describing weights file.
 //!
 //! The file tree follows the paper's Sec. 2.3: [`obs`] (`E`, `D`), [`action`] (`φ`),
-//! [`dynamics`] (`g`), [`model`] (the composition), [`baselines`], [`weights`]; [`fused`] holds
-//! the CPU kernels those modules call (inference, and GELU and LayerNorm with their own
-//! backward for training).
+//! [`dynamics`] (`g`), [`dpwm`] (the composition), [`baselines`]; [`fused`] holds the CPU
+//! kernels those modules call (inference, and GELU and LayerNorm with their own backward for
+//! training). Above them, in dependency order: [`world_model`] (the trait), [`network`] (the
+//! enum of networks), [`weights`] (the file format), [`model`] (the API on raw data).
 
 // The README's Rust example is compiled and run as a doc test.
 #[doc = include_str!("../../../README.md")]
@@ -14,25 +15,32 @@ pub struct ReadmeDoctests;
 
 pub mod action;
 pub mod baselines;
+pub mod blocks;
 pub mod config;
+pub mod dpwm;
 pub mod dropout;
 pub mod dynamics;
 pub mod error;
 pub mod fused;
-pub mod host;
 pub mod init;
 pub mod input;
 pub mod model;
+pub mod network;
 pub mod obs;
+pub mod observation;
+pub mod rng;
+pub mod rope;
 pub mod weights;
 pub mod world_model;
 
 pub use config::{
     ActionSpace, AdmConfig, DpwmConfig, ModelConfig, ObsSpace, OneStepConfig, env_spaces,
 };
+pub use dpwm::Dpwm;
 pub use error::{Error, Result};
-pub use host::Observation;
 pub use input::{ActionBatch, ActionValues, Normalizer};
-pub use model::Dpwm;
+pub use model::{Encoded, MAX_HORIZON, Model};
+pub use network::Network;
+pub use observation::Observation;
 pub use weights::{Metadata, Provenance};
-pub use world_model::{Encoded, MAX_HORIZON, Model, Network, WorldModel};
+pub use world_model::WorldModel;

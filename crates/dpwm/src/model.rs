@@ -1,179 +1,232 @@
-//! DPWM, the composition of Eq. (`eq:pipeline`): `ô_{t+K} = D(g(E(o_t), φ(a_{t:t+K−1})))`.
-//!
-//! Beyond the paper (off by default): with `residual`, a state model predicts the change,
-//! `x̂_{t+K} = x_t + g(E(x_t), φ(a))`; its encoding then carries `x_t` beside `E(x_t)`. With
-//! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`.
+//! [`Model`]: a network with its metadata, taking and returning raw observations; the API every
+//! target (the trainer, the wasm package) uses.
 
-use burn::module::Module;
-use burn::tensor::activation::sigmoid;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 
-use crate::action::ActionEncoder;
-use crate::config::{DpwmConfig, ObsSpace};
-use crate::dynamics::Dynamics;
-use crate::input::{ActionBatch, repeat_rows};
-use crate::obs::{Decoder, ObsEncoder};
-use crate::world_model::{WorldModel, per_prefix_loss};
+use crate::config::{ModelConfig, ObsSpace};
+use crate::error::{Error, Result, check_finite, check_len};
+use crate::input::{ActionBatch, Normalizer};
+use crate::network::Network;
+use crate::observation::{Observation, frames_rgba, to_layout};
+use crate::weights::{self, Metadata, Provenance};
+use crate::world_model::WorldModel;
 
-/// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
-/// the decoded frames.
-const PREFIX_CHUNK: usize = 32;
+/// Longest action sequence a prediction accepts: 10× the paper's `K_max`. (Attention is banded,
+/// so cost grows linearly in `T`; the limit bounds the work one call can ask for.)
+pub const MAX_HORIZON: usize = 1000;
 
-#[derive(Module, Debug)]
-pub struct Dpwm {
-    pub obs_encoder: ObsEncoder,
-    pub action_encoder: ActionEncoder,
-    pub dynamics: Dynamics,
-    /// `D`: present for pixels; for states the dynamics head already outputs the state.
-    pub decoder: Option<Decoder>,
-    /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
-    obs_channels: usize,
-    obs_height: usize,
-    obs_width: usize,
-    /// `x̂_{t+K} = x_t + g(…)` (states only).
-    residual: bool,
-    /// `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`, `[Δ, γ] = g(…)`.
-    residual_gate: bool,
+/// Observations already through the model's encoder ([`Model::encode`]): predictions from them
+/// skip `E`. Tied to the model that made them.
+#[derive(Clone, Debug)]
+pub struct Encoded {
+    /// `[N, latent]`.
+    latent: Tensor<2>,
+    /// The encoding model's metadata, to refuse another model's encodings.
+    meta: Metadata,
 }
 
-impl Dpwm {
-    /// Builds the modules with burn's initializers; use [`crate::init::reinit`] (as
-    /// [`crate::Model::new`] does) for seeded weights.
-    pub fn new(c: &DpwmConfig, device: &Device) -> Self {
-        let (d_out, [obs_channels, obs_height, obs_width]) = match c.obs {
-            ObsSpace::State { dim } if c.residual_gate => (2 * dim, [dim, 1, 1]),
-            ObsSpace::State { dim } => (dim, [dim, 1, 1]),
-            ObsSpace::Pixels {
-                channels,
-                height,
-                width,
-            } => (c.latent, [channels, height, width]),
+impl Encoded {
+    /// Observations encoded.
+    pub fn len(&self) -> usize {
+        self.latent.dims()[0]
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A network with everything needed to use it on raw data: config, normalization, provenance.
+#[derive(Debug)]
+pub struct Model {
+    pub network: Network,
+    pub meta: Metadata,
+    pub device: Device,
+}
+
+impl Model {
+    /// A freshly initialized model (seeded), with identity normalization.
+    pub fn new(config: ModelConfig, env: &str, seed: u64, device: &Device) -> Result<Self> {
+        let network = Network::new(&config, seed, device)?;
+        let normalizer = match config.obs() {
+            ObsSpace::State { dim } => Some(Normalizer::identity(dim)),
+            ObsSpace::Pixels { .. } => None,
         };
-        Self {
-            obs_encoder: ObsEncoder::new(c, device),
-            action_encoder: ActionEncoder::new(&c.action_encoder, c.actions, device),
-            dynamics: Dynamics::new(
-                &c.dynamics,
-                c.latent + c.action_encoder.z_width(),
-                d_out,
-                device,
-            ),
-            decoder: Decoder::new(c, device),
-            obs_channels,
-            obs_height,
-            obs_width,
-            residual: c.residual,
-            residual_gate: c.residual_gate,
-        }
+        let provenance = Provenance {
+            seed,
+            ..Default::default()
+        };
+        let meta = Metadata::new(config, env, normalizer, provenance);
+        Ok(Self {
+            network,
+            meta,
+            device: device.clone(),
+        })
     }
 
-    fn obs_space(&self) -> ObsSpace {
-        match self.decoder {
-            Some(_) => ObsSpace::Pixels {
-                channels: self.obs_channels,
-                height: self.obs_height,
-                width: self.obs_width,
-            },
-            None => ObsSpace::State {
-                dim: self.obs_channels,
-            },
-        }
-    }
-}
-
-impl WorldModel for Dpwm {
-    /// One forward pass for every sample at its own `K` (the endpoint objective, Eq. `eq:k_step_loss`).
-    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        self.rollout_encoded(self.encode(obs), actions)
+    pub fn config(&self) -> &ModelConfig {
+        &self.meta.config
     }
 
-    /// DPWM is not recursive: the long-horizon prediction is the direct one.
-    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        self.forward(obs, actions)
+    /// Values in one flattened observation.
+    pub fn obs_len(&self) -> usize {
+        self.config().obs().numel()
     }
 
-    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`.
-    fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
-        let s = self.obs_encoder.forward(obs.clone(), &self.obs_space());
-        match self.residual {
-            true => Tensor::cat(vec![s, obs], 1),
-            false => s,
-        }
+    /// Endpoint predictions for a batch: `obs` holds `B` raw observations back to back (states,
+    /// or `C×H×W` frames in `[0, 1]`), `actions` one sequence of `K_b × step` values per sample
+    /// (discrete actions as whole numbers). Returns `B` raw predicted observations.
+    pub fn predict(&self, obs: &[f32], actions: &[&[f32]]) -> Result<Vec<f32>> {
+        let (obs, batch) = self.inputs(obs, actions)?;
+        let pred = self.network.rollout(obs, &batch);
+        Ok(self.outputs(pred))
     }
 
-    /// `D(g(s_t, φ(a_{t:t+K−1})))`; with `residual`, `x_t + g(s_t, φ(a_{t:t+K−1}))` (or its gated
-    /// form, module docs).
-    fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        self.predict_from(s, self.action_encoder.forward(actions))
-    }
-
-    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong
-    /// figure); `E(o_0)` is computed once, and with a causal φ so are the tokens.
-    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let t = actions.lengths[0];
-        let s = self.encode(obs);
-        let causal = self.causal();
-        let z = causal.then(|| {
-            let actions = actions.slice_steps(0..t);
-            self.action_encoder
-                .prefix_codes(&actions, &(1..=t).collect::<Vec<_>>())
-        });
-        let mut out = Vec::new();
-        for start in (1..=t).step_by(PREFIX_CHUNK) {
-            let end = (start + PREFIX_CHUNK - 1).min(t);
-            let (n, s) = (end - start + 1, s.clone().repeat_dim(0, end - start + 1));
-            out.push(match &z {
-                Some(z) => self.predict_from(s, z.clone().narrow(0, start - 1, n)),
-                None => {
-                    let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
-                    self.rollout_encoded(s, &chunk)
-                }
+    /// `E(o)` for `N ≥ 1` raw observations back to back, for [`Model::predict_encoded`]: several
+    /// predictions from the same observation (a replay, candidate plans) encode it once.
+    pub fn encode(&self, obs: &[f32]) -> Result<Encoded> {
+        let d = self.obs_len();
+        if obs.is_empty() || !obs.len().is_multiple_of(d) {
+            return Err(Error::Shape {
+                what: "observations".into(),
+                expected: format!("a positive multiple of {d} values"),
+                got: obs.len().to_string(),
             });
         }
-        Tensor::cat(out, 0)
+        let x = self.observations(obs, obs.len() / d)?;
+        Ok(Encoded {
+            latent: self.network.encode(x),
+            meta: self.meta.clone(),
+        })
     }
 
-    /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.
-    fn horizons_loss(
-        &self,
-        obs: Tensor<2>,
-        actions: &ActionBatch,
-        horizons: &[usize],
-        target: Tensor<2>,
-    ) -> Tensor<1> {
-        if !self.causal() {
-            return per_prefix_loss(self, obs, actions, horizons, target);
+    /// [`Model::predict`] from encoded observations: one per sequence, or one shared by all.
+    pub fn predict_encoded(&self, encoded: &Encoded, actions: &[&[f32]]) -> Result<Vec<f32>> {
+        if encoded.meta != self.meta {
+            return Err(Error::Config(format!(
+                "these observations were encoded by another model ({} {}, {} steps), not this one ({} {}, {} steps)",
+                encoded.meta.kind,
+                encoded.meta.env,
+                encoded.meta.provenance.steps,
+                self.meta.kind,
+                self.meta.env,
+                self.meta.provenance.steps
+            )));
         }
-        let p = horizons.len() / obs.dims()[0];
-        let s = repeat_rows(self.encode(obs), p);
-        let z = self.action_encoder.prefix_codes(actions, horizons);
-        (self.predict_from(s, z) - target).powi_scalar(2).sum()
+        let batch = self.actions(actions)?;
+        let b = actions.len();
+        let s = match encoded.len() {
+            1 => encoded.latent.clone().repeat_dim(0, b),
+            n if n == b => encoded.latent.clone(),
+            n => {
+                return Err(Error::Shape {
+                    what: "encoded observations".into(),
+                    expected: format!("1 or one per action sequence ({b})"),
+                    got: n.to_string(),
+                });
+            }
+        };
+        Ok(self.outputs(self.network.rollout_encoded(s, &batch)))
+    }
+
+    /// For one observation and `T` actions, the `T` predictions after each prefix `1..=T`, back
+    /// to back; each is an independent query from `obs` for DPWM.
+    pub fn predict_prefixes(&self, obs: &[f32], actions: &[f32]) -> Result<Vec<f32>> {
+        let (obs, batch) = self.inputs(obs, &[actions])?;
+        let pred = self.network.prefixes(obs, &batch);
+        Ok(self.outputs(pred))
+    }
+
+    fn inputs(&self, obs: &[f32], actions: &[&[f32]]) -> Result<(Tensor<2>, ActionBatch)> {
+        let batch = self.actions(actions)?;
+        check_len("observations", obs.len(), actions.len() * self.obs_len())?;
+        Ok((self.observations(obs, actions.len())?, batch))
+    }
+
+    /// At least one sequence, validated, as a batch (`ActionBatch::new` refuses an empty one).
+    fn actions(&self, actions: &[&[f32]]) -> Result<ActionBatch> {
+        let space = self.config().actions();
+        let batch = ActionBatch::new(space, actions, &self.device)?;
+        batch.check(space, MAX_HORIZON)?;
+        Ok(batch)
+    }
+
+    /// `b` raw observations (`b × obs_len` values), validated and normalized: `[b, D]`.
+    fn observations(&self, obs: &[f32], b: usize) -> Result<Tensor<2>> {
+        check_finite("observations", obs)?;
+        let is_frame = matches!(self.config().obs(), ObsSpace::Pixels { .. });
+        if is_frame && let Some(i) = obs.iter().position(|v| !(0.0..=1.0).contains(v)) {
+            return Err(Error::Shape {
+                what: format!("frame value at index {i}"),
+                expected: "a value in [0, 1]".into(),
+                got: obs[i].to_string(),
+            });
+        }
+        let x = Tensor::from_data(
+            TensorData::new(obs.to_vec(), [b, self.obs_len()]),
+            &self.device,
+        );
+        Ok(match &self.meta.normalizer {
+            Some(n) => n.normalize(x),
+            None => x,
+        })
+    }
+
+    fn outputs(&self, pred: Tensor<2>) -> Vec<f32> {
+        let pred = match &self.meta.normalizer {
+            Some(n) => n.denormalize(pred),
+            None => pred,
+        };
+        pred.into_data()
+            .try_into_vec::<f32>()
+            .expect("model outputs are f32")
     }
 }
 
-impl Dpwm {
-    fn causal(&self) -> bool {
-        self.action_encoder.reach.1 == 0
+impl Model {
+    /// Stored name and shape of every tensor, in file order.
+    pub fn tensor_shapes(&self) -> Vec<(String, Vec<usize>)> {
+        weights::tensor_shapes(&self.network)
     }
 
-    /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms.
-    fn predict_from(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
-        if self.residual {
-            let (width, dim) = (s.dims()[1], self.obs_channels);
-            let x = s.clone().narrow(1, width - dim, dim);
-            let out = self.dynamics.forward(s.narrow(1, 0, width - dim), z);
-            return match self.residual_gate {
-                false => x + out,
-                true => {
-                    let gate = sigmoid(out.clone().narrow(1, dim, dim) + 3.0);
-                    x * gate + out.narrow(1, 0, dim)
-                }
-            };
-        }
-        let s_next = self.dynamics.forward(s, z);
-        match &self.decoder {
-            Some(decoder) => decoder.forward(s_next, &self.obs_space()),
-            None => s_next,
-        }
+    /// Serializes the model to safetensors bytes (docs/weights-format.md).
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        weights::to_bytes(&self.network, &self.meta)
+    }
+
+    /// Loads a model from safetensors bytes, refusing any file that does not match its metadata.
+    pub fn from_bytes(bytes: &[u8], device: &Device) -> Result<Self> {
+        let (network, meta) = weights::from_bytes(bytes, device)?;
+        Ok(Self {
+            network,
+            meta,
+            device: device.clone(),
+        })
+    }
+
+    /// Writes the weights to `path` atomically (a temporary file, then a rename).
+    pub fn save(&self, path: &std::path::Path) -> Result<()> {
+        let bytes = self.to_bytes()?;
+        let tmp = path.with_extension("safetensors.tmp");
+        let io =
+            |e: std::io::Error| Error::Weights(format!("cannot write {}: {e}", path.display()));
+        std::fs::write(&tmp, bytes).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    /// Reads weights written by [`Model::save`].
+    pub fn load(path: &std::path::Path, device: &Device) -> Result<Self> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| Error::Weights(format!("cannot read {}: {e}", path.display())))?;
+        Self::from_bytes(&bytes, device)
+    }
+
+    /// Converts `obs` to the model's flat layout (states as they are, frames `C×H×W` in `[0, 1]`).
+    pub fn observation(&self, obs: Observation) -> Result<Vec<f32>> {
+        to_layout(self.config().obs(), obs)
+    }
+
+    /// Predicted frames (flat `C×H×W` each, back to back) as `H×W×4` RGBA bytes each.
+    pub fn frames_rgba(&self, frames: &[f32]) -> Result<Vec<u8>> {
+        frames_rgba(self.config().obs(), frames)
     }
 }

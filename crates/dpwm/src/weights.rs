@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::{ActionSpace, ModelConfig, ObsSpace};
 use crate::error::{Error, Result};
 use crate::input::Normalizer;
-use crate::world_model::{Model, Network};
+use crate::network::Network;
 
 /// Version of this layout; files of another version are refused.
 pub const FORMAT_VERSION: u32 = 1;
@@ -271,96 +271,74 @@ fn load_module<M: Module>(module: M, file: &SafeTensors) -> Result<M> {
     }
 }
 
-impl Model {
-    fn collect(&self) -> Collect {
-        let mut collect = Collect::default();
-        match &self.network {
-            Network::Dpwm(m) => m.visit(&mut collect),
-            Network::OneStep(m) => m.visit(&mut collect),
-            Network::Adm(m) => m.visit(&mut collect),
-            Network::MoSim(m) => m.visit(&mut collect),
-        }
-        collect
+fn collect(network: &Network) -> Collect {
+    let mut collect = Collect::default();
+    match network {
+        Network::Dpwm(m) => m.visit(&mut collect),
+        Network::OneStep(m) => m.visit(&mut collect),
+        Network::Adm(m) => m.visit(&mut collect),
+        Network::MoSim(m) => m.visit(&mut collect),
     }
+    collect
+}
 
-    /// Stored name and shape of every tensor, in file order.
-    pub fn tensor_shapes(&self) -> Vec<(String, Vec<usize>)> {
-        self.collect()
-            .tensors
-            .into_iter()
-            .map(|(name, shape, _)| (name, shape))
-            .collect()
-    }
+/// Stored name and shape of every tensor of `network`, in file order.
+pub fn tensor_shapes(network: &Network) -> Vec<(String, Vec<usize>)> {
+    collect(network)
+        .tensors
+        .into_iter()
+        .map(|(name, shape, _)| (name, shape))
+        .collect()
+}
 
-    /// Serializes the model to safetensors bytes.
-    pub fn to_bytes(&self) -> Result<Vec<u8>> {
-        let collected = self.collect();
-        let views = collected
-            .tensors
-            .iter()
-            .map(|(name, shape, bytes)| {
-                Ok((
-                    name.clone(),
-                    TensorView::new(Dtype::F32, shape.clone(), bytes)
-                        .map_err(|e| Error::Weights(e.to_string()))?,
-                ))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let json = serde_json::to_string(&self.meta).map_err(|e| Error::Weights(e.to_string()))?;
-        // One header entry only: safetensors writes its map in hash order, so a second key would
-        // make the bytes of the same model differ from run to run.
-        let header = HashMap::from([(METADATA_KEY.to_string(), json)]);
-        safetensors::serialize(views, Some(header)).map_err(|e| Error::Weights(e.to_string()))
-    }
+/// `network` and its metadata as safetensors bytes.
+pub fn to_bytes(network: &Network, meta: &Metadata) -> Result<Vec<u8>> {
+    let collected = collect(network);
+    let views = collected
+        .tensors
+        .iter()
+        .map(|(name, shape, bytes)| {
+            Ok((
+                name.clone(),
+                TensorView::new(Dtype::F32, shape.clone(), bytes)
+                    .map_err(|e| Error::Weights(e.to_string()))?,
+            ))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let json = serde_json::to_string(meta).map_err(|e| Error::Weights(e.to_string()))?;
+    // One header entry only: safetensors writes its map in hash order, so a second key would
+    // make the bytes of the same model differ from run to run.
+    let header = HashMap::from([(METADATA_KEY.to_string(), json)]);
+    safetensors::serialize(views, Some(header)).map_err(|e| Error::Weights(e.to_string()))
+}
 
-    /// Loads a model from safetensors bytes, refusing any file that does not match its metadata.
-    pub fn from_bytes(bytes: &[u8], device: &Device) -> Result<Self> {
-        let file = SafeTensors::deserialize(bytes).map_err(|e| {
+/// The network and metadata of safetensors bytes, refusing any file that does not match its
+/// metadata.
+pub fn from_bytes(bytes: &[u8], device: &Device) -> Result<(Network, Metadata)> {
+    let file = SafeTensors::deserialize(bytes).map_err(|e| {
+        Error::Weights(format!(
+            "not a readable safetensors file ({e}); is it truncated?"
+        ))
+    })?;
+    let (_, header) =
+        SafeTensors::read_metadata(bytes).map_err(|e| Error::Weights(e.to_string()))?;
+    let json = header
+        .metadata()
+        .as_ref()
+        .and_then(|m| m.get(METADATA_KEY))
+        .ok_or_else(|| {
             Error::Weights(format!(
-                "not a readable safetensors file ({e}); is it truncated?"
+                "no '{METADATA_KEY}' metadata: not a dpwm weights file"
             ))
         })?;
-        let (_, header) =
-            SafeTensors::read_metadata(bytes).map_err(|e| Error::Weights(e.to_string()))?;
-        let json = header
-            .metadata()
-            .as_ref()
-            .and_then(|m| m.get(METADATA_KEY))
-            .ok_or_else(|| {
-                Error::Weights(format!(
-                    "no '{METADATA_KEY}' metadata: not a dpwm weights file"
-                ))
-            })?;
-        let meta: Metadata = serde_json::from_str(json)
-            .map_err(|e| Error::Weights(format!("metadata does not parse: {e}")))?;
-        meta.check()?;
-        let network = match Network::build(&meta.config, device)? {
-            Network::Dpwm(m) => Network::Dpwm(load_module(m, &file)?),
-            Network::OneStep(m) => Network::OneStep(load_module(m, &file)?),
-            Network::Adm(m) => Network::Adm(load_module(m, &file)?),
-            Network::MoSim(m) => Network::MoSim(load_module(m, &file)?),
-        };
-        Ok(Self {
-            network,
-            meta,
-            device: device.clone(),
-        })
-    }
-
-    /// Writes the weights to `path` atomically (a temporary file, then a rename).
-    pub fn save(&self, path: &std::path::Path) -> Result<()> {
-        let bytes = self.to_bytes()?;
-        let tmp = path.with_extension("safetensors.tmp");
-        let io =
-            |e: std::io::Error| Error::Weights(format!("cannot write {}: {e}", path.display()));
-        std::fs::write(&tmp, bytes).map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
-    }
-
-    /// Reads weights written by [`Model::save`].
-    pub fn load(path: &std::path::Path, device: &Device) -> Result<Self> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| Error::Weights(format!("cannot read {}: {e}", path.display())))?;
-        Self::from_bytes(&bytes, device)
-    }
+    let meta: Metadata = serde_json::from_str(json)
+        .map_err(|e| Error::Weights(format!("metadata does not parse: {e}")))?;
+    meta.check()?;
+    let network = match Network::build(&meta.config, device)? {
+        Network::Dpwm(m) => Network::Dpwm(load_module(m, &file)?),
+        Network::OneStep(m) => Network::OneStep(load_module(m, &file)?),
+        Network::Adm(m) => Network::Adm(load_module(m, &file)?),
+        Network::MoSim(m) => Network::MoSim(load_module(m, &file)?),
+    };
+    Ok((network, meta))
 }

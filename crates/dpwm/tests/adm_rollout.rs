@@ -4,7 +4,7 @@ mod common;
 use burn::tensor::{Tensor, TensorData};
 use common::*;
 use dpwm::baselines::Backtrack;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{ActionBatch, ActionSpace, Network, WorldModel};
 
 const S: usize = 14;

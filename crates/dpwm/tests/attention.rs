@@ -3,9 +3,11 @@
 mod common;
 use burn::tensor::{Tensor, TensorData};
 use common::*;
-use dpwm::action::{ActionEncoder, Rope};
+use dpwm::action::ActionEncoder;
 use dpwm::config::ActionEncoderConfig;
-use dpwm::init::{Rng, reinit};
+use dpwm::init::reinit;
+use dpwm::rng::Rng;
+use dpwm::rope::Rope;
 use dpwm::{ActionBatch, ActionSpace};
 
 /// Dense (T ≤ 128) and banded (longer) lengths, changes at and around chunk edges, for the

@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 
 fn alone_vs_padded(kind: &str, env: &str, obs_dim: usize, act_dim: usize) {
     let m = model(kind, "cpu-small", env, 3);

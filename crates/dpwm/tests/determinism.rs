@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 
 #[test]
 fn same_seed_same_weights_and_outputs() {

@@ -4,7 +4,7 @@
 mod common;
 use common::*;
 use dpwm::Error;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 
 /// `(kind, env, obs values, action values per step, discrete actions)`.
 const CASES: [(&str, &str, usize, usize, Option<usize>); 5] = [

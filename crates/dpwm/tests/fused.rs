@@ -3,11 +3,11 @@
 mod common;
 use burn::module::Param;
 use burn::nn::{GroupNormConfig, LinearConfig};
-use burn::tensor::activation::{gelu, sigmoid, silu, softmax};
-use burn::tensor::{Bool, Tensor, TensorData};
+use burn::tensor::activation::{gelu, sigmoid, silu};
+use burn::tensor::{Tensor, TensorData};
 use common::*;
 use dpwm::fused;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 
 /// Largest `|a − b| / max(1, |b|)`.
 fn scaled_diff(a: Tensor<4>, b: Tensor<4>) -> f32 {
@@ -101,24 +101,6 @@ fn exact(norm: &burn::nn::GroupNorm, x: Tensor<4>) -> Tensor<4> {
         }
     }
     Tensor::from_data(TensorData::new(out, dims), &device())
-}
-
-/// Scores of two sequences and four heads, a random pattern with fully masked rows (padding).
-#[test]
-fn masked_softmax_matches_burn() {
-    let mut rng = Rng::new(9);
-    let dims = [2, 4, 20, 37];
-    let scores = tensor(&mut rng, dims, 8.0, 0.0);
-    let row_open = |i: usize| i / 37 % 20 != 5; // query 5 of each sequence sees nothing
-    let mask: Vec<bool> = (0..2 * 20 * 37)
-        .map(|i| row_open(i) && i % 37 < 30 && rng.uniform() < 0.6)
-        .collect();
-    let allowed = Tensor::<4, Bool>::from_data(TensorData::new(mask, [2, 1, 20, 37]), &device());
-    let forbidden = allowed.clone().bool_not().expand(dims);
-    let want = softmax((scores.clone() / 4.0).mask_fill(forbidden, -1.0e9), 3);
-    let got = fused::masked_softmax(scores, &allowed, 4.0);
-    let d = scaled_diff(got, want);
-    assert!(d <= 1e-6, "{d:e}");
 }
 
 /// The im2col convolution against burn's: `E`'s stride-2 blocks (RGB in, a 5×5 plane out), a

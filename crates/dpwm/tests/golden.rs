@@ -9,7 +9,7 @@ mod fixtures;
 use std::path::{Path, PathBuf};
 
 use burn::tensor::Device;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{ActionSpace, Model, ModelConfig, Normalizer, ObsSpace, Observation};
 use fixtures::{HORIZONS, Io, NAMES, Values};
 

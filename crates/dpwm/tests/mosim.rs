@@ -4,7 +4,7 @@ mod common;
 use burn::tensor::{Tensor, TensorData};
 use common::*;
 use dpwm::baselines::mosim::{quaternion_rate, renormalize_quaternion, rk4};
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{Model, ModelConfig, Network, Normalizer};
 
 fn row(v: &[f32]) -> Tensor<2> {

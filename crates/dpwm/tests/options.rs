@@ -7,8 +7,8 @@ use burn::module::Param;
 use burn::tensor::Tensor;
 use common::*;
 use dpwm::action::horizon_code;
-use dpwm::init::Rng;
 use dpwm::input::ActionBatch;
+use dpwm::rng::Rng;
 use dpwm::world_model::per_prefix_loss;
 use dpwm::{ActionSpace, Model, ModelConfig, Network, WorldModel};
 

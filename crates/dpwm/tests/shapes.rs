@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 
 #[test]
 fn state_dpwm_continuous_actions() {

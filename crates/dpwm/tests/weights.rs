@@ -4,7 +4,7 @@ mod common;
 use std::collections::HashMap;
 
 use common::*;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{Error, Model};
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 

@@ -12,16 +12,15 @@
 //! `1..=min(t + 1, m)` with a seeded generator, the same `k` for the whole batch at each step.
 
 use burn::module::Module;
-use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::{sigmoid, silu};
+use burn::nn::{Linear, LinearConfig};
+use burn::tensor::activation::sigmoid;
 use burn::tensor::{Device, Tensor};
 
-use super::{action_features, action_space, endpoints};
-use crate::config::{ActionSpace, AdmConfig};
-use crate::dropout::Dropout;
-use crate::fused;
-use crate::init::Rng;
+use super::step::{ActionInput, endpoints, prefix_steps};
+use crate::blocks::ResBlock;
+use crate::config::AdmConfig;
 use crate::input::ActionBatch;
+use crate::rng::Rng;
 use crate::world_model::WorldModel;
 
 /// How the rollout picks its backtracking length (see the module docs).
@@ -62,36 +61,12 @@ impl GruLayer {
     }
 }
 
-/// `x ← LN(x + dropout(SiLU(W x)))`.
-#[derive(Module, Debug)]
-pub struct ResBlock {
-    pub linear: Linear,
-    pub dropout: Dropout,
-    pub norm: LayerNorm,
-}
-
-impl ResBlock {
-    pub fn new(width: usize, dropout: f64, device: &Device) -> Self {
-        Self {
-            linear: LinearConfig::new(width, width).init(device),
-            dropout: Dropout::new(dropout),
-            norm: LayerNormConfig::new(width).init(device),
-        }
-    }
-
-    pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let y = self.dropout.forward(silu(self.linear.forward(x.clone())));
-        fused::layer_norm(&self.norm, x + y)
-    }
-}
-
 #[derive(Module, Debug)]
 pub struct Adm {
     pub gru: Vec<GruLayer>,
     pub blocks: Vec<ResBlock>,
     pub head: Linear,
-    action_dim: usize,
-    discrete: bool,
+    input: ActionInput,
     /// Largest backtracking length of the rollout.
     pub m: usize,
 }
@@ -99,7 +74,8 @@ pub struct Adm {
 impl Adm {
     pub fn new(c: &AdmConfig, device: &Device) -> Self {
         let s = c.obs.numel();
-        let (action_dim, discrete) = action_features(c.actions);
+        let input = ActionInput::new(c.actions);
+        let action_dim = input.width;
         let lin = |i, o| LinearConfig::new(i, o).init(device);
         let h = c.hidden;
         Self {
@@ -113,14 +89,9 @@ impl Adm {
                 .map(|_| ResBlock::new(h, c.dropout, device))
                 .collect(),
             head: lin(h, s),
-            action_dim,
-            discrete,
+            input,
             m: c.m,
         }
-    }
-
-    fn space(&self) -> ActionSpace {
-        action_space(self.action_dim, self.discrete)
     }
 
     /// `[B, T, S]`: the backtracking rollout's state after each padded step.
@@ -150,7 +121,7 @@ impl Adm {
 impl WorldModel for Adm {
     /// One direct call: `ŝ_{t+k} = s_t + Δ` for each sample's `k = lengths[b]`.
     fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let a = actions.features(self.space());
+        let a = self.input.features(actions);
         let [b, t, _] = a.dims();
         let [_, s_dim] = obs.dims();
         let mut x = Tensor::cat(
@@ -175,8 +146,7 @@ impl WorldModel for Adm {
     }
 
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let t = actions.lengths[0];
-        self.trajectory(obs, &actions.slice_steps(0..t), Backtrack::Longest)
+        self.trajectory(obs, &prefix_steps(actions), Backtrack::Longest)
             .squeeze_dim::<2>(0)
     }
 }

@@ -21,115 +21,10 @@
 use burn::module::Module;
 use burn::nn::{Linear, LinearConfig};
 use burn::tensor::{Device, Tensor, TensorData};
-use serde::{Deserialize, Serialize};
 
-use super::adm::ResBlock;
-use super::{action_features, action_space, endpoints};
-use crate::config::{ActionSpace, ObsSpace};
-use crate::error::{Error, Result};
-use crate::input::ActionBatch;
-use crate::world_model::WorldModel;
-
-/// A residual MLP: Linear to `width`, `blocks` × `LN(x + SiLU(W x))`, Linear out.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ResMlpConfig {
-    pub blocks: usize,
-    pub width: usize,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MoSimConfig {
-    pub obs: ObsSpace,
-    pub actions: ActionSpace,
-    /// Sizes of `qpos` and `qvel`; the state is `[qpos, qvel]`.
-    pub nq: usize,
-    pub nv: usize,
-    /// Control timestep `Δt` in seconds: one prediction step.
-    pub dt: f64,
-    #[serde(default = "default_substeps")]
-    pub substeps: usize,
-    /// The first joint is a free joint (`qpos[0..7]`: position, quaternion; `qvel[0..6]`).
-    #[serde(default)]
-    pub free_joint: bool,
-    pub m_net: ResMlpConfig,
-    pub b_net: ResMlpConfig,
-    pub a_net: ResMlpConfig,
-    pub c_net: ResMlpConfig,
-    /// The normalizer of the networks' inputs (the trainer sets the dataset's); empty: identity.
-    #[serde(default)]
-    pub state_mean: Vec<f32>,
-    #[serde(default)]
-    pub state_std: Vec<f32>,
-}
-
-fn default_substeps() -> usize {
-    2
-}
-
-/// `(nq, nv, Δt, free joint)` of a DeepMind Control task.
-pub fn physics(env: &str) -> Result<(usize, usize, f64, bool)> {
-    match env {
-        "cheetah-run" => Ok((9, 9, 0.01, false)),
-        "hopper-hop" => Ok((7, 7, 0.02, false)),
-        "walker-run" => Ok((9, 9, 0.025, false)),
-        "humanoid-walk" => Ok((28, 27, 0.025, true)),
-        other => Err(Error::Config(format!(
-            "MoSim needs a physics task (cheetah-run, hopper-hop, walker-run, humanoid-walk), not '{other}'"
-        ))),
-    }
-}
-
-impl MoSimConfig {
-    /// The small residual MLPs of the issue for every preset: 3×64 for `M` and `B`, 3×32 for
-    /// `A`, 5×64 for `C`.
-    pub fn new(env: &str, obs: ObsSpace, actions: ActionSpace) -> Result<Self> {
-        let (nq, nv, dt, free_joint) = physics(env)?;
-        let mlp = |blocks, width| ResMlpConfig { blocks, width };
-        Ok(Self {
-            obs,
-            actions,
-            nq,
-            nv,
-            dt,
-            substeps: default_substeps(),
-            free_joint,
-            m_net: mlp(3, 64),
-            b_net: mlp(3, 64),
-            a_net: mlp(3, 32),
-            c_net: mlp(5, 64),
-            state_mean: vec![],
-            state_std: vec![],
-        })
-    }
-
-    pub fn validate(&self) -> std::result::Result<(), String> {
-        let ObsSpace::State { dim } = self.obs else {
-            return Err("MoSim takes state observations".into());
-        };
-        if self.nq + self.nv != dim {
-            return Err(format!("nq {} + nv {} ≠ state dim {dim}", self.nq, self.nv));
-        }
-        if self.free_joint && (self.nq != self.nv + 1 || self.nq < 7) {
-            return Err("a free joint needs nq = nv + 1 ≥ 7".into());
-        }
-        if !(self.dt.is_finite() && self.dt > 0.0) || self.substeps == 0 {
-            return Err(format!(
-                "dt {} and substeps {} must be positive",
-                self.dt, self.substeps
-            ));
-        }
-        let stats = [&self.state_mean, &self.state_std];
-        if stats.iter().any(|s| !s.is_empty() && s.len() != dim) {
-            return Err(format!(
-                "state_mean/state_std must have {dim} values or none"
-            ));
-        }
-        if self.state_std.iter().any(|&s| !s.is_finite() || s <= 0.0) {
-            return Err("state_std must be positive and finite".into());
-        }
-        Ok(())
-    }
-}
+use super::step::{ActionInput, Stepwise};
+use crate::blocks::ResBlock;
+use crate::config::{MoSimConfig, ResMlpConfig};
 
 #[derive(Module, Debug)]
 pub struct ResMlp {
@@ -172,14 +67,14 @@ pub struct MoSim {
     dt: f64,
     substeps: usize,
     free_joint: bool,
-    action_dim: usize,
-    discrete: bool,
+    input: ActionInput,
 }
 
 impl MoSim {
     pub fn new(c: &MoSimConfig, device: &Device) -> Self {
         let s = c.nq + c.nv;
-        let (action_dim, discrete) = action_features(c.actions);
+        let input = ActionInput::new(c.actions);
+        let action_dim = input.width;
         let row = |v: &[f32], fill: f32| {
             let v = if v.is_empty() {
                 vec![fill; s]
@@ -200,13 +95,8 @@ impl MoSim {
             dt: c.dt,
             substeps: c.substeps,
             free_joint: c.free_joint,
-            action_dim,
-            discrete,
+            input,
         }
-    }
-
-    fn space(&self) -> ActionSpace {
-        action_space(self.action_dim, self.discrete)
     }
 
     /// `ẋ = f(x, a)` in physical units: `[B, S]`, `[B, A]` → `[B, S]`.
@@ -242,31 +132,6 @@ impl MoSim {
             + self.c_net.forward(Tensor::cat(vec![z, a], 1));
         let scale = self.std.clone().narrow(1, nq, nv) / self.dt;
         Tensor::cat(vec![q_dot, accel * scale], 1)
-    }
-
-    /// One control step `Δt`: `substeps` RK4 steps of [`MoSim::field`], action held (physical units).
-    pub fn step(&self, x: Tensor<2>, a: Tensor<2>) -> Tensor<2> {
-        let h = self.dt / self.substeps as f64;
-        let mut x = x;
-        for _ in 0..self.substeps {
-            x = rk4(x, h, |x| self.field(x, a.clone()));
-            if self.free_joint {
-                x = renormalize_quaternion(x);
-            }
-        }
-        x
-    }
-
-    /// `[B, T, S]`: normalized states after each padded step, each fed back into the integrator.
-    pub fn trajectory(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<3> {
-        let a = actions.features(self.space());
-        let mut x = obs * self.std.clone() + self.mean.clone();
-        let mut states = Vec::with_capacity(actions.steps());
-        for t in 0..actions.steps() {
-            x = self.step(x, a.clone().narrow(1, t, 1).squeeze_dim::<2>(1));
-            states.push((x.clone() - self.mean.clone()) / self.std.clone());
-        }
-        Tensor::stack(states, 1)
     }
 }
 
@@ -308,19 +173,30 @@ pub fn renormalize_quaternion(x: Tensor<2>) -> Tensor<2> {
     )
 }
 
-impl WorldModel for MoSim {
-    /// The rollout itself; with `K = 1` this is the one-step objective.
-    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        self.rollout(obs, actions)
+/// MoSim steps in physical units: the loop's state is `x = o · σ + μ`.
+impl Stepwise for MoSim {
+    fn action_input(&self) -> &ActionInput {
+        &self.input
     }
 
-    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        endpoints(self.trajectory(obs, actions), &actions.lengths)
+    /// One control step `Δt`: `substeps` RK4 steps of [`MoSim::field`], action held (physical units).
+    fn step(&self, x: Tensor<2>, a: Tensor<2>) -> Tensor<2> {
+        let h = self.dt / self.substeps as f64;
+        let mut x = x;
+        for _ in 0..self.substeps {
+            x = rk4(x, h, |x| self.field(x, a.clone()));
+            if self.free_joint {
+                x = renormalize_quaternion(x);
+            }
+        }
+        x
     }
 
-    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        let t = actions.lengths[0];
-        self.trajectory(obs, &actions.slice_steps(0..t))
-            .squeeze_dim::<2>(0)
+    fn lift(&self, obs: Tensor<2>) -> Tensor<2> {
+        obs * self.std.clone() + self.mean.clone()
+    }
+
+    fn lower(&self, x: Tensor<2>) -> Tensor<2> {
+        (x - self.mean.clone()) / self.std.clone()
     }
 }

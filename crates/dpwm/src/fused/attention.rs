@@ -10,7 +10,8 @@
 
 use burn::tensor::{Tensor, TensorData};
 
-use super::{exp, wide};
+use super::kernel::{exp, wide};
+use crate::rope::rope_tables;
 
 /// Queries scored together: the vector lanes of [`score`] (one AVX-512 register, 4 simd128 ones).
 const BLOCK: usize = 16;
@@ -18,11 +19,10 @@ const BLOCK: usize = 16;
 const KEYS: usize = 4;
 
 /// Softmax attention of query `i` over the keys `j` with `i − back ≤ j ≤ i + ahead` and
-/// `j < lengths[b]`, queries and keys rotated by RoPE (`cos`, `sin`: `[T, dh]` tables of
-/// `action::Rope`), scores divided by `√dh`. `q, k, v: [B, T, D]` with the `heads` side by side in `D` → `[B, T, D]`.
+/// `j < lengths[b]`, queries and keys rotated by RoPE with base `theta` (the tables of
+/// [`rope_tables`]), scores divided by `√dh`. `q, k, v: [B, T, D]` with the `heads` side by side in `D` → `[B, T, D]`.
 /// Padded queries (`i ≥ lengths[b]`), which no real token sees and the pooling drops, come out 0.
 /// Takes the values out of the tensors: for burn-flex inference (the caller checks).
-#[allow(clippy::too_many_arguments)] // the projections, the window, the tables
 pub fn local_attention(
     q: Tensor<3>,
     k: Tensor<3>,
@@ -30,12 +30,13 @@ pub fn local_attention(
     lengths: &[usize],
     heads: usize,
     (back, ahead): (usize, usize),
-    cos: &[f32],
-    sin: &[f32],
+    theta: f32,
 ) -> Tensor<3> {
     let device = q.device();
     let [b, t, d] = q.dims();
     let dh = d / heads;
+    let (cos, sin) = rope_tables(t, dh, 0, theta);
+    let (cos, sin) = (&cos[..], &sin[..]);
     let host =
         |x: Tensor<3>| -> Vec<f32> { x.into_data().try_into_vec().expect("float tensors are f32") };
     let (mut q, mut k, v) = (host(q), host(k), host(v));
@@ -103,7 +104,7 @@ pub fn local_attention(
 }
 
 /// RoPE in place on every head of `x: [B, T, D]` (rotate-half: dim `i < dh / 2` pairs with
-/// `i + dh / 2`), as `action::Rope::apply` does on `[B, H, T, dh]`.
+/// `i + dh / 2`), as `Rope::apply` does on `[B, H, T, dh]`.
 #[inline(always)]
 fn rotate(x: &mut [f32], d: usize, dh: usize, t: usize, cos: &[f32], sin: &[f32]) {
     let half = dh / 2;

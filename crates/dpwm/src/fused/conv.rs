@@ -5,7 +5,7 @@
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{Tensor, TensorData};
 
-use super::{on_cpu_inference, wide};
+use super::kernel::{on_cpu_inference, wide};
 
 /// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
 /// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's

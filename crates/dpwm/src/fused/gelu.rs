@@ -13,7 +13,7 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::tensor::{Device, Tensor, TensorData, activation};
 
-use super::{contiguous, erfc, exp, wide};
+use super::kernel::{contiguous, erfc, exp, wide};
 
 /// GELU as a backend operation: flex computes it here, autodiff (feature `autodiff`) adds the
 /// backward pass; the default bodies are burn's own ops.

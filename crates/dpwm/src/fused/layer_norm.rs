@@ -13,7 +13,7 @@ use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::{LayerNorm, LayerNormConfig};
 use burn::tensor::{Device, Shape, Tensor, TensorData};
 
-use super::{contiguous, lane_sum, wide};
+use super::kernel::{contiguous, lane_sum, wide};
 
 /// LayerNorm as a backend operation; autodiff (feature `autodiff`) adds the backward pass.
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]

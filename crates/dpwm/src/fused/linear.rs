@@ -16,7 +16,7 @@ use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::Linear;
 use burn::tensor::{Tensor, TensorData};
 
-use super::{contiguous, on_cpu_inference, wide};
+use super::kernel::{contiguous, on_cpu_inference, wide};
 
 /// At most this many rows take the kernel; gemm's blocked products win on more (natively on
 /// more than a few: AVX-512 with FMA).

@@ -2,7 +2,7 @@
 #![allow(dead_code)] // each test binary uses a subset
 
 use burn::tensor::Device;
-use dpwm::init::Rng;
+use dpwm::rng::Rng;
 use dpwm::{Model, ModelConfig};
 
 pub fn device() -> Device {

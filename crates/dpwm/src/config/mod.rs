@@ -1,0 +1,105 @@
+//! Configs as plain serde structs. The paper's values (Tab. `tab:hparams`) are each written
+//! once: as `Default` for the parts that do not depend on the environment, and for a whole
+//! model's config (which names its spaces, so has no `Default`) as the per-field functions that
+//! fill a field a file leaves out and that `preset("paper", …)` uses. Every model config is built
+//! by `preset(name, …)`; options beyond the paper default to off. Each config validates itself
+//! ([`ModelConfig::validate`] runs the one of its kind). The environments are one table, [`ENVS`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use check::bad;
+
+mod baselines;
+mod check;
+mod dpwm;
+mod env;
+
+pub use baselines::{AdmConfig, MoSimConfig, OneStepConfig, ResMlpConfig};
+pub use dpwm::{
+    ActionEncoderConfig, DpwmConfig, DynamicsConfig, PixelCodecConfig, StateEncoderConfig,
+};
+pub use env::{ActionSpace, ENVS, Env, ObsSpace, Physics, env_spaces};
+
+/// Any of the models this crate builds, tagged by `kind` in TOML/JSON.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ModelConfig {
+    Dpwm(DpwmConfig),
+    OneStep(OneStepConfig),
+    Adm(AdmConfig),
+    Mosim(MoSimConfig),
+}
+
+impl ModelConfig {
+    /// Builds `kind` (`dpwm`, `one_step`, `adm`, `mosim`) with preset `preset` for `env`.
+    pub fn preset(kind: &str, preset: &str, env: &str) -> Result<Self> {
+        let env = Env::named(env)?;
+        let (obs, actions) = (env.obs, env.actions);
+        Ok(match kind {
+            "dpwm" => ModelConfig::Dpwm(DpwmConfig::preset(preset, obs, actions)?),
+            "one_step" => ModelConfig::OneStep(OneStepConfig::preset(preset, obs, actions)?),
+            "adm" => ModelConfig::Adm(AdmConfig::preset(preset, obs, actions)?),
+            "mosim" => ModelConfig::Mosim(MoSimConfig::preset(preset, env)?),
+            other => {
+                return Err(Error::Config(format!(
+                    "unknown model kind '{other}' (known: dpwm, one_step, adm, mosim)"
+                )));
+            }
+        })
+    }
+
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ModelConfig::Dpwm(_) => "dpwm",
+            ModelConfig::OneStep(_) => "one_step",
+            ModelConfig::Adm(_) => "adm",
+            ModelConfig::Mosim(_) => "mosim",
+        }
+    }
+
+    pub fn obs(&self) -> ObsSpace {
+        match self {
+            ModelConfig::Dpwm(c) => c.obs,
+            ModelConfig::OneStep(c) => c.obs,
+            ModelConfig::Adm(c) => c.obs,
+            ModelConfig::Mosim(c) => c.obs,
+        }
+    }
+
+    pub fn actions(&self) -> ActionSpace {
+        match self {
+            ModelConfig::Dpwm(c) => c.actions,
+            ModelConfig::OneStep(c) => c.actions,
+            ModelConfig::Adm(c) => c.actions,
+            ModelConfig::Mosim(c) => c.actions,
+        }
+    }
+
+    /// Parses a config from TOML text.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        toml::from_str(text).map_err(|e| Error::Config(e.to_string()))
+    }
+
+    /// Parses a config from JSON text.
+    pub fn from_json(text: &str) -> Result<Self> {
+        serde_json::from_str(text).map_err(|e| Error::Config(e.to_string()))
+    }
+
+    /// Rejects sizes the modules cannot be built with, before any tensor is allocated.
+    pub fn validate(&self) -> Result<()> {
+        if self.obs().numel() == 0 {
+            return bad("observation has no values".into());
+        }
+        if let ActionSpace::Continuous { dim: 0 } | ActionSpace::Discrete { n: 0 } = self.actions()
+        {
+            return bad("action space is empty".into());
+        }
+        match self {
+            ModelConfig::Dpwm(c) => c.validate(),
+            ModelConfig::OneStep(c) => c.validate(),
+            ModelConfig::Adm(c) => c.validate(),
+            ModelConfig::Mosim(c) => c.validate(),
+        }
+    }
+}

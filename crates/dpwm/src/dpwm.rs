@@ -1,0 +1,179 @@
+//! DPWM, the composition of Eq. (`eq:pipeline`): `ô_{t+K} = D(g(E(o_t), φ(a_{t:t+K−1})))`.
+//!
+//! Beyond the paper (off by default): with `residual`, a state model predicts the change,
+//! `x̂_{t+K} = x_t + g(E(x_t), φ(a))`; its encoding then carries `x_t` beside `E(x_t)`. With
+//! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`.
+
+use burn::module::Module;
+use burn::tensor::activation::sigmoid;
+use burn::tensor::{Device, Tensor};
+
+use crate::action::ActionEncoder;
+use crate::config::{DpwmConfig, ObsSpace};
+use crate::dynamics::Dynamics;
+use crate::input::{ActionBatch, repeat_rows};
+use crate::obs::{Decoder, ObsEncoder};
+use crate::world_model::{WorldModel, per_prefix_loss};
+
+/// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
+/// the decoded frames.
+const PREFIX_CHUNK: usize = 32;
+
+#[derive(Module, Debug)]
+pub struct Dpwm {
+    pub obs_encoder: ObsEncoder,
+    pub action_encoder: ActionEncoder,
+    pub dynamics: Dynamics,
+    /// `D`: present for pixels; for states the dynamics head already outputs the state.
+    pub decoder: Option<Decoder>,
+    /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
+    obs_channels: usize,
+    obs_height: usize,
+    obs_width: usize,
+    /// `x̂_{t+K} = x_t + g(…)` (states only).
+    residual: bool,
+    /// `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`, `[Δ, γ] = g(…)`.
+    residual_gate: bool,
+}
+
+impl Dpwm {
+    /// Builds the modules with burn's initializers; use [`crate::init::reinit`] (as
+    /// [`crate::Model::new`] does) for seeded weights.
+    pub fn new(c: &DpwmConfig, device: &Device) -> Self {
+        let (d_out, [obs_channels, obs_height, obs_width]) = match c.obs {
+            ObsSpace::State { dim } if c.residual_gate => (2 * dim, [dim, 1, 1]),
+            ObsSpace::State { dim } => (dim, [dim, 1, 1]),
+            ObsSpace::Pixels {
+                channels,
+                height,
+                width,
+            } => (c.latent, [channels, height, width]),
+        };
+        Self {
+            obs_encoder: ObsEncoder::new(c, device),
+            action_encoder: ActionEncoder::new(&c.action_encoder, c.actions, device),
+            dynamics: Dynamics::new(
+                &c.dynamics,
+                c.latent + c.action_encoder.z_width(),
+                d_out,
+                device,
+            ),
+            decoder: Decoder::new(c, device),
+            obs_channels,
+            obs_height,
+            obs_width,
+            residual: c.residual,
+            residual_gate: c.residual_gate,
+        }
+    }
+
+    fn obs_space(&self) -> ObsSpace {
+        match self.decoder {
+            Some(_) => ObsSpace::Pixels {
+                channels: self.obs_channels,
+                height: self.obs_height,
+                width: self.obs_width,
+            },
+            None => ObsSpace::State {
+                dim: self.obs_channels,
+            },
+        }
+    }
+}
+
+impl WorldModel for Dpwm {
+    /// One forward pass for every sample at its own `K` (the endpoint objective, Eq. `eq:k_step_loss`).
+    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.rollout_encoded(self.encode(obs), actions)
+    }
+
+    /// DPWM is not recursive: the long-horizon prediction is the direct one.
+    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.forward(obs, actions)
+    }
+
+    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`.
+    fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
+        let s = self.obs_encoder.forward(obs.clone(), &self.obs_space());
+        match self.residual {
+            true => Tensor::cat(vec![s, obs], 1),
+            false => s,
+        }
+    }
+
+    /// `D(g(s_t, φ(a_{t:t+K−1})))`; with `residual`, `x_t + g(s_t, φ(a_{t:t+K−1}))` (or its gated
+    /// form, module docs).
+    fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.predict_from(s, self.action_encoder.forward(actions))
+    }
+
+    /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong
+    /// figure); `E(o_0)` is computed once, and with a causal φ so are the tokens.
+    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        let t = actions.lengths[0];
+        let s = self.encode(obs);
+        let causal = self.causal();
+        let z = causal.then(|| {
+            let actions = actions.slice_steps(0..t);
+            self.action_encoder
+                .prefix_codes(&actions, &(1..=t).collect::<Vec<_>>())
+        });
+        let mut out = Vec::new();
+        for start in (1..=t).step_by(PREFIX_CHUNK) {
+            let end = (start + PREFIX_CHUNK - 1).min(t);
+            let (n, s) = (end - start + 1, s.clone().repeat_dim(0, end - start + 1));
+            out.push(match &z {
+                Some(z) => self.predict_from(s, z.clone().narrow(0, start - 1, n)),
+                None => {
+                    let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
+                    self.rollout_encoded(s, &chunk)
+                }
+            });
+        }
+        Tensor::cat(out, 0)
+    }
+
+    /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.
+    fn horizons_loss(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+        target: Tensor<2>,
+    ) -> Tensor<1> {
+        if !self.causal() {
+            return per_prefix_loss(self, obs, actions, horizons, target);
+        }
+        let p = horizons.len() / obs.dims()[0];
+        let s = repeat_rows(self.encode(obs), p);
+        let z = self.action_encoder.prefix_codes(actions, horizons);
+        (self.predict_from(s, z) - target).powi_scalar(2).sum()
+    }
+}
+
+impl Dpwm {
+    fn causal(&self) -> bool {
+        self.action_encoder.reach.1 == 0
+    }
+
+    /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms.
+    fn predict_from(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
+        if self.residual {
+            let (width, dim) = (s.dims()[1], self.obs_channels);
+            let x = s.clone().narrow(1, width - dim, dim);
+            let out = self.dynamics.forward(s.narrow(1, 0, width - dim), z);
+            return match self.residual_gate {
+                false => x + out,
+                true => {
+                    let gate = sigmoid(out.clone().narrow(1, dim, dim) + 3.0);
+                    x * gate + out.narrow(1, 0, dim)
+                }
+            };
+        }
+        let s_next = self.dynamics.forward(s, z);
+        match &self.decoder {
+            Some(decoder) => decoder.forward(s_next, &self.obs_space()),
+            None => s_next,
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! [`Network`]: one of the networks this crate builds, behind [`WorldModel`].
+
+use burn::tensor::{Device, Tensor};
+
+use crate::baselines::{Adm, MoSim, OneStep};
+use crate::config::ModelConfig;
+use crate::dpwm::Dpwm;
+use crate::error::Result;
+use crate::init::reinit;
+use crate::input::ActionBatch;
+use crate::world_model::WorldModel;
+
+/// One of the networks this crate builds.
+// One value per model, never in a collection: the size difference does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(burn::module::Module, Debug)]
+pub enum Network {
+    Dpwm(Dpwm),
+    OneStep(OneStep),
+    Adm(Adm),
+    MoSim(MoSim),
+}
+
+impl Network {
+    /// Builds the network for `config` with weights drawn from `seed`.
+    pub fn new(config: &ModelConfig, seed: u64, device: &Device) -> Result<Self> {
+        Ok(reinit(Self::build(config, device)?, seed))
+    }
+
+    /// The network for `config` with its parameters still uninitialized (burn's lazy `Param`s):
+    /// a loader fills them in without drawing initial values first.
+    pub(crate) fn build(config: &ModelConfig, device: &Device) -> Result<Self> {
+        config.validate()?;
+        Ok(match config {
+            ModelConfig::Dpwm(c) => Network::Dpwm(Dpwm::new(c, device)),
+            ModelConfig::OneStep(c) => Network::OneStep(OneStep::new(c, device)),
+            ModelConfig::Adm(c) => Network::Adm(Adm::new(c, device)),
+            ModelConfig::Mosim(c) => Network::MoSim(MoSim::new(c, device)),
+        })
+    }
+
+    fn inner(&self) -> &dyn WorldModel {
+        match self {
+            Network::Dpwm(m) => m,
+            Network::OneStep(m) => m,
+            Network::Adm(m) => m,
+            Network::MoSim(m) => m,
+        }
+    }
+}
+
+impl WorldModel for Network {
+    fn forward(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().forward(obs, actions)
+    }
+    fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().rollout(obs, actions)
+    }
+    fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().prefixes(obs, actions)
+    }
+    fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.inner().encode(obs)
+    }
+    fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
+        self.inner().rollout_encoded(s, actions)
+    }
+    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Tensor<2>) -> Tensor<1> {
+        self.inner().endpoint_loss(obs, actions, target)
+    }
+    fn horizons_loss(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+        target: Tensor<2>,
+    ) -> Tensor<1> {
+        self.inner().horizons_loss(obs, actions, horizons, target)
+    }
+}
