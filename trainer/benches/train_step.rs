@@ -66,10 +66,9 @@ fn bench(c: &mut Criterion) {
                 group.throughput(Throughput::Elements(batch as u64));
                 group.bench_function(name, |b| {
                     b.iter(|| {
-                        let (n, loss, _) =
-                            train_step(net.take().unwrap(), &mut adam, &parts, 0, 3e-4, 1.0);
-                        net = Some(n);
-                        loss
+                        let s = train_step(net.take().unwrap(), &mut adam, &parts, 0, 3e-4, 1.0);
+                        net = Some(s.net);
+                        s.loss
                     })
                 });
             }

@@ -228,22 +228,7 @@ impl RunConfig {
                 c.kind()
             );
         }
-        if c.obs() != data.obs_space {
-            bail!(
-                "model.config.obs {:?} does not match the dataset's observations {:?} ({})",
-                c.obs(),
-                data.obs_space,
-                data.dir.display()
-            );
-        }
-        if c.actions() != data.action_space {
-            bail!(
-                "model.config.actions {:?} does not match the dataset's actions {:?} ({})",
-                c.actions(),
-                data.action_space,
-                data.dir.display()
-            );
-        }
+        data.check_fits(&c, "model.config")?;
         Ok(c)
     }
 }

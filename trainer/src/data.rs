@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use dpwm::{ActionSpace, Normalizer, ObsSpace};
+use dpwm::{ActionSpace, ModelConfig, Normalizer, ObsSpace};
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 
@@ -136,6 +136,21 @@ impl Dataset {
 
     pub fn obs_len(&self) -> usize {
         self.obs_space.numel()
+    }
+
+    /// Refuses a model whose observation or action space is not this dataset's; `what` names the
+    /// model in the message (a weights file, a config).
+    pub fn check_fits(&self, config: &ModelConfig, what: &str) -> Result<()> {
+        let (obs, actions) = (config.obs(), config.actions());
+        if obs != self.obs_space || actions != self.action_space {
+            bail!(
+                "{what} expects {obs:?} / {actions:?}, the dataset {} has {:?} / {:?}",
+                self.dir.display(),
+                self.obs_space,
+                self.action_space
+            );
+        }
+        Ok(())
     }
 
     /// Per-dimension mean/std over every training observation (states only).

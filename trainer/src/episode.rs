@@ -47,10 +47,7 @@ pub fn export(
             data.dir.display()
         );
     };
-    ensure!(
-        model.config().obs() == data.obs_space,
-        "model and dataset observe different things"
-    );
+    data.check_fits(model.config(), "the model")?;
     let ep = data
         .eval
         .get(episode)

@@ -112,7 +112,7 @@ fn main() -> Result<()> {
                 .filter(|(i, _)| *i != out_at && *i != out_at + 1)
                 .map(|(_, a)| a.as_str())
                 .collect();
-            let status = python::collect_command(&rest, &out).status()?;
+            let status = python::collect_command(&rest, &out)?.status()?;
             if !status.success() {
                 bail!("the collector failed ({status})");
             }
@@ -126,8 +126,8 @@ fn main() -> Result<()> {
             let c = RunConfig::from_file(&config)?;
             let data = Dataset::load(&c.data)?;
             let dir = out.unwrap_or_else(|| Path::new("runs").join(&c.name));
-            let (_, table, seconds) =
-                train::train_and_evaluate(&c, &data, &dir, &backend::device(&name)?, resume)?;
+            let run = train::train_and_evaluate(&c, &data, &dir, &backend::device(&name)?, resume)?;
+            let (table, seconds) = (run.table, run.seconds);
             println!("{table}");
             println!(
                 "trained in {seconds:.0} s; weights, metrics, eval.json/md/png in {}",
@@ -163,18 +163,7 @@ fn main() -> Result<()> {
         } => {
             let model = Model::load(&weights, &Device::flex())?;
             let data = Dataset::load(&data)?;
-            if model.config().obs() != data.obs_space
-                || model.config().actions() != data.action_space
-            {
-                bail!(
-                    "{} expects {:?} / {:?}, the dataset has {:?} / {:?}",
-                    weights.display(),
-                    model.config().obs(),
-                    model.config().actions(),
-                    data.obs_space,
-                    data.action_space
-                );
-            }
+            data.check_fits(model.config(), &weights.display().to_string())?;
             let c = dpwm_trainer::config::EvalConfig {
                 windows,
                 seed,

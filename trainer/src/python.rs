@@ -1,37 +1,77 @@
-//! Running the Python collectors (`trainer/collect`).
+//! Running the Python collectors (`trainer/collect`). Their sources are compiled into the
+//! binary and written out next to the run when needed, so an installed `dpwm` works away from
+//! the source checkout.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The trainer directory (holds the `collect` package).
-pub fn trainer_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+use anyhow::Context;
+
+/// The `collect` package, file by file.
+const COLLECT: [(&str, &str); 6] = [
+    ("__init__.py", include_str!("../collect/__init__.py")),
+    ("__main__.py", include_str!("../collect/__main__.py")),
+    ("common.py", include_str!("../collect/common.py")),
+    ("dmc.py", include_str!("../collect/dmc.py")),
+    ("pong.py", include_str!("../collect/pong.py")),
+    (
+        "requirements.txt",
+        include_str!("../collect/requirements.txt"),
+    ),
+];
+
+/// A directory holding this binary's `collect` package (written once per version of its
+/// sources, atomically, under the system's temporary directory).
+pub fn collectors_dir() -> anyhow::Result<PathBuf> {
+    let hash = COLLECT
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, (name, text)| {
+            (name.bytes().chain(text.bytes()))
+                .fold(h, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+        });
+    let dir = std::env::temp_dir().join(format!("dpwm-collect-{hash:016x}"));
+    if dir.join("collect/__main__.py").exists() {
+        return Ok(dir);
+    }
+    let tmp = std::env::temp_dir().join(format!("dpwm-collect-{hash:016x}.{}", std::process::id()));
+    std::fs::create_dir_all(tmp.join("collect"))
+        .with_context(|| format!("cannot create {}", tmp.display()))?;
+    for (name, text) in COLLECT {
+        std::fs::write(tmp.join("collect").join(name), text)
+            .with_context(|| format!("cannot write the collectors to {}", tmp.display()))?;
+    }
+    // Another process may have written the same files first: then keep its copy.
+    if std::fs::rename(&tmp, &dir).is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    Ok(dir)
 }
 
-/// `$DPWM_PYTHON`, else the workspace's `.venv` (made by `make venv`), else `python3`.
+/// `$DPWM_PYTHON`, else the nearest `.venv/bin/python` in the current directory or above it
+/// (what `make venv` makes in the checkout), else `python3`.
 pub fn interpreter() -> PathBuf {
     if let Some(p) = std::env::var_os("DPWM_PYTHON") {
         return p.into();
     }
-    let venv = trainer_dir().join("../.venv/bin/python");
-    if venv.exists() {
-        venv
-    } else {
-        "python3".into()
-    }
+    let here = std::env::current_dir().unwrap_or_default();
+    let venv = here
+        .ancestors()
+        .map(|d| d.join(".venv/bin/python"))
+        .find(|p| p.exists());
+    venv.unwrap_or_else(|| "python3".into())
 }
 
-/// `python -m collect ARGS --out OUT`, run from `trainer/`.
-pub fn collect_command(args: &[&str], out: &Path) -> Command {
+/// `python -m collect ARGS --out OUT`, run from [`collectors_dir`].
+pub fn collect_command(args: &[&str], out: &Path) -> anyhow::Result<Command> {
     let out = std::path::absolute(out).unwrap_or_else(|_| out.to_path_buf());
     let mut cmd = Command::new(interpreter());
-    cmd.current_dir(trainer_dir())
+    cmd.current_dir(collectors_dir()?)
         .arg("-m")
         .arg("collect")
         .args(args)
         .arg("--out")
         .arg(out);
-    cmd
+    Ok(cmd)
 }
 
 /// Checks that the interpreter has the collectors' packages, with an error saying how to get them.

@@ -49,7 +49,7 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
             "--seed",
             "0",
         ];
-        let status = python::collect_command(&args, &data_dir).status()?;
+        let status = python::collect_command(&args, &data_dir)?.status()?;
         if !status.success() {
             bail!("collecting {} failed", data_dir.display());
         }
@@ -58,10 +58,9 @@ pub fn run(quick: bool, out: &Path) -> Result<()> {
     let mut results = Vec::new();
     for c in &configs {
         let dir = out.join(&c.name);
-        let (result, _, seconds) =
-            train::train_and_evaluate(c, &data, &dir, &burn::tensor::Device::flex(), true)?;
-        println!("{}: trained in {seconds:.0} s", c.name);
-        results.push(result);
+        let run = train::train_and_evaluate(c, &data, &dir, &burn::tensor::Device::flex(), true)?;
+        println!("{}: trained in {:.0} s", c.name, run.seconds);
+        results.push(run.result);
     }
     let stem = out.join("report");
     let md = report::write_report(&results, &configs[0].eval.horizons, &stem)?;

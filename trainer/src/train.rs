@@ -31,8 +31,7 @@ pub fn step_seed(seed: u64, step: u64) -> u64 {
     Rng::new(seed ^ step.wrapping_mul(0xA24B_AED4_963E_E407)).next_u64()
 }
 
-/// One optimizer step on the endpoint MSE (Eq. `eq:k_step_loss`, in normalized space): returns
-/// the updated network, the loss and the gradient norm before clipping.
+/// One optimizer step on the endpoint MSE (Eq. `eq:k_step_loss`, in normalized space).
 ///
 /// The batch comes in shards, each in parts of similar `K` (see [`shards`]). Every shard runs
 /// forward and backward on its own fork of `net`, in parallel where rayon has threads, with the
@@ -46,7 +45,7 @@ pub fn train_step(
     seed: u64,
     lr: f64,
     clip: f64,
-) -> (Network, f32, f64) {
+) -> Step {
     let n: usize = shards
         .iter()
         .flatten()
@@ -80,7 +79,21 @@ pub fn train_step(
         .reduce(|(g, l), (h, m)| (g + h, l + m))
         .expect("a batch has at least one shard");
     let (net, grad_norm) = adam.step(net, &grads, lr, clip);
-    (net, loss, grad_norm)
+    Step {
+        net,
+        loss,
+        grad_norm,
+    }
+}
+
+/// What [`train_step`] gives back.
+pub struct Step {
+    /// The updated network.
+    pub net: Network,
+    /// The batch's loss before the update.
+    pub loss: f32,
+    /// The gradient norm before clipping.
+    pub grad_norm: f64,
 }
 
 /// Normalized start observations, actions and normalized endpoint targets of some samples; with
@@ -246,7 +259,11 @@ pub fn train(
             &device,
         );
         let lr = cosine_lr(step, t.steps, t.warmup, t.lr, t.lr_min);
-        let (updated, loss, grad_norm) = train_step(net, &mut adam, &shards, seed, lr, t.clip);
+        let Step {
+            net: updated,
+            loss,
+            grad_norm,
+        } = train_step(net, &mut adam, &shards, seed, lr, t.clip);
         net = updated;
         let rate = ((step - start + 1) as usize * t.batch) as f64 / clock.elapsed().as_secs_f64();
         writeln!(metrics, "{},{loss},{lr},{grad_norm},{rate:.1}", step + 1)?;
@@ -316,15 +333,14 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Netw
 }
 
 /// Trains `config` into `dir`, evaluates the result on the dataset's evaluation split at the
-/// table's and the curve's horizons, and writes eval.json/md/png/svg there. Returns the
-/// evaluation, the table and the training seconds.
+/// table's and the curve's horizons, and writes eval.json/md/png/svg there.
 pub fn train_and_evaluate(
     config: &RunConfig,
     data: &Dataset,
     dir: &Path,
     device: &Device,
     resume: bool,
-) -> Result<(EvalResult, String, f64)> {
+) -> Result<Evaluated> {
     let trained = train(config, data, dir, device, resume, None)?;
     let result = evaluate(
         &trained.model,
@@ -334,5 +350,18 @@ pub fn train_and_evaluate(
         &config.eval,
     )?;
     let table = write_run(dir, &result, &config.eval.horizons)?;
-    Ok((result, table, trained.seconds))
+    Ok(Evaluated {
+        result,
+        table,
+        seconds: trained.seconds,
+    })
+}
+
+/// What [`train_and_evaluate`] gives back.
+pub struct Evaluated {
+    pub result: EvalResult,
+    /// The run's table (eval.md).
+    pub table: String,
+    /// Seconds of training in this process (not counting a resumed run's earlier part).
+    pub seconds: f64,
 }

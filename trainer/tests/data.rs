@@ -274,3 +274,27 @@ fn horizons_cover_one_to_k_max() {
         }
     }
 }
+
+/// The binary carries every file of `trainer/collect` and writes them out unchanged, so that an
+/// installed `dpwm` collects away from the checkout.
+#[test]
+fn the_collectors_travel_with_the_binary() {
+    let dir = python::collectors_dir().unwrap().join("collect");
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("collect");
+    let mut names: Vec<_> = std::fs::read_dir(&source)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n != "__pycache__")
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    for name in names {
+        let (want, got) = (source.join(&name), dir.join(&name));
+        assert_eq!(
+            std::fs::read(&want).unwrap(),
+            std::fs::read(&got).unwrap_or_default(),
+            "{} is not carried by the binary",
+            want.display()
+        );
+    }
+}

@@ -76,9 +76,9 @@ impl Setup {
         let batch = self.shards(n);
         let mut losses = vec![];
         for step in 0..2 {
-            let (updated, loss, _) = train_step(net, &mut adam, &batch, step, 1e-3, 1.0);
-            net = updated;
-            losses.push(loss);
+            let s = train_step(net, &mut adam, &batch, step, 1e-3, 1.0);
+            net = s.net;
+            losses.push(s.loss);
         }
         (losses, values(&net))
     }

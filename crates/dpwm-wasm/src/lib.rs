@@ -10,7 +10,8 @@ use serde::Serialize;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-/// The compute backend: burn-flex (its convolutions are ~40× faster than burn-ndarray's).
+/// The compute backend: burn-flex (its convolutions are far faster than burn-ndarray's,
+/// docs/benchmarks.md).
 #[cfg(not(feature = "ndarray"))]
 fn device() -> Device {
     Device::flex()

@@ -2,7 +2,7 @@
 //! `p` and the rest are scaled by `1 / (1 − p)`; at inference it is the identity.
 //!
 //! Same contract as `burn::nn::Dropout` (active only on an autodiff device), but the mask comes
-//! from SplitMix64 in one pass instead of one ChaCha float draw per element, which cost ~16 % of
+//! from SplitMix64 in one pass instead of one ChaCha float draw per element, a measurable share of
 //! a training step (docs/benchmarks.md). The stream is per thread and scoped by [`with_seed`], so
 //! a run is repeatable and two runs (or tests, or a batch's shards) on two threads never share
 //! draws — burn's device RNG is one global stream.

@@ -222,7 +222,7 @@ impl ModuleMapper for Load<'_> {
 }
 
 /// `[rows, cols]` → `[cols, rows]`, row-major, in 32 × 32 tiles (a row-by-row transpose of a
-/// large matrix writes one cache line per element: it was 70 % of loading a file).
+/// large matrix writes one cache line per element; docs/benchmarks.md measures the load).
 fn transpose(values: &[f32], rows: usize, cols: usize) -> Vec<f32> {
     const TILE: usize = 32;
     let mut out = vec![0.0; values.len()];

@@ -15,6 +15,7 @@ pub fn tmp(name: &str) -> PathBuf {
 /// Runs the Python collector (`python -m collect ARGS --out OUT`) for real and asserts success.
 pub fn collect(args: &[&str], out: &Path) {
     let status = python::collect_command(args, out)
+        .expect("the collectors are written out")
         .status()
         .expect("python runs");
     assert!(status.success(), "collector failed: {args:?}");

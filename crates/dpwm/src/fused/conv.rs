@@ -10,10 +10,10 @@ use super::kernel::{on_cpu_inference, wide};
 /// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
 /// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's
 /// channel-major layout, so the product lands in `[C', H'·W']` as it is, with no transposes
-/// (burn-flex's own path goes through NHWC and writes its output strided: 4× slower on `E`).
-/// Elsewhere burn's `conv2d`, with zero channels appended to an input of fewer than 5 (the RGB
-/// frame): burn-flex convolves those with a direct loop 2.5× slower at stride 2 than its im2col
-/// path, and the zeros change no sum.
+/// (burn-flex's own path goes through NHWC and writes its output strided). Elsewhere burn's
+/// `conv2d`, with zero channels appended to an input of fewer than 5 (the RGB frame): burn-flex
+/// convolves those with a slower direct loop, and the zeros change no sum (docs/benchmarks.md,
+/// "Why the fast paths").
 pub fn conv2d(
     x: Tensor<4>,
     weight: Tensor<4>,
@@ -95,7 +95,7 @@ fn im2col(
 /// stride 2, padding 1, to `[B, C', 2H, 2W]`. One product per sample gives every tap's
 /// contribution, `P = Wᵀ·x` (`C'·16 × H·W`); output pixel `(2y + a, 2x + b)` then gathers the four
 /// taps `k_y ≡ a + 1`, `k_x ≡ b + 1 (mod 2)` (as `o = 2i − 1 + k`), each from `P` at the input
-/// pixel it came from. (burn-flex scatters all 16 taps back instead, 4× slower on `D`.)
+/// pixel it came from. (burn-flex scatters all 16 taps back instead.)
 /// Other devices, autodiff and other kernels: burn's `conv_transpose2d`.
 pub fn conv_transpose2d(x: Tensor<4>, weight: Tensor<4>, bias: Option<Tensor<1>>) -> Tensor<4> {
     let device = x.device();

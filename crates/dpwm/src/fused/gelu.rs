@@ -1,9 +1,9 @@
 //! `GELU(x) = x·Φ(x)` on burn-flex in one vectorized pass, forward and backward: the FFN of `φ`
 //! (Sec. 2.3), exact (erf) as PyTorch's default.
 //!
-//! burn-flex takes `erf` from the scalar `libm::erff`, and with its backward that was ~11 % of a
-//! paper-size training step (docs/benchmarks.md). Here both directions are a burn backend
-//! extension: the flex kernels run [`erfc`](super::erfc) and [`exp`](super::exp), which the
+//! burn-flex takes `erf` from the scalar `libm::erff`, a measurable share of a training step
+//! (docs/benchmarks.md). Here both directions are a burn backend extension: the flex kernels run
+//! [`erfc`](super::kernel::erfc) and [`exp`](super::kernel::exp), which the
 //! compiler vectorizes, and the autodiff wrapper records one node whose backward calls the flex
 //! backward kernel on the saved input. Other backends run burn's `gelu`.
 

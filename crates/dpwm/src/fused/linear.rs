@@ -3,12 +3,8 @@
 //!
 //! With a few rows a product is a pass over the weights. Here `W` (`[in, out]`, row-major) is read
 //! in order, eight of its rows per pass over the output rows, each output adding its products in
-//! order of `k`. Against gemm's path a paper-size state prediction took (four rows of `W` per
-//! pass), in wasm, 0.84–0.88× the time at K = 1 and 0.80–0.81× at K = 16 (`φ`'s 16-row products);
-//! natively the one-row products changed nothing within noise, and with `φ`'s 16 rows too K = 16
-//! took 2–3× the time (gemm's AVX-512 kernels win there), hence the thresholds. Eight rows of `W`
-//! per pass instead of four: natively 0.84–0.95× the time at K = 1 and 16, in wasm 0.88–1.00×
-//! (docs/benchmarks.md).
+//! order of `k`. Natively gemm's AVX-512 kernels win beyond a few rows, in wasm beyond `φ`'s
+//! short sequences: hence the thresholds (measured in docs/benchmarks.md, "Why the fast paths").
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
@@ -25,7 +21,7 @@ const MAX_ROWS: usize = 4;
 #[cfg(target_arch = "wasm32")]
 const MAX_ROWS: usize = 32;
 
-/// Rows of `W` per pass over the outputs (16 took 1.00–1.04× the time of 8 natively).
+/// Rows of `W` per pass over the outputs (docs/benchmarks.md: 16 gained nothing over 8).
 const ROWS_OF_W: usize = 8;
 
 /// `x·W` as a backend operation: flex computes it here; the default body is burn's.
