@@ -139,14 +139,20 @@ impl Dataset {
     }
 
     /// Refuses a model whose observation or action space is not this dataset's; `what` names the
-    /// model in the message (a weights file, a config).
+    /// model's config in the message (`model.config`, `<weights>: config`).
     pub fn check_fits(&self, config: &ModelConfig, what: &str) -> Result<()> {
-        let (obs, actions) = (config.obs(), config.actions());
-        if obs != self.obs_space || actions != self.action_space {
+        let dir = self.dir.display();
+        if config.obs() != self.obs_space {
             bail!(
-                "{what} expects {obs:?} / {actions:?}, the dataset {} has {:?} / {:?}",
-                self.dir.display(),
-                self.obs_space,
+                "{what}.obs {:?} does not match the dataset's observations {:?} ({dir})",
+                config.obs(),
+                self.obs_space
+            );
+        }
+        if config.actions() != self.action_space {
+            bail!(
+                "{what}.actions {:?} does not match the dataset's actions {:?} ({dir})",
+                config.actions(),
                 self.action_space
             );
         }

@@ -47,7 +47,7 @@ pub fn export(
             data.dir.display()
         );
     };
-    data.check_fits(model.config(), "the model")?;
+    data.check_fits(model.config(), "the model's config")?;
     let ep = data
         .eval
         .get(episode)

@@ -163,7 +163,7 @@ fn main() -> Result<()> {
         } => {
             let model = Model::load(&weights, &Device::flex())?;
             let data = Dataset::load(&data)?;
-            data.check_fits(model.config(), &weights.display().to_string())?;
+            data.check_fits(model.config(), &format!("{}: config", weights.display()))?;
             let c = dpwm_trainer::config::EvalConfig {
                 windows,
                 seed,
