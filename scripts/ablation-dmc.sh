@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The CPU-scale DPWM ablation of docs/results.md: each option alone on cheetah-run and
-# hopper-hop random at the study's config (400 × 64), the CPU recipe and the paper's DPWM at the
-# same ~5 min of one core on all four random datasets, and both at ~20 min on cheetah-run. Two runs
+# hopper-hop random at the study's config (400 × 64); a second round (the last token, the causal
+# window, several horizons per window) at the recipe's ~5 min; the CPU recipe, the first recipe
+# and the paper's DPWM at the same ~5 min on all four random datasets; ~20 min on cheetah-run. Two runs
 # at a time, one thread each; finished runs (an eval.json) are skipped, so it resumes. Collects
 # the datasets it needs. DPWM=path picks another build of the binary.
 set -euo pipefail
@@ -23,18 +24,25 @@ train() { # config
 }
 export -f train
 {
-  for task in cheetah-run hopper-hop; do
+  for task in cheetah-run hopper-hop walker-run humanoid-walk; do
     echo "trainer/configs/dmc/$task/random/dpwm_recipe.toml"
     echo "trainer/configs/dmc/$task/random/dpwm_5min.toml"
+  done
+  # The second round (the last token, the causal window, several horizons per window).
+  for task in cheetah-run hopper-hop; do
+    for m in dpwm_last dpwm_recipe_last dpwm_recipe_last_mix dpwm_recipe_last_b8 dpwm_causal \
+      dpwm_prefix8 dpwm_prefix8_b8 dpwm_prefix32; do
+      echo "trainer/configs/dmc/$task/random/$m.toml"
+    done
   done
   for m in dpwm_residual dpwm_gate dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup dpwm_b16 dpwm_combo1; do
     echo "trainer/configs/dmc/hopper-hop/random/$m.toml"
   done
-  for task in walker-run humanoid-walk; do
-    echo "trainer/configs/dmc/$task/random/dpwm_recipe.toml"
-    echo "trainer/configs/dmc/$task/random/dpwm_5min.toml"
+  # The first recipe (before the last token and the causal window).
+  for task in cheetah-run hopper-hop walker-run humanoid-walk; do
+    echo "trainer/configs/dmc/$task/random/dpwm_recipe1.toml"
   done
-  echo trainer/configs/dmc/cheetah-run/random/dpwm_recipe_20min.toml
+  echo trainer/configs/dmc/cheetah-run/random/dpwm_recipe1_20min.toml
   echo trainer/configs/dmc/cheetah-run/random/dpwm_paper_20min.toml
   # The first round on cheetah-run (skipped when done).
   for m in dpwm dpwm_b16 dpwm_residual dpwm_gate dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup \

@@ -38,9 +38,18 @@ VARIANTS = {
     "dpwm_b16_gate_k200": ("b16 + no dropout + gated residual, K_max 200", "dpwm"),
     "dpwm_combo1": ("b16 + no dropout + residual + horizon code + K mix + warm-up", "dpwm"),
     "dpwm_5min": ("**DPWM (paper)**, 800 × 64: the recipe's budget", None),
-    "dpwm_recipe": ("**DPWM (cpu recipe)**, 1800 × 16", "dpwm_5min"),
+    "dpwm_recipe1": ("first recipe: b16 × 1800 + no dropout + gated residual + horizon code, K_max 200", "dpwm_5min"),
+    "dpwm_last": ("paper + last-token readout, 800 × 64", "dpwm_5min"),
+    "dpwm_recipe_last": ("first recipe + last-token readout", "dpwm_5min"),
+    "dpwm_recipe_last_mix": ("first recipe + last token + K mix", "dpwm_5min"),
+    "dpwm_recipe_last_b8": ("first recipe + last token, b8 × 3600", "dpwm_5min"),
+    "dpwm_causal": ("first recipe + last token + K mix + causal window", "dpwm_5min"),
+    "dpwm_prefix8": ("… + 8 horizons per window (prefix_targets 8)", "dpwm_5min"),
+    "dpwm_prefix8_b8": ("… + 8 horizons per window, b8 × 3600", "dpwm_5min"),
+    "dpwm_prefix32": ("… + 32 horizons per window", "dpwm_5min"),
+    "dpwm_recipe": ("**DPWM (cpu recipe)**: the 8-horizon line as the preset cpu-recipe and its training settings", "dpwm_5min"),
     "dpwm_paper_20min": ("**DPWM (paper)**, 3200 × 64: 20-min budget", None),
-    "dpwm_recipe_20min": ("**DPWM (cpu recipe)**, 7200 × 16: 20-min budget", "dpwm_paper_20min"),
+    "dpwm_recipe1_20min": ("first recipe, 7200 × 16: 20-min budget", "dpwm_paper_20min"),
 }
 BASELINES = {"one_step": "one-step MLP (study)", "adm3": "ADM_{K=3} (study)"}
 
@@ -61,8 +70,8 @@ def main():
     md = ["# The CPU-scale DPWM ablation: generated tables", "",
           "Written by `scripts/ablation-results.py` from runs/dmc/ (`bash scripts/ablation-dmc.sh`).",
           "Held-out episodes, 128 windows per K (the study's). The ratio in parentheses is to the",
-          "paper's DPWM at the same budget: the study's config (400 × 64) for each option alone, 800 × 64",
-          "for the recipe's 5 minutes, 3200 × 64 for its 20. One-step and ADM_{K=3} are the study's runs",
+          "paper's DPWM at the same budget: the study's config (400 × 64) for each option alone in the",
+          "first round, 800 × 64 for the recipes' 5 minutes, 3200 × 64 for 20. One-step and ADM_{K=3} are the study's runs",
           "(docs/results/dmc/, the same data and windows). `train s` is samples over the run's last",
           "rate in metrics.csv (for a resumed run, its last part's rate), with other work on the machine.",
           ""]
@@ -95,7 +104,7 @@ def main():
             for ref, name in [("copy_", "copy o_t"), ("mean_", "mean o")]:
                 md.append(f"| {name} | " + " | ".join(num(x) for x in scores(first, ref + field)) + " | | |")
             md.append("")
-        plot = [runs[m] for m in ["dpwm_5min", "dpwm_recipe", "dpwm_paper_20min", "dpwm_recipe_20min"] if m in runs]
+        plot = [runs[m] for m in ["dpwm_5min", "dpwm_recipe1", "dpwm_recipe", "dpwm_paper_20min"] if m in runs]
         stem = IMG / f"dmc-ablation-{task}"
         subprocess.run([str(DPWM), "report", *map(str, plot), "--out", str(stem)], check=True,
                        stdout=subprocess.DEVNULL)

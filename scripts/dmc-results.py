@@ -3,7 +3,8 @@
 Reads runs/dmc/<task>/<data>/<model>/{eval.json,metrics.csv,config.toml}, copies each eval.json
 (with the run's training time and budget added) to docs/results/dmc/, draws one plot per dataset
 and the K_max study with `dpwm report`, and writes docs/results/dmc/tables.md: Tab. 1 (raw MSE)
-and Tab. 2 (normalized MSE) layouts, our figures next to the paper's.
+and Tab. 2 (normalized MSE) layouts, our figures next to the paper's. A model without a run here
+keeps its committed JSON (an earlier run of the same config), and the table says which those are.
 """
 
 import csv
@@ -21,8 +22,8 @@ IMG = ROOT / "docs" / "img"
 DPWM = ROOT / "target" / "release" / "dpwm"
 TASKS = ["cheetah-run", "humanoid-walk", "hopper-hop", "walker-run"]
 HORIZONS = [1, 16, 100, 200]
-MODELS = ["dpwm", "dpwm_recipe", "one_step", "adm3", "adm100", "mosim"]
-TITLES = {"dpwm": "DPWM_{K=100} (paper)", "dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step MLP", "adm3": "ADM_{K=3}",
+MODELS = ["dpwm", "dpwm_5min", "dpwm_recipe", "one_step", "adm3", "adm100", "mosim"]
+TITLES = {"dpwm": "DPWM_{K=100} (paper)", "dpwm_5min": "DPWM (paper), 5 min", "dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step MLP", "adm3": "ADM_{K=3}",
           "adm100": "ADM_{K=100}", "mosim": "MoSim", "dpwm_k50": "DPWM_{K=50}",
           "dpwm_k400": "DPWM_{K=400}", "dpwm_20min": "DPWM_{K=100}, 4× budget",
           "adm3_20min": "ADM_{K=3}, 4× budget"}
@@ -52,7 +53,28 @@ def num(v):
     return f"{v:.3e}" if v != 0 and not 1e-2 <= abs(v) < 1e4 else f"{v:.4f}"
 
 
+def source(run, saved):
+    """A run directory for `load` and `dpwm report`: `run` itself, else a temporary one holding
+    the committed JSON `saved` as its eval.json (None if neither exists)."""
+    if (run / "eval.json").exists():
+        return run
+    if not saved.exists():
+        return None
+    tmp = pathlib.Path(tempfile.mkdtemp()) / run.name
+    tmp.mkdir()
+    shutil.copyfile(saved, tmp / "eval.json")
+    return tmp
+
+
+def committed(task, data, m):
+    return source(RUNS / task / data / m, OUT / task / data / f"{m}.json")
+
+
 def load(run):
+    if not (run / "metrics.csv").exists():  # a committed result (see `committed`)
+        r = json.loads((run / "eval.json").read_text())
+        r["earlier_run"] = True
+        return r
     r = json.loads((run / "eval.json").read_text())
     rows = list(csv.DictReader((run / "metrics.csv").open()))
     cfg = (run / "config.toml").read_text()
@@ -84,6 +106,7 @@ def table(results, field, paper, title):
         cells += [num(p[i]) for p in (paper or {}).values()]
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     budget = ", ".join(f"{TITLES[m]} {r['train_steps']}×{r['train_batch']} in {r['train_seconds']:.0f} s"
+                       + (" (earlier run)" if r.get("earlier_run") else "")
                        for m, r in results.items())
     return "\n".join(lines) + f"\n\nTraining: {budget}.\n"
 
@@ -104,43 +127,47 @@ def main():
           "Written by `scripts/dmc-results.py` from runs/dmc/ (`bash scripts/repro-dmc.sh`).", ""]
     for data, half in [("random", 0), ("intermix", 1)]:
         for task in TASKS:
-            runs = {m: RUNS / task / data / m for m in MODELS}
-            runs = {m: d for m, d in runs.items() if (d / "eval.json").exists()}
+            runs = {m: committed(task, data, m) for m in MODELS}
+            runs = {m: d for m, d in runs.items() if d is not None}
             if not runs:
                 continue
             results = {m: load(d) for m, d in runs.items()}
             for m, r in results.items():
                 dest = OUT / task / data / f"{m}.json"
                 dest.parent.mkdir(parents=True, exist_ok=True)
-                dest.write_text(json.dumps(r, indent=1))
+                if not r.get("earlier_run"):
+                    dest.write_text(json.dumps(r, indent=1))
             paper = {m: v[half] for m, v in PAPER_TAB1.get(task, {}).items()}
             md.append(table(results, "mse_raw", paper,
                             f"## {task}, {data} train / {data} eval: raw MSE (Tab. 1 layout)"))
-            tab2 = {m: results[m] for m in ["dpwm", "dpwm_recipe", "adm100", "adm3"] if m in results}
+            tab2 = {m: results[m] for m in ["dpwm", "dpwm_5min", "dpwm_recipe", "adm100", "adm3"] if m in results}
             p2 = PAPER_TAB2 if task == "humanoid-walk" and data == "intermix" else None
             if tab2:
                 md.append(table(tab2, "mse_normalized", p2,
                                 f"### {task}, {data}: normalized MSE (Tab. 2 layout)"))
             report(list(runs.values()), IMG / f"dmc-{task}-{data}")
             md.append(f"![{task} {data}](../../img/dmc-{task}-{data}.png)\n")
-    budget = {m: RUNS / "cheetah-run" / "random" / m
-              for m in ["dpwm", "dpwm_20min", "adm3", "adm3_20min"]}
-    if all((d / "eval.json").exists() for d in budget.values()):
+    budget = {m: committed("cheetah-run", "random", m) for m in ["dpwm", "dpwm_20min", "adm3", "adm3_20min"]}
+    if all(d is not None for d in budget.values()):
         results = {m: load(d) for m, d in budget.items()}
         for m in ["dpwm_20min", "adm3_20min"]:
-            (OUT / "cheetah-run" / "random" / f"{m}.json").write_text(json.dumps(results[m], indent=1))
+            if not results[m].get("earlier_run"):
+                (OUT / "cheetah-run" / "random" / f"{m}.json").write_text(json.dumps(results[m], indent=1))
         md.append(table(results, "mse_raw", None,
                         "## cheetah-run, random: the study's budget and 4× (raw MSE)"))
     study = [RUNS / "cheetah-run" / "intermix" / m for m in ["dpwm_k50", "dpwm", "dpwm_k400"]]
     ood = [RUNS / "cheetah-run" / "intermix-on-random" / m for m in ["dpwm_k50", "dpwm", "dpwm_k400"]]
-    if all((d / "eval.json").exists() for d in study + ood):
+    study = [source(d, OUT / "cheetah-run" / "kmax-intermix" / f"{d.name}.json") for d in study]
+    ood = [source(d, OUT / "cheetah-run" / "kmax-on-random" / f"{d.name}.json") for d in ood]
+    if all(d is not None for d in study + ood):
         report(study, IMG / "dmc-kmax-intermix")
         report(ood, IMG / "dmc-kmax-on-random")
         for name, dirs in [("intermix", study), ("on-random", ood)]:
             for d in dirs:
                 dest = OUT / "cheetah-run" / f"kmax-{name}" / f"{d.name}.json"
                 dest.parent.mkdir(parents=True, exist_ok=True)
-                dest.write_text((d / "eval.json").read_text())
+                if dest.resolve() != (d / "eval.json").resolve():
+                    dest.write_text((d / "eval.json").read_text())
         for title, dirs in [("in distribution (intermix eval)", study), ("on random actions", ood)]:
             rs = [json.loads((d / "eval.json").read_text()) for d in dirs]
             ks = [s["k"] for s in rs[0]["scores"]]
