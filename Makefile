@@ -53,7 +53,7 @@ demo:
 	python3 -m http.server 8080 --bind 127.0.0.1 --directory www
 
 repro: venv
-	cargo run --release -p dpwm-trainer --bin dpwm -- repro --quick
+	cargo run --release -p dpwm-trainer --bin dpwm -- repro
 
 params:
 	cargo run --release -p dpwm --example params

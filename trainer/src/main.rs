@@ -88,10 +88,9 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// The train-and-evaluate job: collect cheetah-run, train DPWM, one-step, ADM and MoSim, compare.
+    /// The train-and-evaluate job in minutes: collect cheetah-run, train DPWM (paper and CPU
+    /// recipe), one-step, ADM and MoSim, compare (the full study: scripts/repro-dmc.sh).
     Repro {
-        #[arg(long)]
-        quick: bool,
         #[arg(long, default_value = "runs/quick")]
         out: PathBuf,
     },
@@ -215,7 +214,7 @@ state std  {:?}",
                 );
             }
         }
-        Command::Repro { quick, out } => repro::run(quick, &out)?,
+        Command::Repro { out } => repro::run(&out)?,
     }
     Ok(())
 }

@@ -1,8 +1,8 @@
-//! `dpwm repro --quick`: the newcomer's main job. Collects a small real cheetah-run random
-//! dataset, trains DPWM_{K=100} (the paper's and the CPU recipe), the one-step model, ADM_{K=3}
-//! and MoSim at the cpu-small preset with
-//! the embedded configs (`trainer/configs/quick/`), evaluates them on the same windows and writes
-//! one table and one plot.
+//! `dpwm repro`: the newcomer's train-and-evaluate job, at a scale that runs in minutes. Collects
+//! a small real cheetah-run random dataset, trains DPWM_{K=100} (the paper's and the CPU recipe),
+//! the one-step model, ADM_{K=3} and MoSim at the cpu-small preset with the embedded configs
+//! (`trainer/configs/quick/`), evaluates them on the same windows and writes one table and one
+//! plot. The full study at CPU scale (every task, hours) is `scripts/repro-dmc.sh`.
 
 use std::path::Path;
 
@@ -23,12 +23,7 @@ const CONFIGS: [(&str, &str); 5] = [
     ("mosim", include_str!("../configs/quick/mosim.toml")),
 ];
 
-pub fn run(quick: bool, out: &Path) -> Result<()> {
-    if !quick {
-        bail!(
-            "only `dpwm repro --quick` exists so far; the full reproduction is in docs/results.md"
-        );
-    }
+pub fn run(out: &Path) -> Result<()> {
     let configs: Vec<RunConfig> = CONFIGS
         .iter()
         .map(|(_, text)| Ok(toml::from_str(text)?))
