@@ -222,3 +222,34 @@ fn local_attention_matches(config: ActionEncoderConfig) {
         );
     }
 }
+
+/// The tensor path's banded attention (a batch padded to 150 steps: chunks of 32 queries) gives
+/// what its dense path (the sequence alone, 50 steps: one score matrix) gives, for the paper's
+/// window and the causal one: the same keys are scored, only the summation layout differs.
+#[test]
+fn banded_attention_matches_dense() {
+    for causal in [false, true] {
+        let config = ActionEncoderConfig {
+            dropout: 0.0,
+            causal,
+            ..Default::default()
+        };
+        let (space, device) = (
+            ActionSpace::Continuous { dim: 3 },
+            Device::flex().autodiff(),
+        );
+        let encoder = reinit(ActionEncoder::new(&config, space, &device), 11);
+        let mut rng = Rng::new(12);
+        let mut draw =
+            |n: usize| -> Vec<f32> { (0..n).map(|_| 2.0 * rng.uniform() as f32 - 1.0).collect() };
+        let (short, long) = (draw(50 * 3), draw(150 * 3));
+        let pooled = |seqs: &[&[f32]]| -> Vec<f32> {
+            let batch = ActionBatch::new(space, seqs, &device).unwrap();
+            encoder.forward(&batch).into_data().try_to_vec().unwrap()
+        };
+        let alone = pooled(&[&short]);
+        let banded = pooled(&[&short, &long]);
+        let diff = scaled_diff(&alone, &banded[..config.d_model]);
+        assert!(diff < 1e-5, "causal {causal}: banded vs dense {diff:e}");
+    }
+}

@@ -1,4 +1,6 @@
-//! The action encoder's documented attention pattern: local window and RoPE.
+//! The action encoder's documented attention pattern, local window and RoPE, on flex inference
+//! (the fused kernel). The tensor path that training runs, dense and banded, is held to the same
+//! numbers in trainer/tests/fused.rs.
 
 mod common;
 use burn::tensor::{Tensor, TensorData};
@@ -63,29 +65,6 @@ fn token_sees_its_window(causal: bool, t: usize, j: usize) {
             "causal {causal}, token {i}, changed action {j}: diff {diff}"
         );
     }
-}
-
-/// The banded path (a batch padded to 150 steps) gives what the dense path (the sequence alone,
-/// 50 steps) gives: the same keys are scored, only the summation layout differs.
-#[test]
-fn banded_attention_matches_dense() {
-    let config = ActionEncoderConfig::default();
-    let space = ActionSpace::Continuous { dim: 3 };
-    let encoder = reinit(ActionEncoder::new(&config, space, &device()), 11);
-    let mut rng = Rng::new(12);
-    let (short, long) = (values(&mut rng, 50 * 3), values(&mut rng, 150 * 3));
-    let pooled = |seqs: &[&[f32]]| {
-        let batch = ActionBatch::new(space, seqs, &device()).unwrap();
-        encoder
-            .forward(&batch)
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap()
-    };
-    let alone = pooled(&[&short]);
-    let banded = pooled(&[&short, &long]);
-    let diff = max_abs_diff(&alone, &banded[..config.d_model]);
-    assert!(diff < 1e-5, "banded vs dense: {diff}");
 }
 
 fn scores(q: &Tensor<4>, k: &Tensor<4>, offset: usize) -> Vec<f32> {
