@@ -6,8 +6,9 @@
 //!   (unpadded) step; with the paper's window 20 that is 10 steps back, itself, 10 ahead (≤ 21 keys).
 //!   Beyond the paper, `causal` makes it `i − window ≤ j ≤ i` (as many keys, none ahead), so the
 //!   tokens of a prefix do not depend on the steps after it ([`ActionEncoder::prefix_codes`]).
-//!   Long sequences score only the keys near each query chunk ([`Band`]): cost linear in `K`; at
-//!   inference on burn-flex one kernel does all of it ([`fused::local_attention`]).
+//!   Long sequences score only the keys near each query chunk ([`crate::band::Band`]): cost
+//!   linear in `K`; at inference on burn-flex one kernel does all of it
+//!   ([`fused::local_attention`]).
 //! - **Pre-norm** layers (`x + Attn(LN(x))`, `x + FFN(LN(x))`) and a final LayerNorm before pooling.
 //! - **RoPE** in the "rotate-half" form (GPT-NeoX / Hugging Face LLaMA): dims `[0, d/2)` pair with
 //!   `[d/2, d)`, frequencies `θ^(−2i/d)` with `θ = 10000`, on queries and keys of every head.
@@ -26,111 +27,12 @@ use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, L
 use burn::tensor::activation::softmax;
 use burn::tensor::{Bool, Device, Tensor, TensorData};
 
+use crate::band::{Band, CHUNK};
 use crate::config::{ActionEncoderConfig, ActionSpace};
 use crate::dropout::Dropout;
 use crate::fused;
 use crate::input::{ActionBatch, ActionValues};
 use crate::rope::Rope;
-
-/// Query chunk length of the banded attention path (see [`Band`]).
-const CHUNK: usize = 32;
-/// Longest sequence scored densely: up to here one `T × T` matrix costs less than the slicing in
-/// training and batched prediction (docs/benchmarks.md), and training with `K_max = 100` never
-/// slices.
-const DENSE_MAX: usize = 128;
-
-/// Which keys each query may attend (see the module docs), laid out so that attention costs
-/// `O(T · window)` rather than `O(T²)`: queries go in chunks of `CHUNK`, and chunk `c` scores
-/// only the `CHUNK + window` keys around it — its own block of `CHUNK` steps plus `window / 2`
-/// from each neighbouring block, cut out with slices (no gather). Sequences up to `DENSE_MAX`
-/// steps, and windows wider than `2 · CHUNK`, take the dense path (one `T × T` score matrix).
-#[derive(Clone)]
-pub struct Band {
-    /// `[B, 1, queries, keys]`: `queries = chunks · CHUNK` and `keys = CHUNK + window` on the
-    /// banded path (key slot `s` of chunk `c` is step `c · CHUNK + s − window / 2`), `T × T` on
-    /// the dense path.
-    allowed: Tensor<4, Bool>,
-    /// Banded path: the number of chunks.
-    chunks: Option<usize>,
-    /// Keys before and after each query ([`ActionEncoderConfig::reach`]).
-    back: usize,
-    ahead: usize,
-}
-
-impl Band {
-    /// For `lengths` real steps padded to `steps`, each query seeing `back` keys before it and
-    /// `ahead` after it.
-    pub fn new(
-        lengths: &[usize],
-        steps: usize,
-        (back, ahead): (usize, usize),
-        device: &Device,
-    ) -> Self {
-        let b = lengths.len();
-        let sees = |i: usize, j: usize, len: usize| j < len && j + back >= i && j <= i + ahead;
-        if steps <= DENSE_MAX || back.max(ahead) > CHUNK {
-            let mut m = Vec::with_capacity(b * steps * steps);
-            for &len in lengths {
-                for i in 0..steps {
-                    m.extend((0..steps).map(|j| sees(i, j, len)));
-                }
-            }
-            let allowed = Tensor::from_data(TensorData::new(m, [b, 1, steps, steps]), device);
-            return Self {
-                allowed,
-                chunks: None,
-                back,
-                ahead,
-            };
-        }
-        let chunks = steps.div_ceil(CHUNK);
-        let keys = CHUNK + back + ahead;
-        let mut m = Vec::with_capacity(b * chunks * CHUNK * keys);
-        for &len in lengths {
-            for i in 0..chunks * CHUNK {
-                let first = (i / CHUNK) * CHUNK;
-                m.extend((0..keys).map(|s| {
-                    let j = (first + s).checked_sub(back);
-                    j.is_some_and(|j| sees(i, j, len))
-                }));
-            }
-        }
-        let allowed = Tensor::from_data(TensorData::new(m, [b, 1, chunks * CHUNK, keys]), device);
-        Self {
-            allowed,
-            chunks: Some(chunks),
-            back,
-            ahead,
-        }
-    }
-
-    /// `x: [B, H, T, dh]` → `[B, H · chunks, back + CHUNK + ahead, dh]`, the keys (or values) of
-    /// each query chunk: the last `back` steps of the block before, the block, the first `ahead`
-    /// of the block after (zeros beyond the sequence).
-    fn windows(&self, x: Tensor<4>, chunks: usize) -> Tensor<4> {
-        let [b, h, t, dh] = x.dims();
-        let device = x.device();
-        let zeros = |len| Tensor::zeros([b, h, len, dh], &device);
-        // Blocks 0 and chunks + 1 are padding, so every chunk has a block on each side.
-        let blocks = Tensor::cat(vec![zeros(CHUNK), x, zeros((chunks + 1) * CHUNK - t)], 2)
-            .reshape([b, h, chunks + 2, CHUNK, dh]);
-        let (back, ahead) = (self.back, self.ahead);
-        let mut parts = Vec::with_capacity(3);
-        if back > 0 {
-            parts.push(
-                blocks
-                    .clone()
-                    .narrow(2, 0, chunks)
-                    .narrow(3, CHUNK - back, back),
-            );
-        }
-        parts.push(blocks.clone().narrow(2, 1, chunks));
-        if ahead > 0 {
-            parts.push(blocks.narrow(2, 2, chunks).narrow(3, 0, ahead));
-        }
-        Tensor::cat(parts, 3).reshape([b, h * chunks, back + CHUNK + ahead, dh])
-    }
-}
 
 /// Multi-head self-attention restricted to the local window (see the module docs).
 #[derive(Module, Debug)]

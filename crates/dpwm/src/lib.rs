@@ -14,6 +14,7 @@
 pub struct ReadmeDoctests;
 
 pub mod action;
+pub mod band;
 pub mod baselines;
 pub mod blocks;
 pub mod config;
