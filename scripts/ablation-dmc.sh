@@ -43,7 +43,10 @@ export -f train
     echo "trainer/configs/dmc/$task/random/dpwm_recipe1.toml"
   done
   echo trainer/configs/dmc/cheetah-run/random/dpwm_recipe1_20min.toml
-  echo trainer/configs/dmc/cheetah-run/random/dpwm_paper_20min.toml
+  for task in cheetah-run hopper-hop; do
+    echo "trainer/configs/dmc/$task/random/dpwm_recipe_20min.toml"
+    echo "trainer/configs/dmc/$task/random/dpwm_paper_20min.toml"
+  done
   # The first round on cheetah-run (skipped when done).
   for m in dpwm dpwm_b16 dpwm_residual dpwm_gate dpwm_hcode dpwm_nodrop dpwm_mix dpwm_warmup \
     dpwm_b16_nodrop dpwm_b16_gate dpwm_b16_gate_hcode dpwm_b16_gate_k200 dpwm_combo1; do

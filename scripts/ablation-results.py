@@ -50,6 +50,7 @@ VARIANTS = {
     "dpwm_recipe": ("**DPWM (cpu recipe)**: the 8-horizon line as the preset cpu-recipe and its training settings", "dpwm_5min"),
     "dpwm_paper_20min": ("**DPWM (paper)**, 3200 × 64: 20-min budget", None),
     "dpwm_recipe1_20min": ("first recipe, 7200 × 16: 20-min budget", "dpwm_paper_20min"),
+    "dpwm_recipe_20min": ("**DPWM (cpu recipe)**, 7200 × 16: 20-min budget", "dpwm_paper_20min"),
 }
 BASELINES = {"one_step": "one-step MLP (study)", "adm3": "ADM_{K=3} (study)"}
 
@@ -104,7 +105,7 @@ def main():
             for ref, name in [("copy_", "copy o_t"), ("mean_", "mean o")]:
                 md.append(f"| {name} | " + " | ".join(num(x) for x in scores(first, ref + field)) + " | | |")
             md.append("")
-        plot = [runs[m] for m in ["dpwm_5min", "dpwm_recipe1", "dpwm_recipe", "dpwm_paper_20min"] if m in runs]
+        plot = [runs[m] for m in ["dpwm_5min", "dpwm_recipe", "dpwm_paper_20min", "dpwm_recipe_20min"] if m in runs]
         stem = IMG / f"dmc-ablation-{task}"
         subprocess.run([str(DPWM), "report", *map(str, plot), "--out", str(stem)], check=True,
                        stdout=subprocess.DEVNULL)
