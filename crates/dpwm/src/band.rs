@@ -10,16 +10,17 @@ pub(crate) const CHUNK: usize = 32;
 /// slices.
 const DENSE_MAX: usize = 128;
 
-/// Which keys each query may attend (see the module docs), laid out so that attention costs
-/// `O(T · window)` rather than `O(T²)`: queries go in chunks of `CHUNK`, and chunk `c` scores
-/// only the `CHUNK + window` keys around it — its own block of `CHUNK` steps plus `window / 2`
-/// from each neighbouring block, cut out with slices (no gather). Sequences up to `DENSE_MAX`
-/// steps, and windows wider than `2 · CHUNK`, take the dense path (one `T × T` score matrix).
+/// Which keys each query may attend (`action.rs` documents the window), laid out so that
+/// attention costs `O(T · window)` rather than `O(T²)`: queries go in chunks of `CHUNK`, and
+/// chunk `c` scores only the `back + CHUNK + ahead` keys around it — its own block of `CHUNK`
+/// steps, the last `back` of the block before and the first `ahead` of the block after, cut out
+/// with slices (no gather). Sequences up to `DENSE_MAX` steps, and reaches beyond `CHUNK`, take
+/// the dense path (one `T × T` score matrix).
 #[derive(Clone)]
 pub struct Band {
-    /// `[B, 1, queries, keys]`: `queries = chunks · CHUNK` and `keys = CHUNK + window` on the
-    /// banded path (key slot `s` of chunk `c` is step `c · CHUNK + s − window / 2`), `T × T` on
-    /// the dense path.
+    /// `[B, 1, queries, keys]`: `queries = chunks · CHUNK` and `keys = back + CHUNK + ahead` on
+    /// the banded path (key slot `s` of chunk `c` is step `c · CHUNK + s − back`), `T × T` on the
+    /// dense path.
     pub(crate) allowed: Tensor<4, Bool>,
     /// Banded path: the number of chunks.
     pub(crate) chunks: Option<usize>,

@@ -112,8 +112,7 @@ impl WorldModel for Dpwm {
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         let t = actions.lengths[0];
         let s = self.encode(obs);
-        let causal = self.causal();
-        let z = causal.then(|| {
+        let z = self.causal().then(|| {
             let actions = actions.slice_steps(0..t);
             self.action_encoder
                 .prefix_codes(&actions, &(1..=t).collect::<Vec<_>>())
@@ -121,7 +120,8 @@ impl WorldModel for Dpwm {
         let mut out = Vec::new();
         for start in (1..=t).step_by(PREFIX_CHUNK) {
             let end = (start + PREFIX_CHUNK - 1).min(t);
-            let (n, s) = (end - start + 1, s.clone().repeat_dim(0, end - start + 1));
+            let n = end - start + 1;
+            let s = s.clone().repeat_dim(0, n);
             out.push(match &z {
                 Some(z) => self.predict_from(s, z.clone().narrow(0, start - 1, n)),
                 None => {
