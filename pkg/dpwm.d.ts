@@ -27,16 +27,17 @@ export class WorldModel {
      */
     encode(obs: any): EncodedObservation;
     /**
-     * Loads a `.safetensors` weights file written by `dpwm train`.
+     * Loads a `.safetensors` weights file written by `dpwm train`, from its bytes (a
+     * `Uint8Array`, e.g. a Node `Buffer`, or an `ArrayBuffer`).
      */
-    static fromBytes(bytes: Uint8Array | number[]): WorldModel;
+    static fromBytes(bytes: Uint8Array | ArrayBuffer): WorldModel;
     /**
      * `B` endpoint predictions in one batched pass (e.g. candidate plans): `obs` is one
      * observation shared by every sequence (encoded once) or `B` of them back to back,
      * `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
      * predictions back to back.
      */
-    predictBatch(obs: any, sequences: Array<any>): any;
+    predictBatch(obs: any, sequences: Array<Float32Array | Uint8Array>): any;
     /**
      * `predict` (one action sequence) or `predictBatch` (an array of them) from `encode`'s
      * result: one encoded observation shared by every sequence, or one per sequence. The same
@@ -67,7 +68,7 @@ export interface InitOutput {
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
     readonly encodedobservation_length: (a: number) => number;
     readonly worldmodel_encode: (a: number, b: any) => [number, number, number];
-    readonly worldmodel_fromBytes: (a: number, b: number) => [number, number, number];
+    readonly worldmodel_fromBytes: (a: any) => [number, number, number];
     readonly worldmodel_info: (a: number) => [number, number, number];
     readonly worldmodel_predict: (a: number, b: any, c: any) => [number, number, number];
     readonly worldmodel_predictBatch: (a: number, b: any, c: any) => [number, number, number];

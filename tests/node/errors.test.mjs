@@ -40,9 +40,9 @@ test("observations: wrong length, NaN, Inf, wrong type, frame values", () => {
   const inf = Float32Array.from(obs);
   inf[0] = -Infinity;
   rejects(() => stateModel.predict(inf, a7), /observations: value -inf at index 0 is not finite/);
-  rejects(() => stateModel.predict([...obs], a7), /obs must be a Float32Array/);
+  rejects(() => stateModel.predict([...obs], a7), /obs: expected a Float32Array \(states, or frames in \[0, 1\]\) or a Uint8Array \/ Uint8ClampedArray \(frames\), got an Array/);
   rejects(() => stateModel.predict(new Uint8Array(18), a7), /expected a Float32Array state of 18 values, got bytes/);
-  rejects(() => pixelModel.predict(new Uint8Array(100), new Uint8Array([1])), /frame: expected 160×160×3 values \(or ×4 RGBA\), got 100/);
+  rejects(() => pixelModel.predict(new Uint8Array(100), new Uint8Array([1])), /frames: expected one or more 160×160×3 frames \(or ×4 RGBA\) back to back, got 100 values/);
   const bright = new Float32Array(160 * 160 * 3).fill(2);
   rejects(() => pixelModel.predict(bright, new Uint8Array([1])), /frame value at index 0: expected a value in \[0, 1\], got 2/);
 });
@@ -57,11 +57,11 @@ test("actions: empty, ragged, NaN, out of range, over the horizon limit, wrong t
   const max = stateModel.info.maxHorizon;
   assert.equal(max, 1000);
   rejects(() => stateModel.predict(obs, new Float32Array((max + 1) * 6)), /horizon 1001 is outside the supported range 1..=1000/);
-  rejects(() => stateModel.predict(obs, new Uint8Array(6)), /actions must be a Float32Array of K × action_dim values/);
+  rejects(() => stateModel.predict(obs, new Uint8Array(6)), /actions: expected a Float32Array of K × action_dim values for this model, got a Uint8Array/);
   const frame = pixel.io.obs;
   rejects(() => pixelModel.predict(frame, new Uint8Array([0, 1, 9])), /step 2: 9 is not a discrete action of this model \(0..4\)/);
   rejects(() => pixelModel.predict(frame, new Float32Array([0.5])), /step 0: 0.5 is not a discrete action/);
-  rejects(() => pixelModel.predict(frame, "up"), /actions must be a Uint8Array of K discrete actions/);
+  rejects(() => pixelModel.predict(frame, "up"), /actions: expected a Uint8Array \(or Float32Array\) of K action indices for this model, got a string/);
   rejects(() => stateModel.predictBatch(obs, []), /action batch: expected at least one sequence, got 0/);
 });
 
@@ -71,14 +71,19 @@ test("encoded observations: another model's, a freed one, not one, the wrong cou
   assert.deepEqual(twin.predictEncoded(start, a7), stateModel.predict(obs, a7));
   const other = WorldModel.fromBytes(readFileSync(new URL("../golden/adm.safetensors", import.meta.url)));
   rejects(() => other.predictEncoded(other.encode(obs), a7.subarray(0, 7)), /action sequence 0: expected a positive multiple of 6/);
-  rejects(() => other.predictEncoded(start, a7), /encoded by another model \(dpwm cheetah-run, 0 steps\), not this one \(adm cheetah-run/);
+  rejects(() => other.predictEncoded(start, a7), /encoded by another model \(dpwm cheetah-run, seed 0, 0 steps, weights [0-9a-f]{16}\), not this one \(adm cheetah-run, seed \d+, 0 steps, weights [0-9a-f]{16}\)/);
   rejects(() => stateModel.predictEncoded(obs, a7), /EncodedObservation/);
   const two = stateModel.encode(Float32Array.from([...obs, ...obs]));
-  rejects(() => stateModel.predictEncoded(two, [a7, a7, a7]), /encoded observations: expected 1 or one per action sequence \(3\), got 2/);
+  rejects(() => stateModel.predictEncoded(two, [a7, a7, a7]), /observations: expected 1 \(shared\) or one per action sequence \(3\), got 2/);
   rejects(() => stateModel.encode(obs.subarray(1)), /observations: expected a positive multiple of 18 values, got 17/);
   start.free();
-  rejects(() => stateModel.predictEncoded(start, a7), /null pointer|EncodedObservation/);
+  const freed = /this object was freed \(free\(\) was called on it\): it cannot be used any more/;
+  rejects(() => stateModel.predictEncoded(start, a7), freed);
+  rejects(() => start.free(), freed);
   twin.free();
+  rejects(() => twin.predict(obs, a7), freed);
+  rejects(() => twin.info, freed);
+  rejects(() => twin.free(), freed);
   other.free();
 });
 

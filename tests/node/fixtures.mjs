@@ -57,3 +57,33 @@ export function frameFlips(chw, native, other, plane) {
   }
   return flips;
 }
+
+/**
+ * A weights file with the metadata's value at `path` (keys from the root of the `dpwm` JSON)
+ * set to `value` (an empty path changes nothing), and with `flip`, the lowest bit of the first
+ * tensor's first value flipped (other weights, the same metadata).
+ */
+export function withMetadata(buf, path, value, flip = false) {
+  const n = Number(new DataView(buf.buffer, buf.byteOffset, 8).getBigUint64(0, true));
+  const header = JSON.parse(new TextDecoder().decode(buf.subarray(8, 8 + n)));
+  const meta = JSON.parse(header.__metadata__.dpwm);
+  if (path.length > 0) {
+    let o = meta;
+    for (const k of path.slice(0, -1)) o = o[k];
+    o[path.at(-1)] = value;
+  }
+  header.__metadata__.dpwm = JSON.stringify(meta);
+  let json = JSON.stringify(header);
+  json += " ".repeat((8 - (json.length % 8)) % 8);
+  const head = new TextEncoder().encode(json);
+  const data = new Uint8Array(buf.subarray(8 + n));
+  if (flip) {
+    const first = Object.entries(header).filter(([k]) => k !== "__metadata__").sort((a, b) => a[1].data_offsets[0] - b[1].data_offsets[0])[0][1];
+    data[first.data_offsets[0]] ^= 1;
+  }
+  const out = new Uint8Array(8 + head.length + data.length);
+  new DataView(out.buffer).setBigUint64(0, BigInt(head.length), true);
+  out.set(head, 8);
+  out.set(data, 8 + head.length);
+  return out;
+}

@@ -278,11 +278,7 @@ pub fn train(
             m.provenance.steps = step + 1 + base_steps;
             checkpoint::save(
                 dir,
-                &Model {
-                    network: net.clone(),
-                    meta: m,
-                    device: device.clone(),
-                },
+                &Model::from_parts(net.clone(), m, device.clone()),
                 &adam,
                 step + 1,
             )?;
@@ -291,11 +287,7 @@ pub fn train(
     bar.finish();
     let mut m = meta;
     m.provenance.steps = end + base_steps;
-    let model = Model {
-        network: net.valid(),
-        meta: m,
-        device: device.clone().inner(),
-    };
+    let model = Model::from_parts(net.valid(), m, device.clone().inner());
     if end == t.steps {
         model.save(&dir.join("model.safetensors"))?;
     }

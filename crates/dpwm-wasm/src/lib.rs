@@ -1,14 +1,17 @@
 //! The JavaScript API of dpwm (`import { WorldModel } from "dpwm"`): load one weights file,
-//! predict. This layer only converts JS values and errors; every model computation and every
-//! check lives in the `dpwm` crate, the same code as native.
+//! predict. This layer only converts JS values ([`js`]) and errors; every model computation and
+//! every check of a value lives in the `dpwm` crate, the same code as native.
 
 use burn::module::Module;
 use burn::tensor::Device;
-use dpwm::{ActionSpace, Model, ObsSpace, Observation};
-use js_sys::{Float32Array, Uint8Array, Uint8ClampedArray};
+use dpwm::model::{MAX_CALL_STEPS, MAX_CALL_VALUES};
+use dpwm::weights::MAX_FILE_BYTES;
+use dpwm::{ActionSpace, MAX_HORIZON, Model, ObsSpace, Observation};
+use js_sys::{Float32Array, Uint8ClampedArray};
 use serde::Serialize;
-use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
+
+mod js;
 
 /// The compute backend: burn-flex (its convolutions are far faster than burn-ndarray's,
 /// docs/benchmarks.md).
@@ -63,54 +66,73 @@ struct Info<'a> {
     provenance: &'a dpwm::Provenance,
 }
 
-/// `Float32Array` or `Uint8Array`/`Uint8ClampedArray` → an owned observation buffer.
+/// An observation buffer as it came: floats, bytes, or `ImageData`-style bytes.
 enum Obs {
     F32(Vec<f32>),
     U8(Vec<u8>),
+    Rgba(Vec<u8>),
 }
 
 fn obs_from_js(v: &JsValue) -> Result<Obs, JsError> {
-    if let Some(a) = v.dyn_ref::<Float32Array>() {
-        Ok(Obs::F32(a.to_vec()))
-    } else if let Some(a) = v.dyn_ref::<Uint8Array>() {
-        Ok(Obs::U8(a.to_vec()))
-    } else if let Some(a) = v.dyn_ref::<Uint8ClampedArray>() {
-        Ok(Obs::U8(a.to_vec()))
-    } else {
-        Err(JsError::new(
-            "obs must be a Float32Array (state or [0, 1] frame) or a Uint8Array / Uint8ClampedArray frame",
-        ))
+    let what = "obs";
+    if let Some(a) = js::f32s(v, what, MAX_CALL_VALUES)? {
+        return Ok(Obs::F32(a));
     }
+    if let Some(a) = js::bytes(v, what, MAX_CALL_VALUES * 4 / 3)? {
+        return Ok(match v.is_instance_of::<Uint8ClampedArray>() {
+            true => Obs::Rgba(a),
+            false => Obs::U8(a),
+        });
+    }
+    Err(JsError::new(&format!(
+        "obs: expected a Float32Array (states, or frames in [0, 1]) or a Uint8Array / \
+         Uint8ClampedArray (frames), got {}",
+        js::describe(v)
+    )))
 }
 
-fn actions_from_js(v: &JsValue, space: ActionSpace) -> Result<Vec<f32>, JsError> {
-    match space {
-        ActionSpace::Continuous { .. } => match v.dyn_ref::<Float32Array>() {
-            Some(a) => Ok(a.to_vec()),
-            None => Err(JsError::new(
-                "actions must be a Float32Array of K × action_dim values for this model",
-            )),
-        },
-        ActionSpace::Discrete { .. } => {
-            if let Some(a) = v.dyn_ref::<Uint8Array>() {
-                Ok(a.to_vec().into_iter().map(f32::from).collect())
-            } else if let Some(a) = v.dyn_ref::<Float32Array>() {
-                Ok(a.to_vec())
-            } else {
-                Err(JsError::new(
-                    "actions must be a Uint8Array of K discrete actions for this model",
-                ))
-            }
-        }
+/// One action sequence: at most `MAX_HORIZON` steps (longer ones are refused by the model with
+/// the horizon's message; the bound here only stops a huge copy first).
+fn actions_from_js(v: &JsValue, space: ActionSpace, what: &str) -> Result<Vec<f32>, JsError> {
+    let max = (MAX_HORIZON + 1) * space.step_len();
+    if let Some(a) = js::f32s(v, what, max)? {
+        return Ok(a);
     }
+    if let ActionSpace::Discrete { .. } = space
+        && let Some(a) = js::bytes(v, what, max)?
+    {
+        return Ok(a.into_iter().map(f32::from).collect());
+    }
+    let expected = match space {
+        ActionSpace::Continuous { .. } => "a Float32Array of K × action_dim values",
+        ActionSpace::Discrete { .. } => "a Uint8Array (or Float32Array) of K action indices",
+    };
+    Err(JsError::new(&format!(
+        "{what}: expected {expected} for this model, got {}",
+        js::describe(v)
+    )))
 }
 
 #[wasm_bindgen]
 impl WorldModel {
-    /// Loads a `.safetensors` weights file written by `dpwm train`.
+    /// Loads a `.safetensors` weights file written by `dpwm train`, from its bytes (a
+    /// `Uint8Array`, e.g. a Node `Buffer`, or an `ArrayBuffer`).
     #[wasm_bindgen(js_name = fromBytes)]
-    pub fn from_bytes(bytes: &[u8]) -> Result<WorldModel, JsError> {
-        Model::from_bytes(bytes, &device())
+    pub fn from_bytes(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] bytes: JsValue,
+    ) -> Result<WorldModel, JsError> {
+        let what = "fromBytes";
+        let data = match js::bytes(&bytes, what, MAX_FILE_BYTES)? {
+            Some(data) => data,
+            None => js::buffer(&bytes, what, MAX_FILE_BYTES)?.ok_or_else(|| {
+                JsError::new(&format!(
+                    "fromBytes: expected the weights file's bytes as a Uint8Array or an \
+                     ArrayBuffer, got {}",
+                    js::describe(&bytes)
+                ))
+            })?,
+        };
+        Model::from_bytes(&data, &device())
             .map(|model| WorldModel { model })
             .map_err(js_err)
     }
@@ -139,6 +161,7 @@ impl WorldModel {
         let obs = match &obs {
             Obs::F32(v) => Observation::F32(v),
             Obs::U8(v) => Observation::U8(v),
+            Obs::Rgba(v) => Observation::U8Rgba(v),
         };
         self.model.observation(obs).map_err(js_err)
     }
@@ -157,7 +180,7 @@ impl WorldModel {
     /// `Float32Array`; frames as `H×W×4` RGBA bytes (`Uint8ClampedArray`, for `ImageData`).
     pub fn predict(&self, obs: JsValue, actions: JsValue) -> Result<JsValue, JsError> {
         let obs = self.input(&obs)?;
-        let actions = actions_from_js(&actions, self.model.config().actions())?;
+        let actions = actions_from_js(&actions, self.model.config().actions(), "actions")?;
         let pred = self.model.predict(&obs, &[&actions]).map_err(js_err)?;
         self.output(pred)
     }
@@ -179,9 +202,13 @@ impl WorldModel {
         encoded: &EncodedObservation,
         actions: JsValue,
     ) -> Result<JsValue, JsError> {
-        let seqs = match actions.dyn_ref::<js_sys::Array>() {
-            Some(list) => self.sequences(list)?,
-            None => vec![actions_from_js(&actions, self.model.config().actions())?],
+        let seqs = match self.sequences(&actions)? {
+            Some(seqs) => seqs,
+            None => vec![actions_from_js(
+                &actions,
+                self.model.config().actions(),
+                "actions",
+            )?],
         };
         let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
         let pred = self
@@ -199,18 +226,47 @@ impl WorldModel {
     pub fn predict_batch(
         &self,
         obs: JsValue,
-        sequences: js_sys::Array,
+        #[wasm_bindgen(unchecked_param_type = "Array<Float32Array | Uint8Array>")]
+        sequences: JsValue,
     ) -> Result<JsValue, JsError> {
-        let encoded = self.encode(obs)?;
-        self.predict_encoded(&encoded, sequences.into())
+        let seqs = self.sequences(&sequences)?.ok_or_else(|| {
+            JsError::new(&format!(
+                "sequences: expected an Array of action sequences, got {}",
+                js::describe(&sequences)
+            ))
+        })?;
+        let obs = self.input(&obs)?;
+        let encoded = self.model.encode(&obs).map_err(js_err)?;
+        let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
+        let pred = self
+            .model
+            .predict_encoded(&encoded, &refs)
+            .map_err(js_err)?;
+        self.output(pred)
     }
 
-    fn sequences(&self, sequences: &js_sys::Array) -> Result<Vec<Vec<f32>>, JsError> {
+    /// An Array of action sequences (`None` for anything else), each read as it comes, their
+    /// values together within what one call may ask for.
+    fn sequences(&self, list: &JsValue) -> Result<Option<Vec<Vec<f32>>>, JsError> {
         let space = self.model.config().actions();
-        sequences
-            .iter()
-            .map(|v| actions_from_js(&v, space))
-            .collect()
+        let Some(items) = js::items(list, "sequences", MAX_CALL_STEPS)? else {
+            return Ok(None);
+        };
+        let mut total = 0;
+        let mut seqs = Vec::with_capacity(items.len());
+        for (i, v) in items.iter().enumerate() {
+            let seq = actions_from_js(v, space, &format!("action sequence {i}"))?;
+            total += seq.len() / space.step_len();
+            if total > MAX_CALL_STEPS {
+                return Err(js_err(dpwm::Error::TooMuchWork {
+                    what: "action steps (sequences × K)".into(),
+                    got: total,
+                    max: MAX_CALL_STEPS,
+                }));
+            }
+            seqs.push(seq);
+        }
+        Ok(Some(seqs))
     }
 
     /// Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
@@ -218,7 +274,7 @@ impl WorldModel {
     #[wasm_bindgen(js_name = predictPrefixes)]
     pub fn predict_prefixes(&self, obs: JsValue, actions: JsValue) -> Result<JsValue, JsError> {
         let obs = self.input(&obs)?;
-        let actions = actions_from_js(&actions, self.model.config().actions())?;
+        let actions = actions_from_js(&actions, self.model.config().actions(), "actions")?;
         let pred = self
             .model
             .predict_prefixes(&obs, &actions)

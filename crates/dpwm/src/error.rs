@@ -17,6 +17,26 @@ pub enum Error {
         index: usize,
         value: f32,
     },
+    /// A finite input whose magnitude is beyond what the model computes with in f32.
+    #[error("{what}: value {value:e} at index {index} is outside -{max:e}..={max:e}")]
+    TooLarge {
+        what: String,
+        index: usize,
+        value: f32,
+        max: f32,
+    },
+    /// A call asks for more work than one call may do.
+    #[error("{what}: {got} is more than the {max} one call may ask for; split the call")]
+    TooMuchWork {
+        what: String,
+        got: usize,
+        max: usize,
+    },
+    /// The model computed a non-finite value from finite inputs.
+    #[error(
+        "the prediction is not finite (value {value} at index {index}): the inputs lie too far outside what this model computes with"
+    )]
+    Diverged { index: usize, value: f32 },
     /// A discrete action index is outside `0..n`.
     #[error(
         "action sequence {sequence}, step {step}: {value} is not a discrete action of this model (0..{n})"
@@ -33,6 +53,11 @@ pub enum Error {
     /// An action sequence has length zero or above the supported limit.
     #[error("horizon {k} is outside the supported range 1..={max}")]
     Horizon { k: usize, max: usize },
+    /// Encoded observations from another model (other weights) than the one asked.
+    #[error(
+        "these observations were encoded by another model ({encoded_by}), not this one ({this})"
+    )]
+    OtherModel { encoded_by: String, this: String },
     /// A configuration value is invalid.
     #[error("invalid config: {0}")]
     Config(String),
@@ -51,6 +76,23 @@ pub(crate) fn check_finite(what: &str, values: &[f32]) -> Result<()> {
             what: what.to_string(),
             index,
             value: values[index],
+        }),
+    }
+}
+
+/// Largest magnitude of a state value or a continuous action a model accepts.
+pub const MAX_MAGNITUDE: f32 = 1e6;
+
+/// Checks that every value is finite and within `±MAX_MAGNITUDE`, naming the first that is not.
+pub(crate) fn check_values(what: &str, values: &[f32]) -> Result<()> {
+    check_finite(what, values)?;
+    match values.iter().position(|v| v.abs() > MAX_MAGNITUDE) {
+        None => Ok(()),
+        Some(index) => Err(Error::TooLarge {
+            what: what.to_string(),
+            index,
+            value: values[index],
+            max: MAX_MAGNITUDE,
         }),
     }
 }

@@ -5,7 +5,7 @@ use burn::tensor::{Bool, Device, Int, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
 use crate::config::ActionSpace;
-use crate::error::{Error, Result, check_finite, check_len};
+use crate::error::{Error, Result, check_finite, check_len, check_values};
 
 /// Action values of a padded batch.
 #[derive(Clone, Debug)]
@@ -38,7 +38,7 @@ impl ActionBatch {
                     got: seq.len().to_string(),
                 });
             }
-            check_finite(&format!("action sequence {b}"), seq)?;
+            check_values(&format!("action sequence {b}"), seq)?;
             if let ActionSpace::Discrete { n } = space
                 && let Some(step) = seq
                     .iter()
@@ -266,9 +266,15 @@ impl Normalizer {
         check_len("normalizer std", self.std.len(), dim)?;
         check_finite("normalizer mean", &self.mean)?;
         check_finite("normalizer std", &self.std)?;
-        match self.std.iter().position(|&s| s <= 0.0) {
+        if let Some(i) = self.mean.iter().position(|m| m.abs() > 1e6) {
+            return Err(Error::Weights(format!(
+                "normalizer mean[{i}] = {} is outside -1e6..=1e6",
+                self.mean[i]
+            )));
+        }
+        match self.std.iter().position(|s| !(1e-6..=1e6).contains(s)) {
             Some(i) => Err(Error::Weights(format!(
-                "normalizer std[{i}] = {} is not positive",
+                "normalizer std[{i}] = {} is outside 1e-6..=1e6",
                 self.std[i]
             ))),
             None => Ok(()),

@@ -1,10 +1,12 @@
 //! [`Model`]: a network with its metadata, taking and returning raw observations; the API every
 //! target (the trainer, the wasm package) uses.
 
+use std::sync::OnceLock;
+
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::config::{ModelConfig, ObsSpace};
-use crate::error::{Error, Result, check_finite, check_len};
+use crate::error::{Error, Result, check_finite, check_len, check_values};
 use crate::input::{ActionBatch, Normalizer};
 use crate::network::Network;
 use crate::observation::{Observation, frames_rgba, to_layout};
@@ -15,14 +17,25 @@ use crate::world_model::WorldModel;
 /// so cost grows linearly in `T`; the limit bounds the work one call can ask for.)
 pub const MAX_HORIZON: usize = 1000;
 
+/// Most action steps one call may ask for: sequences × their padded length (`B × max K`), or for
+/// [`Model::predict_prefixes`] the prefixes' lengths summed (`T (T + 1) / 2`, so `T ≤ 361`).
+/// Bounds a call's time and memory.
+pub const MAX_CALL_STEPS: usize = 1 << 16;
+
+/// Most observation values one call may take or return (2^24: 64 MiB of f32, 218 Pong frames).
+/// Bounds a call's memory.
+pub const MAX_CALL_VALUES: usize = 1 << 24;
+
 /// Observations already through the model's encoder ([`Model::encode`]): predictions from them
-/// skip `E`. Tied to the model that made them.
+/// skip `E`. Tied to the exact weights that made them.
 #[derive(Clone, Debug)]
 pub struct Encoded {
     /// `[N, latent]`.
     latent: Tensor<2>,
-    /// The encoding model's metadata, to refuse another model's encodings.
-    meta: Metadata,
+    /// The encoding model's [`Model::fingerprint`], to refuse another model's encodings.
+    fingerprint: u64,
+    /// The encoding model's name, for the message that refuses them.
+    name: String,
 }
 
 impl Encoded {
@@ -41,9 +54,43 @@ pub struct Model {
     pub network: Network,
     pub meta: Metadata,
     pub device: Device,
+    /// [`Model::fingerprint`], computed once.
+    fingerprint: OnceLock<u64>,
 }
 
 impl Model {
+    /// A model from its parts.
+    pub fn from_parts(network: Network, meta: Metadata, device: Device) -> Self {
+        Self {
+            network,
+            meta,
+            device,
+            fingerprint: OnceLock::new(),
+        }
+    }
+
+    /// A hash of the weights file this model is ([`Model::to_bytes`]): the same for a copy of
+    /// the same file, different for other weights. Computed on first use, from the weights as
+    /// they are then.
+    pub fn fingerprint(&self) -> u64 {
+        *self.fingerprint.get_or_init(|| {
+            weights::fingerprint(&self.to_bytes().expect("a built model serializes"))
+        })
+    }
+
+    /// Names the model in messages: kind, environment, seed, steps and fingerprint.
+    pub fn name(&self) -> String {
+        let (m, p) = (&self.meta, &self.meta.provenance);
+        format!(
+            "{} {}, seed {}, {} steps, weights {:016x}",
+            m.kind,
+            m.env,
+            p.seed,
+            p.steps,
+            self.fingerprint()
+        )
+    }
+
     /// A freshly initialized model (seeded), with identity normalization.
     pub fn new(config: ModelConfig, env: &str, seed: u64, device: &Device) -> Result<Self> {
         let network = Network::new(&config, seed, device)?;
@@ -56,11 +103,7 @@ impl Model {
             ..Default::default()
         };
         let meta = Metadata::new(config, env, normalizer, provenance);
-        Ok(Self {
-            network,
-            meta,
-            device: device.clone(),
-        })
+        Ok(Self::from_parts(network, meta, device.clone()))
     }
 
     pub fn config(&self) -> &ModelConfig {
@@ -78,7 +121,7 @@ impl Model {
     pub fn predict(&self, obs: &[f32], actions: &[&[f32]]) -> Result<Vec<f32>> {
         let (obs, batch) = self.inputs(obs, actions)?;
         let pred = self.network.rollout(obs, &batch);
-        Ok(self.outputs(pred))
+        self.outputs(pred)
     }
 
     /// `E(o)` for `N ≥ 1` raw observations back to back, for [`Model::predict_encoded`]: several
@@ -95,56 +138,76 @@ impl Model {
         let x = self.observations(obs, obs.len() / d)?;
         Ok(Encoded {
             latent: self.network.encode(x),
-            meta: self.meta.clone(),
+            fingerprint: self.fingerprint(),
+            name: self.name(),
         })
     }
 
     /// [`Model::predict`] from encoded observations: one per sequence, or one shared by all.
     pub fn predict_encoded(&self, encoded: &Encoded, actions: &[&[f32]]) -> Result<Vec<f32>> {
-        if encoded.meta != self.meta {
-            return Err(Error::Config(format!(
-                "these observations were encoded by another model ({} {}, {} steps), not this one ({} {}, {} steps)",
-                encoded.meta.kind,
-                encoded.meta.env,
-                encoded.meta.provenance.steps,
-                self.meta.kind,
-                self.meta.env,
-                self.meta.provenance.steps
-            )));
+        if encoded.fingerprint != self.fingerprint() {
+            return Err(Error::OtherModel {
+                encoded_by: encoded.name.clone(),
+                this: self.name(),
+            });
         }
-        let batch = self.actions(actions)?;
+        let batch = self.actions(actions, false)?;
         let b = actions.len();
         let s = match encoded.len() {
             1 => encoded.latent.clone().repeat_dim(0, b),
             n if n == b => encoded.latent.clone(),
             n => {
                 return Err(Error::Shape {
-                    what: "encoded observations".into(),
-                    expected: format!("1 or one per action sequence ({b})"),
+                    what: "observations".into(),
+                    expected: format!("1 (shared) or one per action sequence ({b})"),
                     got: n.to_string(),
                 });
             }
         };
-        Ok(self.outputs(self.network.rollout_encoded(s, &batch)))
+        self.outputs(self.network.rollout_encoded(s, &batch))
     }
 
     /// For one observation and `T` actions, the `T` predictions after each prefix `1..=T`, back
     /// to back; each is an independent query from `obs` for DPWM.
     pub fn predict_prefixes(&self, obs: &[f32], actions: &[f32]) -> Result<Vec<f32>> {
-        let (obs, batch) = self.inputs(obs, &[actions])?;
-        let pred = self.network.prefixes(obs, &batch);
-        Ok(self.outputs(pred))
+        let batch = self.actions(&[actions], true)?;
+        check_len("observations", obs.len(), self.obs_len())?;
+        let pred = self.network.prefixes(self.observations(obs, 1)?, &batch);
+        self.outputs(pred)
     }
 
     fn inputs(&self, obs: &[f32], actions: &[&[f32]]) -> Result<(Tensor<2>, ActionBatch)> {
-        let batch = self.actions(actions)?;
+        let batch = self.actions(actions, false)?;
         check_len("observations", obs.len(), actions.len() * self.obs_len())?;
         Ok((self.observations(obs, actions.len())?, batch))
     }
 
-    /// At least one sequence, validated, as a batch (`ActionBatch::new` refuses an empty one).
-    fn actions(&self, actions: &[&[f32]]) -> Result<ActionBatch> {
+    /// At least one sequence, validated, as a batch (`ActionBatch::new` refuses an empty one),
+    /// for endpoint queries or (`prefixes`) every prefix of one sequence; the work limits are
+    /// checked before anything is allocated.
+    fn actions(&self, actions: &[&[f32]], prefixes: bool) -> Result<ActionBatch> {
         let space = self.config().actions();
+        let longest = actions.iter().map(|a| a.len()).max().unwrap_or(0) / space.step_len();
+        if longest > MAX_HORIZON {
+            return Err(Error::Horizon {
+                k: longest,
+                max: MAX_HORIZON,
+            });
+        }
+        let (queries, steps) = match prefixes {
+            true => (longest, longest * (longest + 1) / 2),
+            false => (actions.len(), actions.len() * longest),
+        };
+        check_work(
+            "action steps (sequences × longest K)",
+            steps,
+            MAX_CALL_STEPS,
+        )?;
+        check_work(
+            "predicted observation values",
+            queries * self.obs_len(),
+            MAX_CALL_VALUES,
+        )?;
         let batch = ActionBatch::new(space, actions, &self.device)?;
         batch.check(space, MAX_HORIZON)?;
         Ok(batch)
@@ -152,8 +215,12 @@ impl Model {
 
     /// `b` raw observations (`b × obs_len` values), validated and normalized: `[b, D]`.
     fn observations(&self, obs: &[f32], b: usize) -> Result<Tensor<2>> {
-        check_finite("observations", obs)?;
+        check_work("observation values", obs.len(), MAX_CALL_VALUES)?;
         let is_frame = matches!(self.config().obs(), ObsSpace::Pixels { .. });
+        match is_frame {
+            true => check_finite("observations", obs)?,
+            false => check_values("observations", obs)?,
+        }
         if is_frame && let Some(i) = obs.iter().position(|v| !(0.0..=1.0).contains(v)) {
             return Err(Error::Shape {
                 what: format!("frame value at index {i}"),
@@ -171,14 +238,35 @@ impl Model {
         })
     }
 
-    fn outputs(&self, pred: Tensor<2>) -> Vec<f32> {
+    /// Raw predictions, refused if any is not finite (never a silent NaN).
+    fn outputs(&self, pred: Tensor<2>) -> Result<Vec<f32>> {
         let pred = match &self.meta.normalizer {
             Some(n) => n.denormalize(pred),
             None => pred,
         };
-        pred.into_data()
+        let values = pred
+            .into_data()
             .try_into_vec::<f32>()
-            .expect("model outputs are f32")
+            .expect("model outputs are f32");
+        match values.iter().position(|v| !v.is_finite()) {
+            Some(index) => Err(Error::Diverged {
+                index,
+                value: values[index],
+            }),
+            None => Ok(values),
+        }
+    }
+}
+
+/// `got ≤ max`, else an error naming the limit.
+fn check_work(what: &str, got: usize, max: usize) -> Result<()> {
+    match got <= max {
+        true => Ok(()),
+        false => Err(Error::TooMuchWork {
+            what: what.into(),
+            got,
+            max,
+        }),
     }
 }
 
@@ -196,11 +284,9 @@ impl Model {
     /// Loads a model from safetensors bytes, refusing any file that does not match its metadata.
     pub fn from_bytes(bytes: &[u8], device: &Device) -> Result<Self> {
         let (network, meta) = weights::from_bytes(bytes, device)?;
-        Ok(Self {
-            network,
-            meta,
-            device: device.clone(),
-        })
+        let model = Self::from_parts(network, meta, device.clone());
+        let _ = model.fingerprint.set(weights::fingerprint(bytes));
+        Ok(model)
     }
 
     /// Writes the weights to `path` atomically (a temporary file, then a rename).

@@ -1,14 +1,19 @@
 //! [`Network`]: one of the networks this crate builds, behind [`WorldModel`].
 
+use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 
 use crate::baselines::{Adm, MoSim, OneStep};
 use crate::config::ModelConfig;
 use crate::dpwm::Dpwm;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::init::reinit;
 use crate::input::ActionBatch;
 use crate::world_model::WorldModel;
+
+/// Most parameters a network may have (2^27, 512 MiB of f32: within wasm's 4 GiB with room for
+/// the file and the activations).
+pub const MAX_PARAMETERS: usize = 1 << 27;
 
 /// One of the networks this crate builds.
 // One value per model, never in a collection: the size difference does not matter.
@@ -29,14 +34,21 @@ impl Network {
 
     /// The network for `config` with its parameters still uninitialized (burn's lazy `Param`s):
     /// a loader fills them in without drawing initial values first.
+    /// Refuses a network of more than [`MAX_PARAMETERS`] before allocating any of them.
     pub(crate) fn build(config: &ModelConfig, device: &Device) -> Result<Self> {
         config.validate()?;
-        Ok(match config {
+        let network = match config {
             ModelConfig::Dpwm(c) => Network::Dpwm(Dpwm::new(c, device)),
             ModelConfig::OneStep(c) => Network::OneStep(OneStep::new(c, device)),
             ModelConfig::Adm(c) => Network::Adm(Adm::new(c, device)),
             ModelConfig::Mosim(c) => Network::MoSim(MoSim::new(c, device)),
-        })
+        };
+        match network.num_params() {
+            n if n > MAX_PARAMETERS => Err(Error::Config(format!(
+                "{n} parameters: more than the {MAX_PARAMETERS} a model may have"
+            ))),
+            _ => Ok(network),
+        }
     }
 
     fn inner(&self) -> &dyn WorldModel {

@@ -20,6 +20,9 @@ use crate::network::Network;
 pub const FORMAT_VERSION: u32 = 1;
 /// Key of the JSON metadata in the safetensors header.
 pub const METADATA_KEY: &str = "dpwm";
+/// Largest weights file read: [`crate::network::MAX_PARAMETERS`] f32 values and a header of
+/// at most 100 MB (safetensors' own limit).
+pub const MAX_FILE_BYTES: usize = crate::network::MAX_PARAMETERS * 4 + 100_000_000;
 
 /// Everything but the tensors: enough to rebuild the model and to know where it came from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -263,9 +266,8 @@ fn load_module<M: Module>(module: M, file: &SafeTensors) -> Result<M> {
     extra.sort();
     match extra.first() {
         Some(name) => Err(Error::Weights(format!(
-            "unexpected tensor '{name}' ({} not used by a {} model)",
-            extra.len(),
-            "this"
+            "unexpected tensor '{name}' ({} tensors this model does not have)",
+            extra.len()
         ))),
         None => Ok(module),
     }
@@ -289,6 +291,13 @@ pub fn tensor_shapes(network: &Network) -> Vec<(String, Vec<usize>)> {
         .into_iter()
         .map(|(name, shape, _)| (name, shape))
         .collect()
+}
+
+/// A 64-bit FNV-1a hash of a weights file's bytes: ties encodings to exact weights.
+pub fn fingerprint(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 /// `network` and its metadata as safetensors bytes.
@@ -315,6 +324,12 @@ pub fn to_bytes(network: &Network, meta: &Metadata) -> Result<Vec<u8>> {
 /// The network and metadata of safetensors bytes, refusing any file that does not match its
 /// metadata.
 pub fn from_bytes(bytes: &[u8], device: &Device) -> Result<(Network, Metadata)> {
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(Error::Weights(format!(
+            "{} bytes: larger than any model this build reads ({MAX_FILE_BYTES} bytes)",
+            bytes.len()
+        )));
+    }
     let file = SafeTensors::deserialize(bytes).map_err(|e| {
         Error::Weights(format!(
             "not a readable safetensors file ({e}); is it truncated?"

@@ -68,7 +68,7 @@ fn encodings_that_do_not_fit_are_refused() {
     let three = m.encode(&obs).unwrap();
     match m.predict_encoded(&three, &[&a, &a]) {
         Err(Error::Shape { what, got, .. }) => {
-            assert_eq!((what.as_str(), got.as_str()), ("encoded observations", "3"))
+            assert_eq!((what.as_str(), got.as_str()), ("observations", "3"))
         }
         other => panic!("3 encodings for 2 sequences: {other:?}"),
     }
@@ -78,6 +78,27 @@ fn encodings_that_do_not_fit_are_refused() {
     assert!(
         err.to_string().contains("encoded by another model"),
         "{err}"
+    );
+    // Metadata identical to `m`'s, other weights: refused too, and the message tells them apart.
+    let mut same_meta = model("dpwm", "cpu-small", "cheetah-run", 6);
+    same_meta.meta = m.meta.clone();
+    assert_eq!(same_meta.meta, m.meta);
+    let err = same_meta
+        .predict_encoded(&three, &[&a, &a, &a])
+        .unwrap_err();
+    let message = err.to_string();
+    assert!(message.contains("encoded by another model"), "{message}");
+    assert!(
+        message.contains(&format!("{:016x}", m.fingerprint()))
+            && message.contains(&format!("{:016x}", same_meta.fingerprint())),
+        "{message}"
+    );
+    // A copy of the same file accepts them, with the same predictions.
+    let copy = dpwm::Model::from_bytes(&m.to_bytes().unwrap(), &m.device).unwrap();
+    assert_eq!(copy.fingerprint(), m.fingerprint());
+    assert_eq!(
+        copy.predict_encoded(&three, &[&a, &a, &a]).unwrap(),
+        m.predict_encoded(&three, &[&a, &a, &a]).unwrap()
     );
     // Bad observations are caught at `encode`.
     assert!(matches!(m.encode(&obs[..17]), Err(Error::Shape { .. })));

@@ -158,11 +158,17 @@ pub fn quaternion_rate(q: Tensor<2>, omega: Tensor<2>) -> Tensor<2> {
     Tensor::cat(parts, 1) * 0.5
 }
 
-/// Rescales `qpos[3..7]` of `[B, S]` states to unit norm.
+/// Rescales `qpos[3..7]` of `[B, S]` states to unit norm (a zero quaternion, which is no
+/// orientation, stays zero rather than turning into NaN).
 pub fn renormalize_quaternion(x: Tensor<2>) -> Tensor<2> {
     let [_, s] = x.dims();
     let quat = x.clone().narrow(1, 3, 4);
-    let norm = quat.clone().powi_scalar(2).sum_dim(1).sqrt();
+    let norm = quat
+        .clone()
+        .powi_scalar(2)
+        .sum_dim(1)
+        .sqrt()
+        .clamp_min(1e-12);
     Tensor::cat(
         vec![
             x.clone().narrow(1, 0, 3),

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{bad, check_dropout, check_state, unknown_preset};
+use super::check::{bad, check_dropout, check_state, depth, unknown_preset, width, within};
 use super::env::{ActionSpace, Env, ObsSpace};
 use crate::error::Result;
 
@@ -63,7 +63,9 @@ impl OneStepConfig {
     }
 
     pub fn validate(&self) -> Result<()> {
-        check_state(self.obs, "the one-step baseline")
+        check_state(self.obs, "the one-step baseline")?;
+        width("width", self.width)?;
+        depth("layers", self.layers, 1)
     }
 }
 
@@ -111,9 +113,10 @@ impl AdmConfig {
 
     pub fn validate(&self) -> Result<()> {
         check_state(self.obs, "ADM")?;
-        if self.m == 0 {
-            return bad("ADM needs m ≥ 1".into());
-        }
+        width("hidden", self.hidden)?;
+        depth("gru_layers", self.gru_layers, 1)?;
+        depth("res_blocks", self.res_blocks, 0)?;
+        depth("m (backtracking length)", self.m, 1)?;
         check_dropout(self.dropout)
     }
 }
@@ -123,6 +126,13 @@ impl AdmConfig {
 pub struct ResMlpConfig {
     pub blocks: usize,
     pub width: usize,
+}
+
+impl ResMlpConfig {
+    fn validate(&self, name: &str) -> Result<()> {
+        depth(&format!("{name}.blocks"), self.blocks, 0)?;
+        width(&format!("{name}.width"), self.width)
+    }
 }
 
 /// MoSim, the neural ODE baseline (`baselines::mosim`).
@@ -193,11 +203,13 @@ impl MoSimConfig {
         if self.free_joint && (self.nq != self.nv + 1 || self.nq < 7) {
             return bad("a free joint needs nq = nv + 1 ≥ 7".into());
         }
-        if !(self.dt.is_finite() && self.dt > 0.0) || self.substeps == 0 {
-            return bad(format!(
-                "dt {} and substeps {} must be positive",
-                self.dt, self.substeps
-            ));
+        // A control step of at most a second, in at most 64 RK4 steps: bounded work per step
+        // and a step the physical prior can integrate.
+        within("dt", self.dt, 1e-6, 1.0)?;
+        within("substeps", self.substeps, 1, 64)?;
+        let nets = [&self.m_net, &self.b_net, &self.a_net, &self.c_net];
+        for (net, name) in nets.into_iter().zip(["m_net", "b_net", "a_net", "c_net"]) {
+            net.validate(name)?;
         }
         let stats = [&self.state_mean, &self.state_std];
         if stats.iter().any(|s| !s.is_empty() && s.len() != dim) {
@@ -205,8 +217,11 @@ impl MoSimConfig {
                 "state_mean/state_std must have {dim} values or none"
             ));
         }
-        if self.state_std.iter().any(|&s| !s.is_finite() || s <= 0.0) {
-            return bad("state_std must be positive and finite".into());
+        if self.state_std.iter().any(|&s| !(1e-6..=1e6).contains(&s)) {
+            return bad("state_std must be in 1e-6..=1e6".into());
+        }
+        if self.state_mean.iter().any(|&m| !(-1e6..=1e6).contains(&m)) {
+            return bad("state_mean must be in -1e6..=1e6".into());
         }
         Ok(())
     }

@@ -1,7 +1,32 @@
 //! The checks and serde predicates every config uses.
 
+use std::fmt::Debug;
+
 use super::env::ObsSpace;
 use crate::error::{Error, Result};
+
+/// Largest width of any layer (hidden sizes, `d_model`, latent, channels).
+pub const MAX_WIDTH: usize = 4096;
+/// Largest depth of any stack (layers, blocks, heads, conv blocks).
+pub const MAX_DEPTH: usize = 64;
+
+/// `value` in `lo..=hi` (NaN never is), else an error naming `name` and the range.
+pub(super) fn within<T: PartialOrd + Debug>(name: &str, value: T, lo: T, hi: T) -> Result<()> {
+    match lo <= value && value <= hi {
+        true => Ok(()),
+        false => bad(format!("{name} = {value:?} is outside {lo:?}..={hi:?}")),
+    }
+}
+
+/// A layer width in `1..=MAX_WIDTH`.
+pub(super) fn width(name: &str, value: usize) -> Result<()> {
+    within(name, value, 1, MAX_WIDTH)
+}
+
+/// A stack depth in `lo..=MAX_DEPTH`.
+pub(super) fn depth(name: &str, value: usize, lo: usize) -> Result<()> {
+    within(name, value, lo, MAX_DEPTH)
+}
 
 pub(super) fn bad(message: String) -> Result<()> {
     Err(Error::Config(message))

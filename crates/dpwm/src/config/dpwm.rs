@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{bad, check_dropout, is_false, is_zero, unknown_preset};
+use super::check::{bad, check_dropout, depth, is_false, is_zero, unknown_preset, width, within};
 use super::env::{ActionSpace, ObsSpace};
 use crate::error::Result;
 
@@ -200,10 +200,21 @@ impl DpwmConfig {
         Ok(c)
     }
 
-    /// Rejects sizes the modules cannot be built with.
+    /// Rejects sizes the modules cannot be built with and values outside their bounds.
     pub fn validate(&self) -> Result<()> {
         let (c, a) = (self, &self.action_encoder);
-        if a.heads == 0 || a.d_model % a.heads != 0 || (a.d_model / a.heads) % 2 != 0 {
+        width("latent", c.latent)?;
+        width("state_encoder.width", c.state_encoder.width)?;
+        depth("state_encoder.layers", c.state_encoder.layers, 1)?;
+        width("action_encoder.d_model", a.d_model)?;
+        depth("action_encoder.layers", a.layers, 1)?;
+        depth("action_encoder.heads", a.heads, 1)?;
+        within("action_encoder.ffn_mult", a.ffn_mult, 1, 16)?;
+        within("action_encoder.window", a.window, 0, 2 * crate::MAX_HORIZON)?;
+        within("action_encoder.rope_theta", a.rope_theta, 1.0, 1e9)?;
+        width("dynamics.hidden", c.dynamics.hidden)?;
+        depth("dynamics.blocks", c.dynamics.blocks, 1)?;
+        if a.d_model % a.heads != 0 || (a.d_model / a.heads) % 2 != 0 {
             return bad(format!(
                 "d_model {} must split into {} heads of even size",
                 a.d_model, a.heads
@@ -223,16 +234,18 @@ impl DpwmConfig {
             return bad("residual_gate needs residual = true".into());
         }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
-            let n = c.pixel_codec.channels.len() as u32;
+            let p = &c.pixel_codec;
+            let n = p.channels.len();
+            within("pixel_codec.channels (blocks)", n, 1, 8)?;
             let f = 1usize << n;
-            if n == 0 || height % f != 0 || width % f != 0 {
+            if height % f != 0 || width % f != 0 {
                 return bad(format!("a {height}×{width} frame does not halve {n} times"));
             }
-            if c.pixel_codec
-                .channels
-                .iter()
-                .any(|ch| ch % c.pixel_codec.groups != 0)
-            {
+            for (i, &ch) in p.channels.iter().enumerate() {
+                within(&format!("pixel_codec.channels[{i}]"), ch, 1, 1024)?;
+            }
+            depth("pixel_codec.groups", p.groups, 1)?;
+            if p.channels.iter().any(|ch| ch % p.groups != 0) {
                 return bad(format!(
                     "channels {:?} must divide into {} groups",
                     c.pixel_codec.channels, c.pixel_codec.groups

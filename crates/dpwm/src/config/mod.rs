@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use check::bad;
+use check::{width, within};
 
 mod baselines;
 mod check;
@@ -16,6 +16,7 @@ mod dpwm;
 mod env;
 
 pub use baselines::{AdmConfig, MoSimConfig, OneStepConfig, ResMlpConfig};
+pub use check::{MAX_DEPTH, MAX_WIDTH};
 pub use dpwm::{
     ActionEncoderConfig, DpwmConfig, DynamicsConfig, PixelCodecConfig, StateEncoderConfig,
 };
@@ -86,14 +87,24 @@ impl ModelConfig {
         serde_json::from_str(text).map_err(|e| Error::Config(e.to_string()))
     }
 
-    /// Rejects sizes the modules cannot be built with, before any tensor is allocated.
+    /// Rejects sizes the modules cannot be built with, and any value outside its documented
+    /// bounds (docs/reliability.md), before any tensor is allocated.
     pub fn validate(&self) -> Result<()> {
-        if self.obs().numel() == 0 {
-            return bad("observation has no values".into());
+        match self.obs() {
+            ObsSpace::State { dim } => width("obs_space.dim", dim)?,
+            ObsSpace::Pixels {
+                channels,
+                height,
+                width,
+            } => {
+                within("obs_space.channels", channels, 1, 4)?;
+                within("obs_space.height", height, 1, 512)?;
+                within("obs_space.width", width, 1, 512)?;
+            }
         }
-        if let ActionSpace::Continuous { dim: 0 } | ActionSpace::Discrete { n: 0 } = self.actions()
-        {
-            return bad("action space is empty".into());
+        match self.actions() {
+            ActionSpace::Continuous { dim } => within("action_space.dim", dim, 1, 256)?,
+            ActionSpace::Discrete { n } => within("action_space.n", n, 1, 256)?,
         }
         match self {
             ModelConfig::Dpwm(c) => c.validate(),
