@@ -63,7 +63,7 @@ fn golden_fixtures_match_native_in_wasm() {
     for (name, weights, io) in FIXTURES {
         let io = fixtures::parse(io);
         let model = Model::from_bytes(weights, &Device::flex()).unwrap();
-        let api = WorldModel::from_bytes(js_sys::Uint8Array::from(&weights[..]).into())
+        let api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
             .map_err(JsValue::from)
             .unwrap();
         let obs = match &io["obs"] {
