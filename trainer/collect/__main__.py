@@ -30,19 +30,59 @@ def require(*modules):
         )
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (no usage block): `collect: error: ...`."""
+
+    def error(self, message):
+        sys.exit(f"collect: error: {message} (see --help)")
+
+
+def bounded(lo, hi, why=""):
+    """An argparse type: an integer in lo..=hi."""
+
+    def parse(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer")
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{v} is outside {lo}..={hi}{why}")
+        return v
+
+    return parse
+
+
+# Episode seeds are seed · 10^6 + i (evaluation: + 500 000), and the simulators take 32-bit seeds.
+MAX_SEED = (2**32 - 1_000_000) // 1_000_000
+SEED_WHY = " (episode seeds seed·10^6 + i must fit the simulators' 32-bit seeds)"
+
+
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python -m collect", epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    try:
+        collect(argv)
+    except KeyboardInterrupt:
+        sys.exit("collect: interrupted (episodes written so far are complete files; no meta.json yet)")
+    except Exception as e:  # one line, not a traceback; DPWM_DEBUG=1 shows it
+        if os.environ.get("DPWM_DEBUG"):
+            raise
+        sys.exit(f"collect: error: {type(e).__name__}: {e} (DPWM_DEBUG=1 shows the traceback)")
+
+
+def collect(argv):
+    p = Parser(prog="python -m collect", epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="source", required=True)
     d = sub.add_parser("dmc", help="DeepMind Control physics states")
     d.add_argument("--task", required=True, help="cheetah-run, humanoid-walk, hopper-hop, walker-run")
     d.add_argument("--policy", default="random", choices=["random", "ou", "planner", "intermix"])
-    d.add_argument("--max-steps", type=int, default=None, help="cut episodes short (tests)")
+    steps = bounded(1, 1_000_000)
+    d.add_argument("--max-steps", type=steps, default=None, help="cut episodes short (tests)")
     g = sub.add_parser("pong", help="ALE Pong frames, chase-ball heuristic")
-    g.add_argument("--max-steps", type=int, default=2000, help="steps per episode at most")
+    g.add_argument("--max-steps", type=steps, default=2000, help="steps per episode at most")
+    episodes = bounded(1, 500_000)
     for s in (d, g):
-        s.add_argument("--episodes", type=int, default=100, help="training episodes")
-        s.add_argument("--eval-episodes", type=int, default=None, help="evaluation episodes (default: episodes/10, at least 1)")
-        s.add_argument("--seed", type=int, default=0)
+        s.add_argument("--episodes", type=episodes, default=100, help="training episodes")
+        s.add_argument("--eval-episodes", type=episodes, default=None, help="evaluation episodes (default: episodes/10, at least 1)")
+        s.add_argument("--seed", type=bounded(0, MAX_SEED, SEED_WHY), default=0, help=f"0..={MAX_SEED}")
         s.add_argument("--out", required=True)
     args = p.parse_args(argv)
     n_eval = args.eval_episodes if args.eval_episodes is not None else max(1, args.episodes // 10)

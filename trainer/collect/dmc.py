@@ -15,8 +15,23 @@ INTERMIX = {"segment_start_prob": 0.01, "segment_len_min": 10, "segment_len_max"
 OU = {"theta": 0.15, "sigma": 0.3}
 
 
+class _SettotalmassFilter:
+    """Drops absl's one warning per loaded hopper that MuJoCo deprecates the `settotalmass`
+    attribute of dm_control's model file: it says nothing about the data, once per episode."""
+
+    @staticmethod
+    def filter(record):
+        return "settotalmass" not in record.getMessage()
+
+
 def load(task, seed):
+    import logging
+
     from dm_control import suite
+
+    absl = logging.getLogger("absl")
+    if not any(isinstance(f, _SettotalmassFilter) for f in absl.filters):
+        absl.addFilter(_SettotalmassFilter())
 
     if task not in TASKS:
         raise SystemExit(f"unknown task '{task}' (known: {', '.join(TASKS)})")

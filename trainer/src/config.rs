@@ -137,39 +137,58 @@ impl EvalConfig {
     }
 }
 
+/// `value` in `lo..=hi`, else an error naming the setting.
+fn within(name: &str, value: u64, lo: u64, hi: u64) -> Result<()> {
+    match (lo..=hi).contains(&value) {
+        true => Ok(()),
+        false => bail!("{name} = {value} is outside {lo}..={hi}"),
+    }
+}
+
 impl RunConfig {
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read config {}", path.display()))?;
-        let c: Self =
-            toml::from_str(&text).with_context(|| format!("config {}", path.display()))?;
+        Self::parse(&text).with_context(|| format!("config {}", path.display()))
+    }
+
+    /// Parses and checks a config's TOML text.
+    pub fn parse(text: &str) -> Result<Self> {
+        let c: Self = toml::from_str(text)?;
         c.check()?;
         Ok(c)
     }
 
+    /// Every numeric setting within its bounds (docs/reliability.md), named when it is not.
     fn check(&self) -> Result<()> {
-        let t = &self.train;
-        if !(1..=256).contains(&t.prefix_targets) {
+        let (t, e) = (&self.train, &self.eval);
+        let k = dpwm::MAX_HORIZON as u64;
+        within("train.prefix_targets", t.prefix_targets as u64, 1, 256)?;
+        within("train.k_max", t.k_max as u64, 1, k)?;
+        within("train.batch", t.batch as u64, 1, 65_536)?;
+        within("train.steps", t.steps, 1, 1_000_000_000)?;
+        within("train.warmup", t.warmup, 0, t.steps)?;
+        within("train.checkpoint_every", t.checkpoint_every, 1, u64::MAX)?;
+        within("train.buckets", t.buckets as u64, 1, 64)?;
+        within("train.shards", t.shards as u64, 1, 64)?;
+        if !(t.lr > 0.0 && t.lr <= 1.0 && t.lr_min >= 0.0 && t.lr_min <= t.lr) {
             bail!(
-                "train.prefix_targets must be in 1..=256 (got {})",
-                t.prefix_targets
+                "train.lr must be in (0, 1] and train.lr_min in [0, lr] (got {} and {})",
+                t.lr,
+                t.lr_min
             );
         }
-        if t.k_max < 1 {
-            bail!("train.k_max must be at least 1 (got {})", t.k_max);
+        if !(t.clip.is_finite() && t.clip > 0.0) {
+            bail!("train.clip must be positive and finite (got {})", t.clip);
         }
-        if t.batch == 0 || t.steps == 0 {
-            bail!("train.batch and train.steps must be positive");
+        if e.horizons.is_empty() {
+            bail!("eval.horizons must name at least one horizon");
         }
-        if !(t.lr > 0.0 && t.lr_min >= 0.0 && t.lr_min <= t.lr) {
-            bail!("train.lr must be positive and train.lr_min in [0, lr]");
+        for h in e.horizons.iter().chain(&e.curve) {
+            within("eval horizon", *h as u64, 1, k)?;
         }
-        if self.eval.horizons.is_empty()
-            || self.eval.horizons.contains(&0)
-            || self.eval.windows == 0
-        {
-            bail!("eval.horizons must be positive horizons and eval.windows positive");
-        }
+        within("eval.windows", e.windows as u64, 1, 1_000_000)?;
+        within("eval.batch", e.batch as u64, 1, 65_536)?;
         if self.model.kind == "one_step" && t.k_max != 1 {
             bail!(
                 "train.k_max must be 1 for the one-step model (got {}): it is trained on Eq. 1_step_loss",

@@ -110,6 +110,8 @@ impl Dataset {
                 meta_path.display()
             ),
         };
+        dpwm::config::check_spaces(obs_space, action_space)
+            .with_context(|| format!("{}", meta_path.display()))?;
         let read = |eps: &[EpisodeMeta]| {
             eps.iter()
                 .map(|e| read_episode(dir, e, obs_space, action_space))
@@ -178,6 +180,9 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// Most steps an episode may have (an ALE or DeepMind Control episode has a few thousand).
+const MAX_EPISODE_STEPS: usize = 10_000_000;
+
 fn read_episode(
     dir: &Path,
     e: &EpisodeMeta,
@@ -186,6 +191,12 @@ fn read_episode(
 ) -> Result<Episode> {
     let path = dir.join(&e.file);
     let name = path.display().to_string();
+    if !(1..=MAX_EPISODE_STEPS).contains(&e.steps) {
+        bail!(
+            "episode {name}: {} steps is outside 1..={MAX_EPISODE_STEPS}",
+            e.steps
+        );
+    }
     let bytes = std::fs::read(&path).with_context(|| format!("episode {name}: cannot read"))?;
     let sha = hex(&Sha256::digest(&bytes));
     if sha != e.sha256 {
@@ -256,8 +267,11 @@ fn raw(
     if file.order() != npyz::Order::C {
         bail!("episode {name}: '{key}' is stored in Fortran order, expected C order");
     }
-    let mut v = Vec::with_capacity(bytes);
-    std::io::Read::read_to_end(&mut file.into_inner(), &mut v)
+    // No more than the shape's bytes are read (and one more, to see that there is no more): a
+    // header may claim any shape, the data decides what is allocated.
+    let mut v = Vec::new();
+    let mut data = std::io::Read::take(file.into_inner(), bytes as u64 + 1);
+    std::io::Read::read_to_end(&mut data, &mut v)
         .with_context(|| format!("episode {name}: '{key}' data is unreadable (truncated?)"))?;
     if v.len() != bytes {
         bail!(

@@ -53,10 +53,9 @@ pub fn export(
         .get(episode)
         .with_context(|| format!("no evaluation episode {episode}"))?;
     ensure!(
-        start + steps <= ep.steps,
-        "episode {episode} has {} steps, the slice needs {}",
-        ep.steps,
-        start + steps
+        steps >= 1 && start.checked_add(steps).is_some_and(|end| end <= ep.steps),
+        "episode {episode} has {} steps: no slice of {steps} steps from step {start}",
+        ep.steps
     );
     let Frames::U8(all) = &ep.obs else {
         bail!("frames must be stored as bytes")

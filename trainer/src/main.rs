@@ -1,6 +1,7 @@
 //! `dpwm`: collect data, train, evaluate and compare world models (see the README).
 
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
@@ -81,6 +82,7 @@ enum Command {
     },
     /// One Markdown table and one plot for several runs.
     Report {
+        #[arg(required = true)]
         runs: Vec<PathBuf>,
         #[arg(long, value_delimiter = ',', default_value = "1,16,100,200")]
         horizons: Vec<usize>,
@@ -96,8 +98,47 @@ enum Command {
     },
 }
 
-fn main() -> Result<()> {
-    match Cli::parse().command {
+/// Every failure is one line on stderr naming the problem (clap's usage text and anyhow's chain
+/// of causes folded into it) and exit status 1; `--help` and `--version` print as usual.
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            let text = e.render().to_string();
+            let problem = text.split("\n\nUsage:").next().unwrap_or(&text);
+            let problem = problem.replace("For more information, try '--help'.", "");
+            eprintln!("{} (see dpwm --help)", one_line(&problem));
+            return ExitCode::FAILURE;
+        }
+    };
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&format!("{e:#}")));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `text` with its lines joined by single spaces.
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Horizons each in `1..=MAX_HORIZON`, and a positive window count.
+fn check_eval_args(horizons: &[usize], windows: usize) -> Result<()> {
+    if let Some(k) = horizons.iter().find(|&&k| k == 0 || k > dpwm::MAX_HORIZON) {
+        bail!("--horizons: {k} is outside 1..={}", dpwm::MAX_HORIZON);
+    }
+    if !(1..=1_000_000).contains(&windows) {
+        bail!("--windows: {windows} is outside 1..=1000000");
+    }
+    Ok(())
+}
+
+fn run(command: Command) -> Result<()> {
+    match command {
         Command::Collect { args } => {
             python::check()?;
             let out_at = args
@@ -112,8 +153,11 @@ fn main() -> Result<()> {
                 .map(|(_, a)| a.as_str())
                 .collect();
             let status = python::collect_command(&rest, &out)?.status()?;
-            if !status.success() {
-                bail!("the collector failed ({status})");
+            match (status.success(), status.code()) {
+                (true, _) => {}
+                // The collector said what failed, in one line of its own.
+                (false, Some(code)) => std::process::exit(code),
+                (false, None) => bail!("the collector was killed ({status})"),
             }
         }
         Command::Train {
@@ -160,6 +204,7 @@ fn main() -> Result<()> {
             out,
             name,
         } => {
+            check_eval_args(&horizons, windows)?;
             let model = Model::load(&weights, &Device::flex())?;
             let data = Dataset::load(&data)?;
             data.check_fits(model.config(), &format!("{}: config", weights.display()))?;
@@ -184,6 +229,7 @@ fn main() -> Result<()> {
             horizons,
             out,
         } => {
+            check_eval_args(&horizons, 1)?;
             let results = report::load(&runs)?;
             let stem =
                 out.unwrap_or_else(|| runs[0].parent().unwrap_or(Path::new(".")).join("report"));

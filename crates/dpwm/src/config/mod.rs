@@ -90,22 +90,7 @@ impl ModelConfig {
     /// Rejects sizes the modules cannot be built with, and any value outside its documented
     /// bounds (docs/reliability.md), before any tensor is allocated.
     pub fn validate(&self) -> Result<()> {
-        match self.obs() {
-            ObsSpace::State { dim } => width("obs_space.dim", dim)?,
-            ObsSpace::Pixels {
-                channels,
-                height,
-                width,
-            } => {
-                within("obs_space.channels", channels, 1, 4)?;
-                within("obs_space.height", height, 1, 512)?;
-                within("obs_space.width", width, 1, 512)?;
-            }
-        }
-        match self.actions() {
-            ActionSpace::Continuous { dim } => within("action_space.dim", dim, 1, 256)?,
-            ActionSpace::Discrete { n } => within("action_space.n", n, 1, 256)?,
-        }
+        check_spaces(self.obs(), self.actions())?;
         match self {
             ModelConfig::Dpwm(c) => c.validate(),
             ModelConfig::OneStep(c) => c.validate(),
@@ -113,4 +98,26 @@ impl ModelConfig {
             ModelConfig::Mosim(c) => c.validate(),
         }
     }
+}
+
+/// The spaces within their bounds (docs/reliability.md): a state of at most `MAX_WIDTH` values,
+/// frames of at most 4 × 512 × 512, at most 256 action dimensions or discrete actions.
+pub fn check_spaces(obs: ObsSpace, actions: ActionSpace) -> Result<()> {
+    match obs {
+        ObsSpace::State { dim } => width("obs_space.dim", dim)?,
+        ObsSpace::Pixels {
+            channels,
+            height,
+            width,
+        } => {
+            within("obs_space.channels", channels, 1, 4)?;
+            within("obs_space.height", height, 1, 512)?;
+            within("obs_space.width", width, 1, 512)?;
+        }
+    }
+    match actions {
+        ActionSpace::Continuous { dim } => within("action_space.dim", dim, 1, 256)?,
+        ActionSpace::Discrete { n } => within("action_space.n", n, 1, 256)?,
+    }
+    Ok(())
 }
