@@ -104,6 +104,12 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprintln!(
+                "error: dpwm needs a subcommand: collect, data, train, eval, episode, report or repro (see dpwm --help)"
+            );
+            return ExitCode::FAILURE;
+        }
         Err(e) => {
             let text = e.render().to_string();
             let problem = text.split("\n\nUsage:").next().unwrap_or(&text);

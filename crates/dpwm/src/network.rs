@@ -51,6 +51,12 @@ impl Network {
         }
     }
 
+    /// The number of parameters `config` builds, counted without allocating any; an error where
+    /// [`Network::new`] would refuse it.
+    pub fn parameters(config: &ModelConfig, device: &Device) -> Result<usize> {
+        Ok(Self::build(config, device)?.num_params())
+    }
+
     fn inner(&self) -> &dyn WorldModel {
         match self {
             Network::Dpwm(m) => m,
