@@ -380,6 +380,11 @@ fn mutated_inputs_load_or_give_a_named_error_within_bounds() {
         );
         *counts.entry(label).or_default() += 1;
         *time.entry(kind).or_default() += seconds;
+        if (i + 1) % 250_000 == 0 {
+            let rate = (i + 1) as f64 / clock.elapsed().as_secs_f64();
+            let eta = (cases - i - 1) as f64 / rate;
+            eprintln!("fuzz: {}/{cases} cases, {rate:.0}/s, ETA {eta:.0} s", i + 1);
+        }
     }
     let seconds = clock.elapsed().as_secs_f64();
     println!(
