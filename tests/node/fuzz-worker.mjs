@@ -40,7 +40,7 @@ function call(name, method, args) {
 function hostile(name, kind) {
   const f = fixtures[name];
   const good = kind === "obs" ? f.io.obs : actionsOf(name, 1 + int(20));
-  const K = pick([0, 1, 7, 361, 362, 1000, 1001, 65536, 1e6]);
+  const K = pick([0, 1, 7, 180, 181, 1000, 1001, 16385, 1e6]);
   switch (int(16)) {
     case 0: return pick([undefined, null, 0, -1, NaN, "abc", true, {}, [], [1, 2], Symbol.iterator, () => 1, 10n]);
     case 1: return good.subarray(0, int(good.length));
@@ -62,7 +62,7 @@ function hostile(name, kind) {
 }
 
 function sequences(name) {
-  const n = pick([0, 1, 2, 5, 100, 70000]);
+  const n = pick([0, 1, 2, 5, 100, 4097, 70000]);
   const list = Array.from({ length: Math.min(n, 70000) }, () => (uniform() < 0.9 ? actionsOf(name, 1 + int(30)) : hostile(name, "actions")));
   if (uniform() < 0.1) Object.defineProperty(list, 0, { get() { throw new Error("item getter"); } });
   if (uniform() < 0.05) return new Proxy(list, { get(t, k) { if (k === "length") throw new Error("trap"); return t[k]; } });

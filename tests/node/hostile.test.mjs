@@ -74,10 +74,11 @@ test("a throwing getter is an error, and the model stays usable and freeable", (
 
 test("huge requests are refused at once, naming the limit", () => {
   const t0 = performance.now();
-  rejects(() => model.predictBatch(obs, Array(1e6).fill(a7)), /sequences: 1000000 elements are more than the 65536 one call may take/);
-  rejects(() => model.predictBatch(obs, Array(20000).fill(a7)), /action steps \(sequences × K\): 65541 is more than the 65536 one call may ask for; split the call/);
-  rejects(() => pong.predictPrefixes(frame, new Uint8Array(1000)), /action steps \(sequences × longest K\): 500500 is more than the 65536/);
-  rejects(() => pong.predictPrefixes(frame, new Uint8Array(300)), /predicted observation values: 23040000 is more than the 16777216/);
+  rejects(() => model.predictBatch(obs, Array(1e6).fill(a7)), /sequences: 1000000 elements are more than the 4096 one call may take; split the call/);
+  rejects(() => model.predictBatch(obs, Array(4097).fill(a7.subarray(0, 6))), /sequences: 4097 elements are more than the 4096 one call may take; split the call/);
+  rejects(() => model.predictBatch(obs, Array(3000).fill(a7)), /action steps \(sequences × K\): 16387 is more than the 16384 one call may ask for/);
+  rejects(() => pong.predictPrefixes(frame, new Uint8Array(1000)), /action steps \(sequences × longest K\): 500500 is more than the 16384/);
+  rejects(() => pong.predictBatch(frame, Array(300).fill(new Uint8Array(1))), /predicted observation values: 23040000 is more than the 16777216/);
   assert.ok(performance.now() - t0 < 2000, `${performance.now() - t0} ms`);
 });
 

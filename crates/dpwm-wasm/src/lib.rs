@@ -4,7 +4,7 @@
 
 use burn::module::Module;
 use burn::tensor::Device;
-use dpwm::model::{MAX_CALL_STEPS, MAX_CALL_VALUES};
+use dpwm::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_CALL_VALUES};
 use dpwm::weights::MAX_FILE_BYTES;
 use dpwm::{ActionSpace, MAX_HORIZON, Model, ObsSpace, Observation};
 use js_sys::{Float32Array, Uint8ClampedArray};
@@ -249,7 +249,7 @@ impl WorldModel {
     /// values together within what one call may ask for.
     fn sequences(&self, list: &JsValue) -> Result<Option<Vec<Vec<f32>>>, JsError> {
         let space = self.model.config().actions();
-        let Some(items) = js::items(list, "sequences", MAX_CALL_STEPS)? else {
+        let Some(items) = js::items(list, "sequences", MAX_CALL_QUERIES)? else {
             return Ok(None);
         };
         let mut total = 0;

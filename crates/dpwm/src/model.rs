@@ -18,9 +18,12 @@ use crate::world_model::WorldModel;
 pub const MAX_HORIZON: usize = 1000;
 
 /// Most action steps one call may ask for: sequences × their padded length (`B × max K`), or for
-/// [`Model::predict_prefixes`] the prefixes' lengths summed (`T (T + 1) / 2`, so `T ≤ 361`).
-/// Bounds a call's time and memory.
-pub const MAX_CALL_STEPS: usize = 1 << 16;
+/// [`Model::predict_prefixes`] the prefixes' lengths summed (`T (T + 1) / 2`, so `T ≤ 180`).
+/// Bounds a call's time (docs/reliability.md measures the largest calls).
+pub const MAX_CALL_STEPS: usize = 1 << 14;
+
+/// Most predictions one call may ask for (`B`, or `T` prefixes). Bounds a call's memory.
+pub const MAX_CALL_QUERIES: usize = 1 << 12;
 
 /// Most observation values one call may take or return (2^24: 64 MiB of f32, 218 Pong frames).
 /// Bounds a call's memory.
@@ -198,6 +201,7 @@ impl Model {
             true => (longest, longest * (longest + 1) / 2),
             false => (actions.len(), actions.len() * longest),
         };
+        check_work("predictions", queries, MAX_CALL_QUERIES)?;
         check_work(
             "action steps (sequences × longest K)",
             steps,

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use common::*;
-use dpwm::model::{MAX_CALL_STEPS, MAX_CALL_VALUES};
+use dpwm::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_CALL_VALUES};
 use dpwm::rng::Rng;
 use dpwm::{Error, Model, Observation};
 use safetensors::{SafeTensors, tensor::TensorView};
@@ -38,7 +38,15 @@ fn config_values_outside_their_bounds_are_refused_by_name() {
     let file = |kind, env| model(kind, "cpu-small", env, 1).to_bytes().unwrap();
     let (state, pixel) = (file("dpwm", "cheetah-run"), file("dpwm", "pong"));
     let (adm, mosim) = (file("adm", "cheetah-run"), file("mosim", "cheetah-run"));
-    let cases: [(&[u8], &str, Value, &str); 14] = [
+    let humanoid = file("mosim", "humanoid-walk");
+    let cases: [(&[u8], &str, Value, &str); 15] = [
+        // Found by trainer/tests/fuzz.rs: a humanoid's free joint switched off.
+        (
+            &humanoid,
+            "/config/free_joint",
+            false.into(),
+            "without a free joint nq must equal nv",
+        ),
         (
             &pixel,
             "/config/pixel_codec/groups",
@@ -148,27 +156,36 @@ fn one_call_does_bounded_work() {
     let m = model("dpwm", "cpu-small", "cheetah-run", 2);
     let obs = vec![0.1f32; 18];
     let one = vec![0.5f32; 6];
-    let too_many: Vec<&[f32]> = vec![&one; MAX_CALL_STEPS + 1];
     let work = |r: dpwm::Result<Vec<f32>>| match r {
         Err(Error::TooMuchWork { what, got, max }) => (what, got, max),
         other => panic!("expected a work limit, got {other:?}"),
     };
     let encoded = m.encode(&obs).unwrap();
+    let too_many: Vec<&[f32]> = vec![&one; MAX_CALL_QUERIES + 1];
     let (what, got, max) = work(m.predict_encoded(&encoded, &too_many));
-    assert_eq!((got, max), (MAX_CALL_STEPS + 1, MAX_CALL_STEPS), "{what}");
-    // Ragged sequences count padded: one of 1000 steps and 65 of one are 66 000 steps.
+    assert_eq!(
+        (what.as_str(), got, max),
+        ("predictions", MAX_CALL_QUERIES + 1, MAX_CALL_QUERIES)
+    );
+    assert_eq!(
+        m.predict_encoded(&encoded, &too_many[1..]).unwrap().len(),
+        MAX_CALL_QUERIES * 18
+    );
+    // Ragged sequences count padded: one of 1000 steps and 16 of one are 17 000 steps.
     let long = vec![0.5f32; 1000 * 6];
-    let mut ragged: Vec<&[f32]> = vec![&one; 65];
+    let mut ragged: Vec<&[f32]> = vec![&one; 16];
     ragged.push(&long);
-    assert_eq!(work(m.predict_encoded(&encoded, &ragged)).1, 66 * 1000);
-    // Prefixes count their summed lengths: T = 361 fits, 362 does not.
+    let (what, got, max) = work(m.predict_encoded(&encoded, &ragged));
+    assert_eq!((got, max), (17 * 1000, MAX_CALL_STEPS), "{what}");
+    // Prefixes count their summed lengths: T = 180 fits, 181 does not.
     let prefix = |t: usize| m.predict_prefixes(&obs, &vec![0.5f32; t * 6]);
-    assert_eq!(work(prefix(362)).1, 362 * 363 / 2);
-    assert_eq!(prefix(361).unwrap().len(), 361 * 18);
+    assert_eq!(work(prefix(181)).1, 181 * 182 / 2);
+    assert_eq!(prefix(180).unwrap().len(), 180 * 18);
     // Frames: at most MAX_CALL_VALUES predicted values (218 Pong frames).
     let pong = model("dpwm", "cpu-small", "pong", 2);
-    let frame = vec![0.0f32; 3 * 160 * 160];
-    let (what, got, _) = work(pong.predict_prefixes(&frame, &vec![1.0; 219]));
+    let s0 = pong.encode(&vec![0.0f32; 3 * 160 * 160]).unwrap();
+    let step = [1.0f32];
+    let (what, got, _) = work(pong.predict_encoded(&s0, &vec![&step[..]; 219]));
     assert_eq!(
         (what.as_str(), got),
         ("predicted observation values", 219 * 76800)

@@ -203,6 +203,12 @@ impl MoSimConfig {
         if self.free_joint && (self.nq != self.nv + 1 || self.nq < 7) {
             return bad("a free joint needs nq = nv + 1 ≥ 7".into());
         }
+        if !self.free_joint && self.nq != self.nv {
+            return bad(format!(
+                "without a free joint nq must equal nv (got nq {}, nv {})",
+                self.nq, self.nv
+            ));
+        }
         // A control step of at most a second, in at most 64 RK4 steps: bounded work per step
         // and a step the physical prior can integrate.
         within("dt", self.dt, 1e-6, 1.0)?;
