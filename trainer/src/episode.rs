@@ -65,11 +65,12 @@ pub fn export(
     let actions = &ep.actions[start..start + steps];
 
     // Frame t is predict(o_0, a_{0:t}); 16 prefixes per call stay within a call's limits.
-    let o0 = model.encode(&model.observation(dpwm::Observation::U8(&frames[..n]))?)?;
+    let o0 = model.observation(dpwm::Observation::U8(&frames[..n]))?;
+    let s0 = model.encode(&o0)?;
     let mut pred = vec![];
     for chunk in (1..=steps).collect::<Vec<_>>().chunks(16) {
         let seqs: Vec<&[f32]> = chunk.iter().map(|&t| &actions[..t]).collect();
-        pred.extend(model.frames_rgba(&model.predict_encoded(&o0, &seqs)?)?);
+        pred.extend(model.frames_rgba(&model.predict_encoded(&s0, &seqs)?)?);
     }
     let mse = |t: usize, rgba: &[u8]| -> f64 {
         let truth = &frames[t * n..(t + 1) * n];
