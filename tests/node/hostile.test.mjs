@@ -2,7 +2,7 @@
 // answered correctly; none traps, hangs, leaks the model's borrow or returns NaN.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { WorldModel } from "./setup.mjs";
+import { memory, WorldModel } from "./setup.mjs";
 import { fixture, withMetadata } from "./fixtures.mjs";
 
 const state = await fixture("state-dpwm");
@@ -70,6 +70,23 @@ test("a throwing getter is an error, and the model stays usable and freeable", (
   rejects(() => m.predictBatch(obs, proxy), /sequences: reading it threw 'trap'/);
   assert.deepEqual(m.predict(obs, a7), model.predict(obs, a7));
   m.free();
+});
+
+test("errors keep nothing: 300 throwing getters and refused calls leave wasm memory as it was", () => {
+  const seqs = Array(64).fill(a7);
+  Object.defineProperty(seqs, 63, { get() { throw new Error("boom"); } });
+  const calls = () => {
+    for (let i = 0; i < 100; i++) {
+      assert.throws(() => model.predictBatch(obs, seqs));
+      assert.throws(() => model.predictBatch(obs, [a7, a7, new Float32Array([NaN, ...a7.subarray(1)])]));
+      assert.throws(() => pong.predictBatch(frame, Array(300).fill(new Uint8Array(1))));
+    }
+  };
+  calls();
+  const before = memory.buffer.byteLength;
+  calls();
+  calls();
+  assert.equal(memory.buffer.byteLength, before);
 });
 
 test("huge requests are refused at once, naming the limit", () => {

@@ -2,5 +2,7 @@
 import { readFile } from "node:fs/promises";
 import init, { WorldModel } from "dpwm";
 
-await init({ module_or_path: await readFile(new URL(import.meta.resolve("dpwm/dpwm_bg.wasm"))) });
+const wasm = await init({ module_or_path: await readFile(new URL(import.meta.resolve("dpwm/dpwm_bg.wasm"))) });
+/** The module's linear memory (its size shows what calls keep). */
+export const memory = wasm.memory;
 export { WorldModel };

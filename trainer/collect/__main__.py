@@ -25,7 +25,7 @@ def require(*modules):
     if missing:
         here = os.path.dirname(__file__)
         sys.exit(
-            f"missing Python package(s): {', '.join(missing)}\n"
+            f"collect: error: missing Python package(s): {', '.join(missing)}; "
             f"install them with: pip install -r {os.path.join(here, 'requirements.txt')}"
         )
 
