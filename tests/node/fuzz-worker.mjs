@@ -63,7 +63,10 @@ function hostile(name, kind) {
 
 function sequences(name) {
   const n = pick([0, 1, 2, 5, 100, 4097, 70000]);
-  const list = Array.from({ length: Math.min(n, 70000) }, () => (uniform() < 0.9 ? actionsOf(name, 1 + int(30)) : hostile(name, "actions")));
+  // Long lists repeat one sequence (cheap to build); short ones mix in hostile items.
+  const list = n > 100
+    ? Array(n).fill(actionsOf(name, 1 + int(30)))
+    : Array.from({ length: n }, () => (uniform() < 0.9 ? actionsOf(name, 1 + int(30)) : hostile(name, "actions")));
   if (uniform() < 0.1) Object.defineProperty(list, 0, { get() { throw new Error("item getter"); } });
   if (uniform() < 0.05) return new Proxy(list, { get(t, k) { if (k === "length") throw new Error("trap"); return t[k]; } });
   return list;

@@ -2,12 +2,12 @@
 // lengths, NaN/Inf and ±3e38, out-of-range actions, K from 0 to 10^6, ragged and huge batches,
 // lying or throwing lengths, Proxies, freed encodings, mutated weights files. It fails on any
 // trap, any call that runs over 5 s, and NaN from finite inputs; it prints the outcome counts.
-// DPWM_NODE_FUZZ_CASES (default 1500) and DPWM_NODE_FUZZ_SEED (default 0) set the run.
+// DPWM_NODE_FUZZ_CASES (default 5000) and DPWM_NODE_FUZZ_SEED (default 0) set the run.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { Worker } from "node:worker_threads";
 
-const cases = Number(process.env.DPWM_NODE_FUZZ_CASES ?? 1500);
+const cases = Number(process.env.DPWM_NODE_FUZZ_CASES ?? 5000);
 const seed = Number(process.env.DPWM_NODE_FUZZ_SEED ?? 0);
 const HANG_MS = 5000;
 
@@ -23,7 +23,8 @@ test(`${cases} hostile calls: no trap, no hang over ${HANG_MS / 1000} s, no NaN 
     };
     arm();
     worker.on("message", (m) => {
-      if (m.type === "start") { current = m; arm(); }
+      arm(); // each call, and the building of the next one's arguments, gets HANG_MS
+      if (m.type === "start") current = m;
       if (m.type === "done") counts.set(m.outcome, (counts.get(m.outcome) ?? 0) + 1);
       if (m.type === "fail") resolve({ failure: `case ${m.i}: ${m.why}` });
       if (m.type === "end") resolve({});
