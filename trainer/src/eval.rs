@@ -2,13 +2,14 @@
 //! normalized space (Tab. 2), or on `[0, 1]` pixels (Tab. 5).
 
 use anyhow::Result;
-use dpwm::{Model, Normalizer, WorldModel};
+use dpwm::{Model, Normalizer, ObsSpace, WorldModel};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::EvalConfig;
 use crate::data::Dataset;
+use crate::object_scores::{ObjectScores, compare_frames, stats};
 use crate::windows::{Window, batch, eval_windows, observation};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -28,6 +29,9 @@ pub struct HorizonScore {
     pub mean_mse_raw: f64,
     #[serde(default)]
     pub mean_mse_normalized: f64,
+    /// Pong's object metrics (frames only): what a blur cannot pass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objects: Option<ObjectScores>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -115,6 +119,8 @@ fn score(
     let d = data.obs_len();
     let identity = Normalizer::identity(d);
     let normalizer = model.meta.normalizer.as_ref().unwrap_or(&identity);
+    // Frames: the objects of the model's, copy o_t's and mean o's predictions against the truth.
+    let mut objects = [vec![], vec![], vec![]];
     for part in windows.chunks(chunk.max(1)) {
         let b = batch(
             &data.eval,
@@ -138,6 +144,16 @@ fn score(
             let (mr, mn) = errors(mean_obs, t, &normalizer.std);
             mean_raw += mr;
             mean_norm += mn;
+            if let ObsSpace::Pixels {
+                channels,
+                height,
+                width,
+            } = data.obs_space
+            {
+                for (list, p) in objects.iter_mut().zip([p, o, mean_obs]) {
+                    list.push(compare_frames(p, t, channels, height, width));
+                }
+            }
             if p.iter().any(|v| !v.is_finite()) {
                 bad += 1;
                 continue;
@@ -160,5 +176,9 @@ fn score(
         copy_mse_normalized: mean(copy_norm, n + bad),
         mean_mse_raw: mean(mean_raw, n + bad),
         mean_mse_normalized: mean(mean_norm, n + bad),
+        objects: matches!(data.obs_space, ObsSpace::Pixels { .. }).then(|| {
+            let [model, copy, mean] = objects.map(|c| stats(&c));
+            ObjectScores { model, copy, mean }
+        }),
     }
 }

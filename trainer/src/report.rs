@@ -9,6 +9,7 @@ use anyhow::{Context, Result, bail};
 use plotters::prelude::*;
 
 use crate::eval::{EvalResult, HorizonScore};
+use crate::object_scores::{ObjectScores, ObjectStats};
 
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
@@ -77,7 +78,45 @@ pub fn table(results: &[EvalResult], horizons: &[usize]) -> String {
             let _ = writeln!(s, "| {k} | {} | {copy} | {mean} |", row.join(" | "));
         }
     }
+    if pixels {
+        objects_table(&mut s, results, &names, horizons);
+    }
     s
+}
+
+/// Pong's objects per horizon: agent paddle `|Δy|` median / p90 and IoU, the opponent's `|Δy|`
+/// median, the ball drawn within 4 px.
+fn objects_table(s: &mut String, results: &[EvalResult], names: &[String], horizons: &[usize]) {
+    let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
+    let _ = writeln!(
+        s,
+        "\n**{env}: objects** (agent paddle |Δy| median / p90 in px and row IoU; opponent |Δy| median; ball drawn within 4 px of the truth's; by colour, `dpwm::objects`)\n"
+    );
+    let _ = writeln!(s, "| K | {} | copy o_t | mean o |", names.join(" | "));
+    let _ = writeln!(s, "|---:|{}---:|---:|", "---:|".repeat(names.len()));
+    let cell = |o: &ObjectStats| {
+        format!(
+            "{:.1} / {:.1}, IoU {:.2}; opp. {:.1}; ball {:.0} %",
+            o.agent_dy_median,
+            o.agent_dy_p90,
+            o.agent_iou,
+            o.opponent_dy_median,
+            100.0 * o.ball_found
+        )
+    };
+    for &k in horizons {
+        let at = |r: &EvalResult| r.scores.iter().find(|x| x.k == k)?.objects.clone();
+        let row: Vec<String> = results
+            .iter()
+            .map(|r| at(r).map_or("–".into(), |o| cell(&o.model)))
+            .collect();
+        let first = results.first().and_then(at);
+        let refs = |f: fn(&ObjectScores) -> &ObjectStats| {
+            first.as_ref().map_or("–".into(), |o| cell(f(o)))
+        };
+        let (copy, mean) = (refs(|o| &o.copy), refs(|o| &o.mean));
+        let _ = writeln!(s, "| {k} | {} | {copy} | {mean} |", row.join(" | "));
+    }
 }
 
 /// A run's name in tables and legends: the last part of a path-like name

@@ -24,6 +24,7 @@ fn result(name: &str, env: &str, mse: &[(usize, f64)], copy: f64, mean: f64) -> 
                 copy_mse_normalized: copy,
                 mean_mse_raw: mean,
                 mean_mse_normalized: mean,
+                objects: None,
             })
             .collect(),
     }
@@ -77,4 +78,42 @@ fn the_plot_labels_a_log_axis_within_one_decade() {
     for ext in ["svg", "png"] {
         std::fs::remove_file(stem.with_extension(ext)).unwrap();
     }
+}
+
+#[test]
+fn object_metrics_summarize_misses_as_the_worst_and_render_for_pong() {
+    use dpwm::objects::{Comparison, PaddleError};
+    use dpwm_trainer::object_scores::{ObjectScores, stats};
+    let hit = |dy: f32, iou: f32, ball: Option<f32>| Comparison {
+        agent: Some(PaddleError { dy, iou }),
+        opponent: None,
+        ball,
+    };
+    // Ten windows: eight within 2 px, a smear (no paddle drawn: 160 px, IoU 0) and one at 9 px.
+    let mut c: Vec<Comparison> = (0..8)
+        .map(|i| hit(i as f32 / 4.0, 0.9, Some(1.0)))
+        .collect();
+    c.push(hit(160.0, 0.0, Some(f32::INFINITY)));
+    c.push(hit(9.0, 0.5, None));
+    let s = stats(&c);
+    assert_eq!(
+        (s.agent_windows, s.opponent_windows, s.ball_windows),
+        (10, 0, 9)
+    );
+    assert_eq!((s.agent_dy_median, s.agent_dy_p90), (1.0, 9.0));
+    assert!((s.agent_iou - (8.0 * 0.9 + 0.5) / 10.0).abs() < 1e-6);
+    assert!((s.ball_found - 8.0 / 9.0).abs() < 1e-9 && s.ball_error_median == 1.0);
+    assert!(s.opponent_dy_median.is_nan());
+    let mut r = result("pong-dpwm", "pong", &[(1, 3e-4)], 9e-4, 5e-4);
+    r.scores[0].objects = Some(ObjectScores {
+        model: s.clone(),
+        copy: s.clone(),
+        mean: s,
+    });
+    let t = report::table(&[r], &[1]);
+    assert!(t.contains("**pong: objects**"), "{t}");
+    assert!(
+        t.contains("| 1 | 1.0 / 9.0, IoU 0.77; opp. NaN; ball 89 % |"),
+        "{t}"
+    );
 }

@@ -27,6 +27,7 @@ pub mod init;
 pub mod input;
 pub mod model;
 pub mod network;
+pub mod objects;
 pub mod obs;
 pub mod observation;
 pub mod rng;

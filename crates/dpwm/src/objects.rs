@@ -1,0 +1,140 @@
+//! Pong's objects located by their colours in an RGB frame, and how far a predicted frame's
+//! objects are from the true frame's: metrics a blur cannot pass (pixel MSE can). A pixel
+//! counts for an object with weight `w`, its position on the line from the background colour to
+//! the object's colour, when it lies near that line; an object is the pixels with `w > ½`, so a
+//! smear (`w` below ½ everywhere) is no object at all.
+
+/// The background and the objects' colours in ALE Pong (RGB).
+pub const BACKGROUND: [u8; 3] = [144, 72, 17];
+pub const AGENT: [u8; 3] = [92, 186, 92];
+pub const OPPONENT: [u8; 3] = [213, 130, 74];
+pub const BALL: [u8; 3] = [236, 236, 236];
+/// The paddles' columns in the 160-wide crop (the agent's on the right).
+pub const AGENT_COLUMNS: std::ops::Range<usize> = 140..144;
+pub const OPPONENT_COLUMNS: std::ops::Range<usize> = 16..20;
+
+/// `w` of `pixel` for `colour`: its projection on background → colour, in `[0, 1]`, or 0 when
+/// the pixel lies farther from that line than a third of the colour's distance.
+pub fn weight(pixel: &[u8], colour: [u8; 3]) -> f32 {
+    let d: Vec<f32> = (0..3)
+        .map(|c| colour[c] as f32 - BACKGROUND[c] as f32)
+        .collect();
+    let p: Vec<f32> = (0..3)
+        .map(|c| pixel[c] as f32 - BACKGROUND[c] as f32)
+        .collect();
+    let dd: f32 = d.iter().map(|x| x * x).sum();
+    let w = (p.iter().zip(&d).map(|(a, b)| a * b).sum::<f32>() / dd).clamp(0.0, 1.0);
+    let off: f32 = p.iter().zip(&d).map(|(a, b)| (a - w * b).powi(2)).sum();
+    if off > dd / 9.0 { 0.0 } else { w }
+}
+
+/// A paddle: the rows where its mean weight over its columns exceeds ½.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Paddle {
+    pub rows: Vec<usize>,
+}
+
+impl Paddle {
+    /// The mean of its rows.
+    pub fn centre(&self) -> f32 {
+        self.rows.iter().sum::<usize>() as f32 / self.rows.len() as f32
+    }
+}
+
+/// The objects of one frame; `None` where an object has no pixel over ½.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Objects {
+    pub agent: Option<Paddle>,
+    pub opponent: Option<Paddle>,
+    /// The ball's centre `(row, column)`.
+    pub ball: Option<(f32, f32)>,
+}
+
+fn paddle(
+    rgb: &[u8],
+    width: usize,
+    columns: std::ops::Range<usize>,
+    colour: [u8; 3],
+) -> Option<Paddle> {
+    let height = rgb.len() / (3 * width);
+    let n = columns.len() as f32;
+    let rows: Vec<usize> = (0..height)
+        .filter(|&r| {
+            let w: f32 = columns
+                .clone()
+                .map(|c| weight(&rgb[(r * width + c) * 3..], colour))
+                .sum();
+            w / n > 0.5
+        })
+        .collect();
+    (!rows.is_empty()).then_some(Paddle { rows })
+}
+
+/// Locates the paddles and the ball in an `H×W×3` RGB frame.
+pub fn locate(rgb: &[u8], width: usize) -> Objects {
+    let (mut n, mut sum_r, mut sum_c) = (0usize, 0usize, 0usize);
+    for (i, px) in rgb.chunks_exact(3).enumerate() {
+        if weight(px, BALL) > 0.5 {
+            (n, sum_r, sum_c) = (n + 1, sum_r + i / width, sum_c + i % width);
+        }
+    }
+    Objects {
+        agent: paddle(rgb, width, AGENT_COLUMNS, AGENT),
+        opponent: paddle(rgb, width, OPPONENT_COLUMNS, OPPONENT),
+        ball: (n > 0).then(|| (sum_r as f32 / n as f32, sum_c as f32 / n as f32)),
+    }
+}
+
+/// A predicted paddle against the true one: `|Δy|` of the centres (the frame's height when the
+/// prediction has none) and the intersection over union of their rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PaddleError {
+    pub dy: f32,
+    pub iou: f32,
+}
+
+fn compare_paddle(
+    pred: &Option<Paddle>,
+    truth: &Option<Paddle>,
+    height: usize,
+) -> Option<PaddleError> {
+    let truth = truth.as_ref()?;
+    Some(match pred {
+        None => PaddleError {
+            dy: height as f32,
+            iou: 0.0,
+        },
+        Some(p) => {
+            let both = p.rows.iter().filter(|r| truth.rows.contains(r)).count();
+            let either = p.rows.len() + truth.rows.len() - both;
+            PaddleError {
+                dy: (p.centre() - truth.centre()).abs(),
+                iou: both as f32 / either as f32,
+            }
+        }
+    })
+}
+
+/// How far a predicted frame's objects are from the true frame's; each `None` where the true
+/// frame lacks the object (a paddle off screen, no ball in play).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comparison {
+    pub agent: Option<PaddleError>,
+    pub opponent: Option<PaddleError>,
+    /// The distance of the predicted ball from the true one (infinite when none is drawn).
+    pub ball: Option<f32>,
+}
+
+/// Compares two `H×W×3` RGB frames by their objects.
+pub fn compare(pred: &[u8], truth: &[u8], width: usize) -> Comparison {
+    let height = truth.len() / (3 * width);
+    let (p, t) = (locate(pred, width), locate(truth, width));
+    Comparison {
+        agent: compare_paddle(&p.agent, &t.agent, height),
+        opponent: compare_paddle(&p.opponent, &t.opponent, height),
+        ball: t.ball.map(|(r, c)| match p.ball {
+            Some((pr, pc)) => ((pr - r).powi(2) + (pc - c).powi(2)).sqrt(),
+            None => f32::INFINITY,
+        }),
+    }
+}

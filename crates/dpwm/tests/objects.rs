@@ -1,0 +1,93 @@
+//! Pong's object metrics on synthetic frames: exact objects are found, a blurred paddle or ball
+//! is not (a centred smear scores as badly as a missing object), a shifted one by its shift.
+
+use dpwm::objects::{AGENT, BACKGROUND, BALL, OPPONENT, compare, locate, weight};
+
+const W: usize = 160;
+
+fn frame() -> Vec<u8> {
+    BACKGROUND.repeat(W * W)
+}
+
+fn paint(f: &mut [u8], rows: std::ops::Range<usize>, cols: std::ops::Range<usize>, c: [u8; 3]) {
+    for r in rows {
+        for col in cols.clone() {
+            f[(r * W + col) * 3..][..3].copy_from_slice(&c);
+        }
+    }
+}
+
+/// A frame as the game draws it: paddles 16 rows tall, a 4×2 ball.
+fn scene(agent: usize, opponent: usize, ball: (usize, usize)) -> Vec<u8> {
+    let mut f = frame();
+    paint(&mut f, agent..agent + 16, 140..144, AGENT);
+    paint(&mut f, opponent..opponent + 16, 16..20, OPPONENT);
+    paint(&mut f, ball.0..ball.0 + 4, ball.1..ball.1 + 2, BALL);
+    f
+}
+
+/// `f` averaged over `radius` rows above and below (a vertical smear, as the demo model drew).
+fn smear(f: &[u8], radius: usize) -> Vec<u8> {
+    let mut out = f.to_vec();
+    for r in 0..W {
+        for c in 0..W {
+            for ch in 0..3 {
+                let rows = r.saturating_sub(radius)..(r + radius + 1).min(W);
+                let n = rows.len() as f32;
+                let sum: f32 = rows.map(|rr| f[(rr * W + c) * 3 + ch] as f32).sum();
+                out[(r * W + c) * 3 + ch] = (sum / n).round() as u8;
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn weights_follow_the_line_from_the_background_to_the_colour() {
+    assert_eq!(weight(&AGENT, AGENT), 1.0);
+    assert_eq!(weight(&BACKGROUND, AGENT), 0.0);
+    let half: Vec<u8> = (0..3)
+        .map(|c| ((AGENT[c] as u16 + BACKGROUND[c] as u16) / 2) as u8)
+        .collect();
+    assert!((weight(&half, AGENT) - 0.5).abs() < 0.02);
+    // The ball is not a paddle, nor a paddle the ball.
+    assert_eq!(weight(&BALL, AGENT), 0.0);
+    assert!(weight(&AGENT, BALL) < 0.5 && weight(&OPPONENT, BALL) < 0.5);
+}
+
+#[test]
+fn the_objects_of_a_drawn_frame_are_found_where_they_are() {
+    let o = locate(&scene(40, 100, (60, 70)), W);
+    assert_eq!(o.agent.as_ref().unwrap().rows, (40..56).collect::<Vec<_>>());
+    assert_eq!(o.agent.unwrap().centre(), 47.5);
+    assert_eq!(o.opponent.unwrap().centre(), 107.5);
+    assert_eq!(o.ball, Some((61.5, 70.5)));
+    let empty = locate(&frame(), W);
+    assert!(empty.agent.is_none() && empty.opponent.is_none() && empty.ball.is_none());
+}
+
+#[test]
+fn a_shift_scores_its_size_and_a_blur_scores_as_a_miss() {
+    let truth = scene(40, 100, (60, 70));
+    let same = compare(&truth, &truth, W);
+    let agent = same.agent.unwrap();
+    assert_eq!((agent.dy, agent.iou, same.ball), (0.0, 1.0, Some(0.0)));
+    // Shifted by 4 rows: |Δy| 4, IoU 12/20.
+    let shifted = compare(&scene(44, 100, (60, 73)), &truth, W);
+    assert_eq!(shifted.agent.unwrap().dy, 4.0);
+    assert!((shifted.agent.unwrap().iou - 0.6).abs() < 1e-6);
+    assert_eq!(shifted.ball, Some(3.0));
+    // A vertical smear over ±24 rows keeps the paddles' mean row but draws nothing over ½: no
+    // paddle, no ball — the frame's height as |Δy|, IoU 0 — though its pixel MSE is small.
+    let blurred = compare(&smear(&truth, 24), &truth, W);
+    let a = blurred.agent.unwrap();
+    assert_eq!((a.dy, a.iou), (160.0, 0.0));
+    assert_eq!(blurred.ball, Some(f32::INFINITY));
+    // A light blur (±2 rows) keeps weights over ½ on the paddle's rows: still the paddle.
+    let light = compare(&smear(&truth, 2), &truth, W).agent.unwrap();
+    assert!(light.dy <= 1.0 && light.iou >= 0.8, "{light:?}");
+    // No ball in the truth: nothing to score.
+    let mut no_ball = scene(40, 100, (60, 70));
+    paint(&mut no_ball, 60..64, 70..72, BACKGROUND);
+    assert_eq!(compare(&truth, &no_ball, W).ball, None);
+}
