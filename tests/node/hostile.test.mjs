@@ -114,6 +114,11 @@ test("encodings are tied to the exact weights, not to metadata", () => {
   rejects(() => other.predictEncoded(model.encode(obs), a7), /encoded by another model \(dpwm cheetah-run, seed 0, 0 steps, weights ([0-9a-f]{16})\), not this one \(dpwm cheetah-run, seed 0, 0 steps, weights (?!\1)[0-9a-f]{16}\)/);
 });
 
+test("predictBatch with the wrong number of observations says so in its words", () => {
+  const two = Float32Array.from([...obs, ...obs]);
+  rejects(() => model.predictBatch(two, [a7, a7, a7]), /^observations: expected 1 \(shared\) or one per action sequence \(3\), got 2$/);
+});
+
 test("pixel models take several frames back to back", () => {
   const two = new Uint8Array(2 * frame.length);
   two.set(frame);

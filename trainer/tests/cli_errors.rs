@@ -197,3 +197,31 @@ fn every_subcommand_refuses_bad_arguments_in_one_line() {
     }
     std::fs::remove_dir_all(root).unwrap();
 }
+
+/// The collectors print progress and one summary line, no library warnings: loading hopper used
+/// to log absl's `settotalmass` deprecation once per episode.
+#[test]
+fn collecting_hopper_prints_no_library_warnings() {
+    let out = tmp("hopper-quiet");
+    let status = Command::new(env!("CARGO_BIN_EXE_dpwm"))
+        .args([
+            "collect",
+            "dmc",
+            "--task",
+            "hopper-hop",
+            "--episodes",
+            "2",
+            "--eval-episodes",
+            "1",
+        ])
+        .args(["--max-steps", "3", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&status.stderr);
+    assert!(status.status.success(), "{err}");
+    assert!(
+        !err.contains("WARNING") && !err.contains("settotalmass"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(out).unwrap();
+}

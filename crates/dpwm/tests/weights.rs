@@ -115,7 +115,7 @@ fn malformed_files_are_refused_by_name() {
         &rewrite(&good, |t, _| {
             t.push(("extra.weight".into(), Dtype::F32, vec![2], vec![0; 8]))
         }),
-        "unexpected tensor 'extra.weight'",
+        "unexpected tensor 'extra.weight' (1 tensors this model does not have)",
     );
     assert_error(
         &rewrite(&good, |t, _| {
