@@ -60,12 +60,20 @@ export class WorldModel {
     readonly info: any;
 }
 
+/**
+ * Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
+ * (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
+ * the object. Frames as `height × width` RGB or RGBA bytes.
+ */
+export function compareObjects(pred: any, truth: any, height: number, width: number): any;
+
 export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembly.Module;
 
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
+    readonly compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
     readonly encodedobservation_length: (a: number) => number;
     readonly worldmodel_encode: (a: number, b: any) => [number, number, number];
     readonly worldmodel_fromBytes: (a: any) => [number, number, number];

@@ -150,6 +150,24 @@ export class WorldModel {
     }
 }
 if (Symbol.dispose) WorldModel.prototype[Symbol.dispose] = WorldModel.prototype.free;
+
+/**
+ * Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
+ * (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
+ * the object. Frames as `height × width` RGB or RGBA bytes.
+ * @param {any} pred
+ * @param {any} truth
+ * @param {number} height
+ * @param {number} width
+ * @returns {any}
+ */
+export function compareObjects(pred, truth, height, width) {
+    const ret = wasm.compareObjects(pred, truth, height, width);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
+}
 function __wbg_get_imports() {
     const import0 = {
         __proto__: null,

@@ -3,6 +3,7 @@
 export const memory: WebAssembly.Memory;
 export const __wbg_encodedobservation_free: (a: number, b: number) => void;
 export const __wbg_worldmodel_free: (a: number, b: number) => void;
+export const compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
 export const encodedobservation_length: (a: number) => number;
 export const worldmodel_encode: (a: number, b: any) => [number, number, number];
 export const worldmodel_fromBytes: (a: any) => [number, number, number];

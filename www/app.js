@@ -1,6 +1,6 @@
 // The Pong demo: loads the npm package (./pkg, built by `make demo`), the trained weights and a
 // held-out episode slice (./assets), then replays and plays the episode inside the model.
-import init, { WorldModel } from "./pkg/dpwm.js";
+import init, { WorldModel, compareObjects } from "./pkg/dpwm.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -104,6 +104,7 @@ async function main() {
     $("mse").textContent = err.toExponential(3);
     $("mse").dataset.value = String(err);
     $("copy-mse").textContent = episode.copy_mse[t - 1].toExponential(3);
+    showObjects(compareObjects(pred, frame(t), h, w));
     $("ms").textContent = ms.toFixed(1);
     $("fps").textContent = tick().toFixed(1);
     document.body.dataset.shownT = String(t);
@@ -166,6 +167,16 @@ async function main() {
   for (const id of ["replay", "game", "about"]) $(id).hidden = false;
   $("status").textContent = "Model loaded.";
   document.body.dataset.ready = "true";
+}
+
+/** Pong's objects in the prediction against the truth (`dpwm::objects`, the same code as native). */
+function showObjects(o) {
+  const px = (v) => (v === null ? "–" : v.toFixed(1));
+  $("agent-dy").textContent = px(o.agentDy);
+  $("agent-iou").textContent = o.agentIou === null ? "–" : o.agentIou.toFixed(2);
+  $("opponent-dy").textContent = px(o.opponentDy);
+  $("ball").textContent = o.ball === null ? "not in play" : o.ball < 0 ? "not drawn" : `${o.ball.toFixed(1)} px off`;
+  document.body.dataset.objects = JSON.stringify(o);
 }
 
 function showMeta(info, episode) {

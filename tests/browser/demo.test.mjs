@@ -1,7 +1,8 @@
 // The Pong demo (www/, served as `make demo` serves it) in headless Chromium: the page loads
-// the model, its pixel MSE at t = 16 and t = 100 matches the native prediction
-// (www/assets/episode.json, written by `dpwm episode`), and a broken weights file gives a clear
-// message. Saves a screenshot and reports the predicted frames per second.
+// the model, its pixel MSE and Pong's object metrics at t = 1, 16 and 100 match the native
+// prediction's (www/assets/episode.json, written by `dpwm episode`), and a broken weights file
+// gives a clear message. Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png) and
+// reports the predicted frames per second.
 // Needs Debian's /usr/bin/chromium (or $CHROMIUM) and www/pkg (`make www/pkg`).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
@@ -47,11 +48,12 @@ async function open(page) {
   return errors;
 }
 
-test("the page predicts like native at t = 16 and t = 100", async (t) => {
+test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's objects", async (t) => {
   const page = await browser.newPage();
   const errors = await open(page);
   assert.equal(await page.getAttribute("body", "data-ready"), "true", await page.textContent("#status"));
-  for (const step of [16, 100]) {
+  mkdirSync(shots, { recursive: true });
+  for (const step of [1, 16, 100]) {
     await page.evaluate((s) => {
       const slider = document.getElementById("t");
       slider.value = String(s);
@@ -63,8 +65,16 @@ test("the page predicts like native at t = 16 and t = 100", async (t) => {
     t.diagnostic(`t=${step}: page MSE ${mse.toExponential(4)}, native ${native.toExponential(4)}, copy o_0 ${episode.copy_mse[step - 1].toExponential(4)}`);
     // A few bytes may flip at rounding edges between native and wasm (docs/numerics.md).
     assert.ok(Math.abs(mse - native) <= 1e-7 + 1e-4 * native, `t=${step}: page ${mse} vs native ${native}`);
+    // The objects, by the same dpwm::objects code: equal unless a flipped byte crosses ½.
+    const objects = JSON.parse(await page.getAttribute("body", "data-objects"));
+    const expected = episode.objects[step - 1];
+    t.diagnostic(`t=${step}: page objects ${JSON.stringify(objects)}, native ${JSON.stringify(expected)}`);
+    for (const [key, want] of Object.entries(expected)) {
+      const got = objects[key];
+      assert.ok(got === want || (got !== null && want !== null && Math.abs(got - want) <= 0.5), `t=${step} ${key}: page ${got} vs native ${want}`);
+    }
+    await page.screenshot({ path: new URL(`demo-t${step}.png`, shots).pathname, fullPage: true });
   }
-  mkdirSync(shots, { recursive: true });
   await page.screenshot({ path: new URL("demo.png", shots).pathname, fullPage: true });
 
   // Replay: frames per second while playing.

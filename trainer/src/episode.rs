@@ -29,6 +29,9 @@ pub struct EpisodeSlice {
     pub native_mse: Vec<f64>,
     /// Same for the trivial reference "copy `o_0`".
     pub copy_mse: Vec<f64>,
+    /// Native `objects[t−1]`: Pong's objects in that prediction against `o_t`
+    /// (`dpwm::objects::Scores`).
+    pub objects: Vec<dpwm::objects::Scores>,
 }
 
 /// Writes `episode.json` and `frames.rgb.gz` for evaluation episode `episode`, steps
@@ -86,6 +89,15 @@ pub fn export(
     let native_mse = (1..=steps)
         .map(|t| mse(t, &pred[(t - 1) * plane..t * plane]))
         .collect();
+    let objects = (1..=steps)
+        .map(|t| {
+            let (p, truth) = (
+                &pred[(t - 1) * plane..t * plane],
+                &frames[t * n..(t + 1) * n],
+            );
+            dpwm::objects::compare_bytes(p, truth, height, width)
+        })
+        .collect::<dpwm::Result<Vec<_>>>()?;
     let first = model.frames_rgba(&o0)?;
     let copy_mse = (1..=steps).map(|t| mse(t, &first)).collect();
 
@@ -102,6 +114,7 @@ pub fn export(
         width,
         native_mse,
         copy_mse,
+        objects,
     };
     write_atomic(&out.join("episode.json"), &serde_json::to_vec(&slice)?)?;
     Ok(slice)

@@ -282,3 +282,33 @@ impl WorldModel {
         self.output(pred)
     }
 }
+
+/// Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
+/// (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
+/// the object. Frames as `height × width` RGB or RGBA bytes.
+#[wasm_bindgen(js_name = compareObjects)]
+pub fn compare_objects(
+    pred: JsValue,
+    truth: JsValue,
+    height: usize,
+    width: usize,
+) -> Result<JsValue, JsError> {
+    let frame = |v: &JsValue, what: &str| {
+        js::bytes(v, what, MAX_CALL_VALUES)?.ok_or_else(|| {
+            JsError::new(&format!(
+                "{what}: expected a Uint8Array or Uint8ClampedArray frame, got {}",
+                js::describe(v)
+            ))
+        })
+    };
+    let scores = dpwm::objects::compare_bytes(
+        &frame(&pred, "pred")?,
+        &frame(&truth, "truth")?,
+        height,
+        width,
+    )
+    .map_err(js_err)?;
+    scores
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(js_err)
+}

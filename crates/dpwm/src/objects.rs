@@ -4,6 +4,8 @@
 //! the object's colour, when it lies near that line; an object is the pixels with `w > ½`, so a
 //! smear (`w` below ½ everywhere) is no object at all.
 
+use serde::Serialize;
+
 /// The background and the objects' colours in ALE Pong (RGB).
 pub const BACKGROUND: [u8; 3] = [144, 72, 17];
 pub const AGENT: [u8; 3] = [92, 186, 92];
@@ -137,4 +139,50 @@ pub fn compare(pred: &[u8], truth: &[u8], width: usize) -> Comparison {
             None => f32::INFINITY,
         }),
     }
+}
+
+/// A [`Comparison`] as the page and `episode.json` show it: `null` where the true frame lacks the
+/// object, the ball's distance `-1` where the prediction draws none.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Scores {
+    pub agent_dy: Option<f32>,
+    pub agent_iou: Option<f32>,
+    pub opponent_dy: Option<f32>,
+    pub opponent_iou: Option<f32>,
+    pub ball: Option<f32>,
+}
+
+impl From<Comparison> for Scores {
+    fn from(c: Comparison) -> Self {
+        Self {
+            agent_dy: c.agent.map(|e| e.dy),
+            agent_iou: c.agent.map(|e| e.iou),
+            opponent_dy: c.opponent.map(|e| e.dy),
+            opponent_iou: c.opponent.map(|e| e.iou),
+            ball: c.ball.map(|d| if d.is_finite() { d } else { -1.0 }),
+        }
+    }
+}
+
+/// [`compare`] of two frames of `height × width` RGB or RGBA bytes (the channels from their
+/// lengths).
+pub fn compare_bytes(
+    pred: &[u8],
+    truth: &[u8],
+    height: usize,
+    width: usize,
+) -> crate::Result<Scores> {
+    let rgb = |what: &str, v: &[u8]| match v.len() / (height * width).max(1) {
+        3 if v.len() == height * width * 3 => Ok(v.to_vec()),
+        4 if v.len() == height * width * 4 => {
+            Ok(v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect())
+        }
+        _ => Err(crate::Error::Shape {
+            what: what.into(),
+            expected: format!("a {height}×{width} RGB or RGBA frame"),
+            got: format!("{} values", v.len()),
+        }),
+    };
+    Ok(compare(&rgb("pred", pred)?, &rgb("truth", truth)?, width).into())
 }
