@@ -2,7 +2,7 @@
 import { readFileSync } from "node:fs";
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { WorldModel } from "./setup.mjs";
+import { WorldModel, compareObjects } from "./setup.mjs";
 import { fixture, scaledDiff } from "./fixtures.mjs";
 
 const state = await fixture("state-dpwm");
@@ -91,4 +91,14 @@ test("the model still predicts after every error", () => {
   const out = stateModel.predict(obs, a7);
   assert.ok(scaledDiff(state.io["pred.K7"], out) <= 1e-6);
   assert.ok(pixelModel.predict(pixel.io.obs, Uint8Array.from(pixel.io["actions.K7"])).length === 160 * 160 * 4);
+});
+
+test("compareObjects: frames of the given size, named when they are not", () => {
+  const frame = pixel.io.obs;
+  const same = compareObjects(frame, frame, 160, 160);
+  for (const k of ["agentDy", "opponentDy"]) assert.ok(same[k] === null || same[k] === 0, `${k} ${same[k]}`);
+  rejects(() => compareObjects(new Uint8Array(5), frame, 160, 160), /pred: expected a 160×160 RGB or RGBA frame, got 5 values/);
+  rejects(() => compareObjects(frame, frame, 0, 160), /pred: expected a 0×160 RGB or RGBA frame/);
+  rejects(() => compareObjects(frame, frame, 2 ** 31, 2 ** 31), /expected a 2147483648×2147483648 RGB or RGBA frame/);
+  rejects(() => compareObjects({}, frame, 160, 160), /pred: expected a Uint8Array or Uint8ClampedArray frame, got an object/);
 });

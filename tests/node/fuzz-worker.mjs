@@ -3,7 +3,7 @@
 // (WebAssembly.RuntimeError), a throw that is not an Error, or NaN from finite inputs is
 // reported as a failure; so is a model that no longer predicts what it predicted before.
 import { parentPort, workerData } from "node:worker_threads";
-import { WorldModel } from "./setup.mjs";
+import { WorldModel, compareObjects } from "./setup.mjs";
 import { fixture, NAMES, withMetadata } from "./fixtures.mjs";
 
 const { cases, seed } = workerData;
@@ -80,13 +80,14 @@ const encodings = [];
 for (let i = 0; i < cases; i++) {
   const name = pick(NAMES);
   const f = fixtures[name];
-  let method = pick(["predict", "predict", "predictBatch", "predictPrefixes", "encode", "predictEncoded", "info", "fromBytes", "free", "encodedLength"]);
+  let method = pick(["predict", "predict", "predictBatch", "predictPrefixes", "encode", "predictEncoded", "info", "fromBytes", "free", "encodedLength", "compareObjects"]);
   let args = [];
   switch (method) {
     case "predict": args = [uniform() < 0.3 ? hostile(name, "obs") : f.io.obs, uniform() < 0.7 ? hostile(name, "actions") : actionsOf(name, 1 + int(50))]; break;
     case "predictPrefixes": args = [uniform() < 0.3 ? hostile(name, "obs") : f.io.obs, uniform() < 0.5 ? hostile(name, "actions") : actionsOf(name, 1 + int(40))]; break;
     case "predictBatch": args = [uniform() < 0.3 ? hostile(name, "obs") : f.io.obs, uniform() < 0.8 ? sequences(name) : hostile(name, "actions")]; break;
     case "encode": args = [hostile(name, "obs")]; break;
+    case "compareObjects": args = [hostile("pixel-dpwm", "obs"), fixtures["pixel-dpwm"].io.obs, pick([160, 0, -1, 2 ** 31, NaN, 1e10]), pick([160, 1, 2 ** 32, undefined])]; break;
     case "predictEncoded": args = [encodings.length && uniform() < 0.8 ? pick(encodings) : hostile(name, "obs"), uniform() < 0.5 ? sequences(name) : hostile(name, "actions")]; break;
     case "fromBytes": {
       const w = f.weights;

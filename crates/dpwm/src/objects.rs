@@ -173,11 +173,10 @@ pub fn compare_bytes(
     height: usize,
     width: usize,
 ) -> crate::Result<Scores> {
-    let rgb = |what: &str, v: &[u8]| match v.len() / (height * width).max(1) {
-        3 if v.len() == height * width * 3 => Ok(v.to_vec()),
-        4 if v.len() == height * width * 4 => {
-            Ok(v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect())
-        }
+    let plane = height.checked_mul(width).filter(|&p| p > 0);
+    let rgb = |what: &str, v: &[u8]| match plane.map(|p| (v.len() / p, v.len() % p)) {
+        Some((3, 0)) => Ok(v.to_vec()),
+        Some((4, 0)) => Ok(v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()),
         _ => Err(crate::Error::Shape {
             what: what.into(),
             expected: format!("a {height}×{width} RGB or RGBA frame"),
