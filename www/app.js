@@ -124,8 +124,9 @@ async function main() {
   });
   show(1);
 
-  // Play: the held action is appended every frame; the model imagines from o_0.
-  const played = [];
+  // Play: the held action is appended every frame; the model imagines from the start frame and
+  // the actions since. Re-anchoring makes its own frame the start every N steps.
+  let played = [], start = s0, anchored = 0, steps = 0, lastFrame = rgba(o0);
   let held = 0, running = false;
   const gameTick = rate();
   const limit = model.info.maxHorizon;
@@ -141,28 +142,57 @@ async function main() {
       b.addEventListener(ev, () => { if (held === a) held = 0; b.classList.remove("held"); });
     }
   }
+  const anchorEvery = () => ($("game-mode").value === "anchor" ? Math.min(Math.max(1, Number($("game-n").value) || 1), limit) : limit);
+  function describeMode() {
+    $("game-running").textContent = $("game-mode").value === "anchor"
+      ? `re-anchored every ${anchorEvery()} steps (${anchored} anchors so far)`
+      : `one pass from the real o₀ (restarts after ${limit} steps)`;
+    document.body.dataset.gameAnchors = String(anchored);
+  }
+  function reset() {
+    if (start !== s0) start.free();
+    played = [];
+    start = s0;
+    anchored = steps = 0;
+    lastFrame = rgba(o0);
+    $("game-t").textContent = "0";
+    draw($("dream"), rgba(o0), w, h);
+    describeMode();
+  }
   const game = taskLoop(() => {
     if (!running) return false;
-    if (played.length >= limit) played.length = 0;
+    if (played.length >= anchorEvery()) {
+      if ($("game-mode").value === "anchor") {
+        // The last imagined frame becomes the start: encoded once, as o_0 is.
+        const next = model.encode(lastFrame);
+        if (start !== s0) start.free();
+        start = next;
+        anchored++;
+      } else {
+        start = s0;
+        steps = 0;
+      }
+      played = [];
+    }
     played.push(held);
-    const start = performance.now();
-    const pred = model.predictEncoded(s0, Uint8Array.from(played));
-    $("game-ms").textContent = (performance.now() - start).toFixed(1);
+    steps++;
+    const t0 = performance.now();
+    const pred = model.predictEncoded(start, Uint8Array.from(played));
+    $("game-ms").textContent = (performance.now() - t0).toFixed(1);
+    lastFrame = pred;
     draw($("dream"), pred, w, h);
-    $("game-t").textContent = played.length;
+    $("game-t").textContent = steps;
     $("game-fps").textContent = gameTick().toFixed(1);
+    describeMode();
   });
+  for (const id of ["game-mode", "game-n"]) $(id).addEventListener("change", reset);
   $("game-toggle").addEventListener("click", () => {
     running = !running;
     $("game-toggle").textContent = running ? "pause" : "start";
     if (running) game();
   });
-  $("game-reset").addEventListener("click", () => {
-    played.length = 0;
-    $("game-t").textContent = "0";
-    draw($("dream"), rgba(o0), w, h);
-  });
-  draw($("dream"), rgba(o0), w, h);
+  $("game-reset").addEventListener("click", reset);
+  reset();
 
   for (const id of ["replay", "game", "about"]) $(id).hidden = false;
   $("status").textContent = "Model loaded.";

@@ -1,7 +1,8 @@
 // The Pong demo (www/, served as `make demo` serves it) in headless Chromium: the page loads
 // the model, its pixel MSE and Pong's object metrics at t = 1, 16 and 100 match the native
 // prediction's (www/assets/episode.json, written by `dpwm episode`), and a broken weights file
-// gives a clear message. Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png) and
+// gives a clear message. Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png,
+// demo-play.png after 3 s of re-anchored play holding ↑) and
 // reports the predicted frames per second.
 // Needs Debian's /usr/bin/chromium (or $CHROMIUM) and www/pkg (`make www/pkg`).
 import { test, before, after } from "node:test";
@@ -95,9 +96,22 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   await page.keyboard.down("ArrowUp");
   await page.waitForTimeout(3000);
   await page.keyboard.up("ArrowUp");
+  await page.click("#game-toggle");
+  await page.waitForTimeout(100);
   const gameFps = Number(await page.textContent("#game-fps"));
   const steps = Number(await page.textContent("#game-t"));
+  await page.screenshot({ path: new URL("demo-play.png", shots).pathname, fullPage: true });
+  // The default mode re-anchors every 16 steps, and says so; the one-pass mode still runs.
+  const anchors = Number(await page.getAttribute("body", "data-game-anchors"));
+  assert.match(await page.textContent("#game-running"), /re-anchored every 16 steps/);
+  assert.equal(anchors, Math.floor((steps - 1) / 16), `${anchors} anchors after ${steps} steps`);
+  await page.selectOption("#game-mode", "once");
+  assert.match(await page.textContent("#game-running"), /one pass from the real o₀/);
   await page.click("#game-toggle");
+  await page.waitForTimeout(500);
+  await page.click("#game-toggle");
+  assert.ok(Number(await page.textContent("#game-t")) > 0);
+  assert.equal(await page.getAttribute("body", "data-game-anchors"), "0");
   t.diagnostic(`replay ${fps.toFixed(1)} predicted frames/s (last prediction ${ms} ms; ${paints} paints in 1 s); play mode ${gameFps.toFixed(1)} frames/s over ${steps} steps`);
   assert.ok(fps > 0 && gameFps > 0 && steps > 0);
   assert.ok(paints >= 10, `the page painted ${paints} times in 1 s while replaying`);
