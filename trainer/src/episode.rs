@@ -6,6 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail, ensure};
+use dpwm::objects::Scores;
 use dpwm::{Model, ObsSpace};
 use flate2::{Compression, write::GzEncoder};
 use serde::Serialize;
@@ -31,7 +32,118 @@ pub struct EpisodeSlice {
     pub copy_mse: Vec<f64>,
     /// Native `objects[t−1]`: Pong's objects in that prediction against `o_t`
     /// (`dpwm::objects::Scores`).
-    pub objects: Vec<dpwm::objects::Scores>,
+    pub objects: Vec<Scores>,
+    /// The same predictions re-anchored, one entry per period asked for (`--reanchor`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub reanchored: Vec<Reanchored>,
+}
+
+impl EpisodeSlice {
+    /// At t = 1, 16, 100, 200, 400: the MSE and the agent paddle's |Δy| of the one-pass
+    /// prediction and of each re-anchored one; then over every t, the median |Δy| and the share
+    /// of frames where the paddle's row IoU is at least ½.
+    pub fn table(&self) -> String {
+        let dy = |o: &Scores| o.agent_dy.map_or("–".into(), |d| format!("{d:.1}"));
+        let mut s = String::from("t | one pass: MSE, agent |Δy| | copy o_0 MSE");
+        for r in &self.reanchored {
+            s += &format!(" | every {}", r.every);
+        }
+        for t in [1, 16, 100, 200, 400]
+            .into_iter()
+            .filter(|&t| t <= self.native_mse.len())
+        {
+            let (m, c) = (self.native_mse[t - 1], self.copy_mse[t - 1]);
+            s += &format!("\n{t} | {m:.3e}, {} | {c:.3e}", dy(&self.objects[t - 1]));
+            for r in &self.reanchored {
+                s += &format!(" | {:.3e}, {}", r.native_mse[t - 1], dy(&r.objects[t - 1]));
+            }
+        }
+        let summary = |o: &[Scores]| {
+            let mut d: Vec<f32> = o.iter().filter_map(|x| x.agent_dy).collect();
+            d.sort_by(f32::total_cmp);
+            let sharp = o
+                .iter()
+                .filter(|x| x.agent_iou.is_some_and(|i| i >= 0.5))
+                .count();
+            let median = d.get(d.len() / 2).copied().unwrap_or(f32::NAN);
+            let share = 100.0 * sharp as f64 / d.len().max(1) as f64;
+            format!("{median:.1} px, IoU ≥ ½ in {share:.0} %")
+        };
+        s += &format!(
+            "\nall t: agent |Δy| median | {} | –",
+            summary(&self.objects)
+        );
+        for r in &self.reanchored {
+            s += &format!(" | {}", summary(&r.objects));
+        }
+        s
+    }
+}
+
+/// Frame `t` predicted from the model's own frame at the last anchor `⌊(t − 1) / every⌋ · every`
+/// (the real `o_0` for the first) and the actions since, as the page's play mode re-anchors.
+#[derive(Serialize)]
+pub struct Reanchored {
+    pub every: usize,
+    pub native_mse: Vec<f64>,
+    pub objects: Vec<Scores>,
+}
+
+/// Pixel MSE (values in `[0, 1]`, over `H×W×3`) of an RGBA prediction against RGB truth, as
+/// the page computes it.
+fn mse(truth: &[u8], rgba: &[u8]) -> f64 {
+    let rgb = rgba.chunks_exact(4).flat_map(|p| &p[..3]);
+    let sum: f64 = truth
+        .iter()
+        .zip(rgb)
+        .map(|(&a, &b)| ((a as f64 - b as f64) / 255.0).powi(2))
+        .sum();
+    sum / truth.len() as f64
+}
+
+/// The RGBA predictions of frames `1..=T` from `o0` (RGB bytes), re-anchored every `every`
+/// steps (`every ≥ T`: one pass from `o_0` each); 16 prefixes per call stay within a call's
+/// limits.
+fn predict_slice(model: &Model, o0: &[u8], actions: &[f32], every: usize) -> Result<Vec<u8>> {
+    let mut anchor = o0.to_vec();
+    let mut pred: Vec<u8> = vec![];
+    for a in (0..actions.len()).step_by(every.max(1)) {
+        if a > 0 {
+            let last = &pred[pred.len() - anchor.len() / 3 * 4..];
+            anchor = last
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect();
+        }
+        let s = model.encode(&model.observation(dpwm::Observation::U8(&anchor))?)?;
+        let end = (a + every).min(actions.len());
+        for chunk in (a + 1..=end).collect::<Vec<_>>().chunks(16) {
+            let seqs: Vec<&[f32]> = chunk.iter().map(|&t| &actions[a..t]).collect();
+            pred.extend(model.frames_rgba(&model.predict_encoded(&s, &seqs)?)?);
+        }
+    }
+    Ok(pred)
+}
+
+/// Per frame `t = 1..=T`: the MSE and the objects of `pred` (RGBA) against `truth(t)`.
+fn scores<'a>(
+    pred: &[u8],
+    truth: impl Fn(usize) -> &'a [u8],
+    height: usize,
+    width: usize,
+) -> Result<(Vec<f64>, Vec<Scores>)> {
+    let plane = height * width * 4;
+    let mut out = (vec![], vec![]);
+    for (i, p) in pred.chunks_exact(plane).enumerate() {
+        out.0.push(mse(truth(i + 1), p));
+        out.1.push(dpwm::objects::compare_bytes(
+            p,
+            truth(i + 1),
+            height,
+            width,
+        )?);
+    }
+    Ok(out)
 }
 
 /// Writes `episode.json` and `frames.rgb.gz` for evaluation episode `episode`, steps
@@ -42,6 +154,7 @@ pub fn export(
     episode: usize,
     start: usize,
     steps: usize,
+    reanchor: &[usize],
     out: &Path,
 ) -> Result<EpisodeSlice> {
     let ObsSpace::Pixels { height, width, .. } = data.obs_space else {
@@ -67,39 +180,24 @@ pub fn export(
     let frames = &all[start * n..(start + steps + 1) * n];
     let actions = &ep.actions[start..start + steps];
 
-    // Frame t is predict(o_0, a_{0:t}); 16 prefixes per call stay within a call's limits.
-    let o0 = model.observation(dpwm::Observation::U8(&frames[..n]))?;
-    let s0 = model.encode(&o0)?;
-    let mut pred = vec![];
-    for chunk in (1..=steps).collect::<Vec<_>>().chunks(16) {
-        let seqs: Vec<&[f32]> = chunk.iter().map(|&t| &actions[..t]).collect();
-        pred.extend(model.frames_rgba(&model.predict_encoded(&s0, &seqs)?)?);
-    }
-    let mse = |t: usize, rgba: &[u8]| -> f64 {
-        let truth = &frames[t * n..(t + 1) * n];
-        let rgb = rgba.chunks_exact(4).flat_map(|p| &p[..3]);
-        let sum: f64 = truth
-            .iter()
-            .zip(rgb)
-            .map(|(&a, &b)| ((a as f64 - b as f64) / 255.0).powi(2))
-            .sum();
-        sum / n as f64
-    };
-    let plane = height * width * 4;
-    let native_mse = (1..=steps)
-        .map(|t| mse(t, &pred[(t - 1) * plane..t * plane]))
-        .collect();
-    let objects = (1..=steps)
-        .map(|t| {
-            let (p, truth) = (
-                &pred[(t - 1) * plane..t * plane],
-                &frames[t * n..(t + 1) * n],
-            );
-            dpwm::objects::compare_bytes(p, truth, height, width)
+    // One pass from o_0 per frame, and the same with every re-anchoring period asked for.
+    let truth = |t: usize| &frames[t * n..(t + 1) * n];
+    let one_pass = predict_slice(model, truth(0), actions, steps)?;
+    let (native_mse, objects) = scores(&one_pass, truth, height, width)?;
+    let first = model.frames_rgba(&model.observation(dpwm::Observation::U8(truth(0)))?)?;
+    let copy_mse = (1..=steps).map(|t| mse(truth(t), &first)).collect();
+    let reanchored = reanchor
+        .iter()
+        .map(|&every| {
+            let pred = predict_slice(model, truth(0), actions, every)?;
+            let (native_mse, objects) = scores(&pred, truth, height, width)?;
+            Ok(Reanchored {
+                every,
+                native_mse,
+                objects,
+            })
         })
-        .collect::<dpwm::Result<Vec<_>>>()?;
-    let first = model.frames_rgba(&o0)?;
-    let copy_mse = (1..=steps).map(|t| mse(t, &first)).collect();
+        .collect::<Result<Vec<_>>>()?;
 
     std::fs::create_dir_all(out)?;
     let mut gz = GzEncoder::new(Vec::new(), Compression::best());
@@ -115,6 +213,7 @@ pub fn export(
         native_mse,
         copy_mse,
         objects,
+        reanchored,
     };
     write_atomic(&out.join("episode.json"), &serde_json::to_vec(&slice)?)?;
     Ok(slice)

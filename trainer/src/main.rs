@@ -77,6 +77,9 @@ enum Command {
         start: usize,
         #[arg(long, default_value_t = 400)]
         steps: usize,
+        /// Also predict the slice re-anchored every N steps, for each N given (e.g. 4,16,64).
+        #[arg(long, value_delimiter = ',')]
+        reanchor: Vec<usize>,
         #[arg(long, default_value = "www/assets")]
         out: PathBuf,
     },
@@ -126,6 +129,9 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// Longest re-anchoring period `dpwm episode` takes.
+const MAX_ANCHOR: usize = 128;
 
 /// `text` with its lines joined by single spaces.
 fn one_line(text: &str) -> String {
@@ -189,16 +195,18 @@ fn run(command: Command) -> Result<()> {
             episode,
             start,
             steps,
+            reanchor,
             out,
         } => {
+            if let Some(n) = reanchor.iter().find(|&&n| !(1..=MAX_ANCHOR).contains(&n)) {
+                bail!("--reanchor: {n} is outside 1..={MAX_ANCHOR}");
+            }
             let model = Model::load(&weights, &Device::flex())?;
             let data = Dataset::load(&data)?;
-            let slice = dpwm_trainer::episode::export(&model, &data, episode, start, steps, &out)?;
-            println!("t | native MSE | copy o_0 MSE");
-            for t in [1, 16, 100, 200, 400].into_iter().filter(|&t| t <= steps) {
-                let (m, c) = (slice.native_mse[t - 1], slice.copy_mse[t - 1]);
-                println!("{t} | {m:.3e} | {c:.3e}");
-            }
+            let slice = dpwm_trainer::episode::export(
+                &model, &data, episode, start, steps, &reanchor, &out,
+            )?;
+            println!("{}", slice.table());
             println!("wrote {}/episode.json and frames.rgb.gz", out.display());
         }
         Command::Eval {
