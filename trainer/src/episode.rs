@@ -125,6 +125,43 @@ fn predict_slice(model: &Model, o0: &[u8], actions: &[f32], every: usize) -> Res
     Ok(pred)
 }
 
+/// Truth beside prediction at each `t` of `ts`, a row each, at twice the size: a PNG.
+fn write_pictures<'a>(
+    path: &Path,
+    ts: &[usize],
+    truth: impl Fn(usize) -> &'a [u8],
+    pred: &[u8],
+    height: usize,
+    width: usize,
+) -> Result<()> {
+    use plotters::prelude::*;
+    let (scale, gap) = (2, 8);
+    let (w, h) = (width * scale, height * scale);
+    let size = (2 * w + 3 * gap, ts.len() * (h + gap) + gap);
+    let root = BitMapBackend::new(path, (size.0 as u32, size.1 as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let plane = height * width;
+    for (row, &t) in ts.iter().enumerate() {
+        let rgba = &pred[(t - 1) * plane * 4..t * plane * 4];
+        let rgb: Vec<u8> = rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        for (col, frame) in [truth(t), &rgb[..]].into_iter().enumerate() {
+            let (x0, y0) = (gap + col * (w + gap), gap + row * (h + gap));
+            for (i, p) in frame.chunks_exact(3).enumerate() {
+                let (x, y) = (x0 + (i % width) * scale, y0 + (i / width) * scale);
+                let colour = RGBColor(p[0], p[1], p[2]);
+                for (dx, dy) in (0..scale).flat_map(|dx| (0..scale).map(move |dy| (dx, dy))) {
+                    root.draw_pixel(((x + dx) as i32, (y + dy) as i32), &colour)?;
+                }
+            }
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
 /// Per frame `t = 1..=T`: the MSE and the objects of `pred` (RGBA) against `truth(t)`.
 fn scores<'a>(
     pred: &[u8],
@@ -146,17 +183,25 @@ fn scores<'a>(
     Ok(out)
 }
 
-/// Writes `episode.json` and `frames.rgb.gz` for evaluation episode `episode`, steps
-/// `start..start+steps`, into `out`.
-pub fn export(
-    model: &Model,
-    data: &Dataset,
-    episode: usize,
-    start: usize,
-    steps: usize,
-    reanchor: &[usize],
-    out: &Path,
-) -> Result<EpisodeSlice> {
+/// What `dpwm episode` exports: evaluation episode `episode`, steps `start..start+steps`, the
+/// re-anchoring periods to predict it with too, and where to draw truth beside prediction.
+pub struct Slice<'a> {
+    pub episode: usize,
+    pub start: usize,
+    pub steps: usize,
+    pub reanchor: &'a [usize],
+    pub pictures: Option<&'a Path>,
+}
+
+/// Writes `episode.json` and `frames.rgb.gz` for `slice` into `out`.
+pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Result<EpisodeSlice> {
+    let Slice {
+        episode,
+        start,
+        steps,
+        reanchor,
+        pictures,
+    } = *slice;
     let ObsSpace::Pixels { height, width, .. } = data.obs_space else {
         bail!(
             "dpwm episode exports frames: {} has states",
@@ -184,6 +229,10 @@ pub fn export(
     let truth = |t: usize| &frames[t * n..(t + 1) * n];
     let one_pass = predict_slice(model, truth(0), actions, steps)?;
     let (native_mse, objects) = scores(&one_pass, truth, height, width)?;
+    if let Some(path) = pictures {
+        let ts: Vec<usize> = [1, 16, 100].into_iter().filter(|&t| t <= steps).collect();
+        write_pictures(path, &ts, truth, &one_pass, height, width)?;
+    }
     let first = model.frames_rgba(&model.observation(dpwm::Observation::U8(truth(0)))?)?;
     let copy_mse = (1..=steps).map(|t| mse(truth(t), &first)).collect();
     let reanchored = reanchor

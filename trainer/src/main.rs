@@ -80,6 +80,9 @@ enum Command {
         /// Also predict the slice re-anchored every N steps, for each N given (e.g. 4,16,64).
         #[arg(long, value_delimiter = ',')]
         reanchor: Vec<usize>,
+        /// Also write a PNG of truth beside prediction at t = 1, 16 and 100.
+        #[arg(long)]
+        pictures: Option<PathBuf>,
         #[arg(long, default_value = "www/assets")]
         out: PathBuf,
     },
@@ -196,6 +199,7 @@ fn run(command: Command) -> Result<()> {
             start,
             steps,
             reanchor,
+            pictures,
             out,
         } => {
             if let Some(n) = reanchor.iter().find(|&&n| !(1..=MAX_ANCHOR).contains(&n)) {
@@ -203,9 +207,14 @@ fn run(command: Command) -> Result<()> {
             }
             let model = Model::load(&weights, &Device::flex())?;
             let data = Dataset::load(&data)?;
-            let slice = dpwm_trainer::episode::export(
-                &model, &data, episode, start, steps, &reanchor, &out,
-            )?;
+            let request = dpwm_trainer::episode::Slice {
+                episode,
+                start,
+                steps,
+                reanchor: &reanchor,
+                pictures: pictures.as_deref(),
+            };
+            let slice = dpwm_trainer::episode::export(&model, &data, &request, &out)?;
             println!("{}", slice.table());
             println!("wrote {}/episode.json and frames.rgb.gz", out.display());
         }
