@@ -305,8 +305,16 @@ impl Model {
 
     /// Reads weights written by [`Model::save`].
     pub fn load(path: &std::path::Path, device: &Device) -> Result<Self> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| Error::Weights(format!("cannot read {}: {e}", path.display())))?;
+        let io = |e: std::io::Error| Error::Weights(format!("cannot read {}: {e}", path.display()));
+        let size = std::fs::metadata(path).map_err(io)?.len();
+        if size > weights::MAX_FILE_BYTES as u64 {
+            return Err(Error::Weights(format!(
+                "{}: {size} bytes, larger than any model this build reads ({} bytes)",
+                path.display(),
+                weights::MAX_FILE_BYTES
+            )));
+        }
+        let bytes = std::fs::read(path).map_err(io)?;
         Self::from_bytes(&bytes, device)
     }
 

@@ -152,6 +152,22 @@ fn config_values_outside_their_bounds_are_refused_by_name() {
 }
 
 #[test]
+fn an_oversized_file_is_refused_unread() {
+    let path = std::env::temp_dir().join(format!("dpwm-huge-{}.safetensors", std::process::id()));
+    let file = std::fs::File::create(&path).unwrap();
+    file.set_len(dpwm::weights::MAX_FILE_BYTES as u64 + 1)
+        .unwrap(); // sparse: no disk used
+    let clock = Instant::now();
+    let err = Model::load(&path, &device()).unwrap_err().to_string();
+    std::fs::remove_file(&path).unwrap();
+    assert!(
+        err.contains("larger than any model this build reads"),
+        "{err}"
+    );
+    assert!(clock.elapsed().as_secs_f64() < 0.5, "{:?}", clock.elapsed());
+}
+
+#[test]
 fn one_call_does_bounded_work() {
     let m = model("dpwm", "cpu-small", "cheetah-run", 2);
     let obs = vec![0.1f32; 18];
