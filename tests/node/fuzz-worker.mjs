@@ -108,6 +108,7 @@ for (let i = 0; i < cases; i++) {
       if (e) { e.free(); try { e.free(); } catch (err) { if (!/was freed/.test(err.message)) throw err; } }
       out = undefined;
     } else if (method === "encodedLength") out = encodings.length ? pick(encodings).length : 0;
+    else if (method === "compareObjects") out = compareObjects(...args);
     else {
       out = call(name, method, args);
       if (method === "encode") { encodings.push(out); if (encodings.length > 8) encodings.shift().free(); }
@@ -118,7 +119,8 @@ for (let i = 0; i < cases; i++) {
     }
     outcome = "returned";
   } catch (e) {
-    if (e instanceof WebAssembly.RuntimeError || !(e instanceof Error)) {
+    // A trap, a throw of a non-Error, or a TypeError (the engine's, not the package's words).
+    if (e instanceof WebAssembly.RuntimeError || e instanceof TypeError || !(e instanceof Error)) {
       parentPort.postMessage({ type: "fail", i, why: `${name}.${method}: ${e instanceof Error ? e.constructor.name : typeof e} ${e?.message ?? e}` });
       break;
     }

@@ -1,7 +1,8 @@
 // A seeded random loop over every export with hostile values (fuzz-worker.mjs): wrong types and
 // lengths, NaN/Inf and ±3e38, out-of-range actions, K from 0 to 10^6, ragged and huge batches,
 // lying or throwing lengths, Proxies, freed encodings, mutated weights files. It fails on any
-// trap, any call that runs over 5 s, and NaN from finite inputs; it prints the outcome counts.
+// trap, a TypeError (the engine's words instead of the package's), any call that runs over 5 s,
+// and NaN from finite inputs; it prints the outcome counts.
 // DPWM_NODE_FUZZ_CASES (default 5000) and DPWM_NODE_FUZZ_SEED (default 0) set the run.
 import { test } from "node:test";
 import assert from "node:assert/strict";
