@@ -10,7 +10,7 @@ use dpwm_trainer::python;
 use dpwm_trainer::windows::{HorizonDist, batch, eval_windows, sample_k, sample_window};
 
 mod common;
-use common::{collect, collect_random, tmp};
+use common::{collect, collect_pong, collect_random, tmp};
 
 fn py(code: &str) -> String {
     let out = Command::new(python::interpreter())
@@ -118,18 +118,7 @@ fn same_seed_same_files() {
 #[test]
 fn pong_collect_and_load() {
     let out = tmp("pong");
-    collect(
-        &[
-            "pong",
-            "--episodes",
-            "1",
-            "--eval-episodes",
-            "1",
-            "--max-steps",
-            "40",
-        ],
-        &out,
-    );
+    collect_pong(1, 1, 40, &out);
     let data = Dataset::load(&out).unwrap();
     assert_eq!(
         data.obs_space,

@@ -23,7 +23,7 @@ use dpwm_trainer::data::Dataset;
 use serde_json::Value;
 
 mod common;
-use common::{collect, collect_random, tmp};
+use common::{collect_pong, collect_random, tmp};
 
 /// Counts the bytes live and their peak, to bound what one case allocates.
 struct Counting;
@@ -279,18 +279,7 @@ fn mutated_inputs_load_or_give_a_named_error_within_bounds() {
     let root = tmp("fuzz");
     let (walker, pong) = (root.join("walker"), root.join("pong"));
     collect_random("walker-run", 1, 1, 12, &walker);
-    collect(
-        &[
-            "pong",
-            "--episodes",
-            "1",
-            "--eval-episodes",
-            "1",
-            "--max-steps",
-            "4",
-        ],
-        &pong,
-    );
+    collect_pong(1, 1, 4, &pong);
     let datasets = [files_of(&walker), files_of(&pong)];
     let state_data = Dataset::load(&walker).unwrap();
     let (models, configs) = (seed_models(&device), configs());

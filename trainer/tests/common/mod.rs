@@ -39,3 +39,18 @@ pub fn collect_random(task: &str, train: usize, eval: usize, steps: usize, out: 
     ];
     collect(&args, out);
 }
+
+/// A small real Pong dataset: `train` + `eval` episodes of at most `steps`.
+pub fn collect_pong(train: usize, eval: usize, steps: usize, out: &Path) {
+    let (train, eval, steps) = (train.to_string(), eval.to_string(), steps.to_string());
+    let args = [
+        "pong",
+        "--episodes",
+        &train,
+        "--eval-episodes",
+        &eval,
+        "--max-steps",
+        &steps,
+    ];
+    collect(&args, out);
+}
