@@ -141,11 +141,17 @@ fn one_line(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// Horizons each in `1..=MAX_HORIZON`, and a positive window count.
-fn check_eval_args(horizons: &[usize], windows: usize) -> Result<()> {
-    if let Some(k) = horizons.iter().find(|&&k| k == 0 || k > dpwm::MAX_HORIZON) {
-        bail!("--horizons: {k} is outside 1..={}", dpwm::MAX_HORIZON);
+/// Horizons each in `1..=MAX_HORIZON`.
+fn check_horizons(horizons: &[usize]) -> Result<()> {
+    match horizons.iter().find(|&&k| k == 0 || k > dpwm::MAX_HORIZON) {
+        Some(k) => bail!("--horizons: {k} is outside 1..={}", dpwm::MAX_HORIZON),
+        None => Ok(()),
     }
+}
+
+/// Horizons as [`check_horizons`], and a positive window count.
+fn check_eval_args(horizons: &[usize], windows: usize) -> Result<()> {
+    check_horizons(horizons)?;
     if !(1..=1_000_000).contains(&windows) {
         bail!("--windows: {windows} is outside 1..=1000000");
     }
@@ -252,7 +258,7 @@ fn run(command: Command) -> Result<()> {
             horizons,
             out,
         } => {
-            check_eval_args(&horizons, 1)?;
+            check_horizons(&horizons)?;
             let results = report::load(&runs)?;
             let stem =
                 out.unwrap_or_else(|| runs[0].parent().unwrap_or(Path::new(".")).join("report"));
