@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test). Both start
 # with scripts/setup.sh, which installs what is missing on a fresh machine.
 PY := .venv/bin/python
-.PHONY: test repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
+.PHONY: test test-wgpu repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
 
 # wasm builds: .cargo/config.toml's flags plus the cargo home remapped in the dependencies'
 # source paths (panic messages), so that the package's bytes do not depend on where the cargo
@@ -26,6 +26,16 @@ test:
 	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test
 	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && \
 	  CHROMIUM="$$(bash ../../scripts/setup.sh browser)" node --test
+	$(MAKE) --no-print-directory test-wgpu
+
+# The trainer on burn's wgpu backend (lavapipe, Mesa's CPU Vulkan driver, where there is no GPU):
+# tiny models trained, evaluated and saved through wgpu agree with flex, and the npm package
+# reproduces their native outputs (docs/gpu.md). Its own target dir: another feature set
+# rebuilds burn. Built with ndarray too, so that both extra backends keep compiling.
+test-wgpu:
+	cargo test --release -p dpwm-trainer --features wgpu,ndarray --target-dir target/wgpu --test wgpu
+	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && \
+	  node wgpu-golden.mjs ../../target/wgpu-golden
 
 # Format and lint, natively and for the browser (the model crate is shared by every target).
 lint:

@@ -6,7 +6,8 @@
 #   bash scripts/setup.sh pkg      what building pkg/ needs: the wasm32 target, wasm-bindgen-cli
 #                                  at Cargo.lock's version, wasm-pack
 #   bash scripts/setup.sh venv     .venv/ with the simulators (trainer/collect/requirements.txt)
-#   bash scripts/setup.sh test     pkg + venv + a browser and the fonts (what `make test` needs)
+#   bash scripts/setup.sh test     pkg + venv + a browser, the fonts and a Vulkan driver (lavapipe)
+#                                  (what `make test` needs)
 #   bash scripts/setup.sh ci       test + rustfmt and clippy (what .ci/run needs)
 #   bash scripts/setup.sh browser  prints the browser `make test` drives
 #
@@ -113,6 +114,8 @@ test_() {
   # Plot labels (dpwm report) and the page in the browser test are drawn with DejaVu Sans.
   [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || apt_missing+=(fonts-dejavu-core)
   find_browser >/dev/null || apt_missing+=(chromium)
+  # The wgpu test (make test-wgpu) needs a Vulkan driver: Mesa's lavapipe runs on the CPU.
+  compgen -G '/usr/share/vulkan/icd.d/lvp_icd.*.json' >/dev/null || apt_missing+=(mesa-vulkan-drivers)
   apt_install
   find_browser >/dev/null || die "no browser runs (tried \$CHROMIUM, chromium, google-chrome, google-chrome-stable)"
 }

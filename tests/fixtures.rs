@@ -14,6 +14,8 @@
 
 use std::collections::BTreeMap;
 
+use dpwm::rng::Rng;
+use dpwm::{ActionSpace, Model, ObsSpace, Observation};
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 
 /// The fixtures, by file stem.
@@ -155,4 +157,66 @@ pub fn frame_flips(
         flips += 1;
     }
     Ok(flips)
+}
+
+/// Steps of the `predict_prefixes` input: past the window for states, a short clip for frames.
+fn prefix_len(model: &Model) -> usize {
+    match model.config().obs() {
+        ObsSpace::State { .. } => 30,
+        ObsSpace::Pixels { .. } => 3,
+    }
+}
+
+/// Seeded inputs: a state from N(0, 1) or a frame of random bytes, and actions per horizon.
+pub fn inputs(model: &Model, seed: u64) -> Io {
+    let mut rng = Rng::new(1000 + seed);
+    let mut io = Io::new();
+    let obs = match model.config().obs() {
+        ObsSpace::State { dim } => Values::F32((0..dim).map(|_| rng.normal() as f32).collect()),
+        space @ ObsSpace::Pixels { .. } => Values::U8(
+            (0..space.numel())
+                .map(|_| rng.range(0, 255) as u8)
+                .collect(),
+        ),
+    };
+    io.insert("obs".into(), obs);
+    let mut actions = |k: usize| -> Values {
+        Values::F32(match model.config().actions() {
+            ActionSpace::Continuous { dim } => (0..k * dim)
+                .map(|_| (2.0 * rng.uniform() - 1.0) as f32)
+                .collect(),
+            ActionSpace::Discrete { n } => (0..k).map(|_| rng.range(0, n - 1) as f32).collect(),
+        })
+    };
+    for k in HORIZONS {
+        io.insert(format!("actions.K{k}"), actions(k));
+    }
+    io.insert("actions.prefix".into(), actions(prefix_len(model)));
+    io
+}
+
+/// The native outputs for the inputs in `io`, added to it.
+pub fn run(model: &Model, io: &mut Io) {
+    let obs = match &io["obs"] {
+        Values::F32(v) => model.observation(Observation::F32(v)),
+        Values::U8(v) => model.observation(Observation::U8(v)),
+    }
+    .unwrap();
+    let frames = matches!(model.config().obs(), ObsSpace::Pixels { .. });
+    for k in HORIZONS {
+        let pred = model.predict(&obs, &[io[&format!("actions.K{k}")].f32()]);
+        let pred = pred.unwrap();
+        if frames {
+            let rgba = model.frames_rgba(&pred).unwrap();
+            io.insert(format!("rgba.K{k}"), Values::U8(rgba));
+        }
+        io.insert(format!("pred.K{k}"), Values::F32(pred));
+    }
+    let pred = model.predict_prefixes(&obs, io["actions.prefix"].f32());
+    let pred = pred.unwrap();
+    if frames {
+        let rgba = model.frames_rgba(&pred).unwrap();
+        io.insert("rgba.prefix".into(), Values::U8(rgba));
+    }
+    io.insert("pred.prefix".into(), Values::F32(pred));
 }

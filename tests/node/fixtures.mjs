@@ -4,7 +4,7 @@ import { readFile } from "node:fs/promises";
 
 export const HORIZONS = [1, 7, 20, 100];
 export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim"];
-const dir = new URL("../golden/", import.meta.url);
+const goldenDir = new URL("../golden/", import.meta.url);
 
 /** The named arrays of a safetensors file (F32 → Float32Array, U8 → Uint8Array). */
 export function parseSafetensors(buf) {
@@ -19,7 +19,8 @@ export function parseSafetensors(buf) {
   return out;
 }
 
-export async function fixture(name) {
+/** Fixture `name` of `dir` (a file URL ending in "/"; tests/golden/ by default). */
+export async function fixture(name, dir = goldenDir) {
   const weights = new Uint8Array(await readFile(new URL(`${name}.safetensors`, dir)));
   const io = parseSafetensors(await readFile(new URL(`${name}.io.safetensors`, dir)));
   return { weights, io };
@@ -86,4 +87,41 @@ export function withMetadata(buf, path, value, flip = false) {
   out.set(head, 8);
   out.set(data, 8 + head.length);
   return out;
+}
+
+
+/** The fixture's action array as the JS API takes it for this model. */
+export function actionsFor(model, values) {
+  return model.info.actionSpace.type === "discrete" ? Uint8Array.from(values) : values;
+}
+
+/**
+ * Recomputes fixture `name` (`{ weights, io }`) with the package's `WorldModel` and asserts the
+ * agreement rules of tests/fixtures.rs: floats within `tolerance`, frames equal up to
+ * rounding-edge flips (`tol(name, steps)`: `tolerance` unless given). Returns the largest scaled
+ * difference and the bytes flipped.
+ */
+export function checkFixture(WorldModel, name, { weights, io }, tol = tolerance) {
+  const model = WorldModel.fromBytes(weights);
+  const space = model.info.obsSpace;
+  const plane = space.type === "pixels" ? space.height * space.width : 0;
+  const compare = (key, out, steps) => {
+    if (plane) return { flips: frameFlips(io[`pred.${key}`], io[`rgba.${key}`], out, plane), diff: 0 };
+    const diff = scaledDiff(io[`pred.${key}`], out);
+    if (!(diff <= tol(name, steps))) throw new Error(`${name} ${key}: Node differs from native by ${diff}`);
+    return { flips: 0, diff };
+  };
+  let worst = 0, flips = 0;
+  for (const k of HORIZONS) {
+    const out = model.predict(io.obs, actionsFor(model, io[`actions.K${k}`]));
+    if (!(plane ? out instanceof Uint8ClampedArray : out instanceof Float32Array)) throw new Error(`${name}: wrong output type`);
+    const r = compare(`K${k}`, out, k);
+    worst = Math.max(worst, r.diff);
+    flips += r.flips;
+  }
+  const prefix = actionsFor(model, io["actions.prefix"]);
+  const steps = io["actions.prefix"].length / io["actions.K1"].length;
+  const r = compare("prefix", model.predictPrefixes(io.obs, prefix), steps);
+  model.free();
+  return { worst: Math.max(worst, r.diff), flips: flips + r.flips };
 }

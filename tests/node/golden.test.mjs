@@ -2,42 +2,12 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { WorldModel } from "./setup.mjs";
-import { HORIZONS, NAMES, fixture, frameFlips, scaledDiff, tolerance } from "./fixtures.mjs";
-
-/** The fixture's action array as the JS API takes it for this model. */
-function actionsFor(model, values) {
-  return model.info.actionSpace.type === "discrete" ? Uint8Array.from(values) : values;
-}
+import { HORIZONS, NAMES, actionsFor, checkFixture, fixture, scaledDiff } from "./fixtures.mjs";
 
 for (const name of NAMES) {
   test(`golden ${name}: Node matches native`, async (t) => {
-    const { weights, io } = await fixture(name);
-    const model = WorldModel.fromBytes(weights);
-    const space = model.info.obsSpace;
-    const plane = space.type === "pixels" ? space.height * space.width : 0;
-    // Agreement rules of tests/fixtures.rs: floats within `tolerance`, frames equal up to
-    // rounding-edge flips.
-    const compare = (key, out, steps) => {
-      if (plane) return { flips: frameFlips(io[`pred.${key}`], io[`rgba.${key}`], out, plane), diff: 0 };
-      const diff = scaledDiff(io[`pred.${key}`], out);
-      assert.ok(diff <= tolerance(name, steps), `${name} ${key}: Node differs from native by ${diff}`);
-      return { flips: 0, diff };
-    };
-    let worst = 0, flips = 0;
-    for (const k of HORIZONS) {
-      const out = model.predict(io.obs, actionsFor(model, io[`actions.K${k}`]));
-      assert.ok(plane ? out instanceof Uint8ClampedArray : out instanceof Float32Array);
-      const r = compare(`K${k}`, out, k);
-      worst = Math.max(worst, r.diff);
-      flips += r.flips;
-    }
-    const prefix = actionsFor(model, io["actions.prefix"]);
-    const steps = io["actions.prefix"].length / io["actions.K1"].length;
-    const r = compare("prefix", model.predictPrefixes(io.obs, prefix), steps);
-    worst = Math.max(worst, r.diff);
-    flips += r.flips;
+    const { worst, flips } = checkFixture(WorldModel, name, await fixture(name));
     t.diagnostic(`${name}: max scaled |Δ| ${worst.toExponential(2)}, frame bytes flipped at a rounding edge ${flips}`);
-    model.free();
   });
 }
 

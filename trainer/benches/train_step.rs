@@ -1,7 +1,8 @@
 //! Training throughput (samples/s) of one optimizer step — forward, backward, Adam — for the DPWM
 //! state model on cheetah-run shapes, K ~ U{1..100}, per preset, CPU backend and number of shards
 //! (the batch's parallel parts; rayon's threads: `RAYON_NUM_THREADS`).
-//! `cargo bench -p dpwm-trainer --bench train_step [--features ndarray]`; figures in docs/benchmarks.md.
+//! `cargo bench -p dpwm-trainer --bench train_step [--features ndarray,wgpu]`; figures in
+//! docs/benchmarks.md (wgpu: docs/gpu.md).
 
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -38,6 +39,7 @@ fn inputs(device: &Device, batch: usize, shards: usize) -> Vec<Vec<Part>> {
                         obs: values(chunk.len()),
                         actions,
                         target: values(chunk.len()),
+                        weight: None,
                         horizons: None,
                     }
                 })
@@ -52,11 +54,17 @@ fn bench(c: &mut Criterion) {
         .sample_size(10)
         .warm_up_time(std::time::Duration::from_secs(1));
     for backend in dpwm_trainer::backend::available() {
-        if !matches!(backend, "flex" | "ndarray") {
-            continue; // GPU backends are not measured on this machine
+        if backend == "cuda" {
+            continue; // no CUDA device here
         }
+        // wgpu (built with --features wgpu): here lavapipe, a Vulkan driver on the CPU
+        // (docs/gpu.md); its cpu-small step only, one shard.
+        let gpu = backend == "wgpu";
         for (preset, batch) in [("cpu-small", 64), ("paper", 256)] {
             for shards in [1, 2] {
+                if gpu && (preset == "paper" || shards == 2) {
+                    continue;
+                }
                 let device = dpwm_trainer::backend::device(backend).unwrap().autodiff();
                 let config = ModelConfig::preset("dpwm", preset, "cheetah-run").unwrap();
                 let mut net = Some(Network::new(&config, 0, &device).unwrap());

@@ -78,6 +78,10 @@ pub struct TrainConfig {
     /// Weights file to start from instead of a fresh init (fine-tuning; fresh Adam moments). Its
     /// model config and normalization must be this run's.
     pub init: Option<PathBuf>,
+    /// Frames only (beyond the paper; 0, the plain MSE, by default): values that changed since
+    /// the start frame weigh `1 + change_weight` in the loss (`train::change_weight`), so that
+    /// the few pixels of the objects that moved are not drowned by the static background.
+    pub change_weight: f64,
 }
 
 impl Default for TrainConfig {
@@ -97,6 +101,7 @@ impl Default for TrainConfig {
             buckets: 4,
             shards: 2,
             init: None,
+            change_weight: 0.0,
         }
     }
 }
@@ -171,6 +176,12 @@ impl RunConfig {
         within("train.checkpoint_every", t.checkpoint_every, 1, u64::MAX)?;
         within("train.buckets", t.buckets as u64, 1, 64)?;
         within("train.shards", t.shards as u64, 1, 64)?;
+        if !(0.0..=1000.0).contains(&t.change_weight) {
+            bail!(
+                "train.change_weight = {} is outside 0..=1000",
+                t.change_weight
+            );
+        }
         if !(t.lr > 0.0 && t.lr <= 1.0 && t.lr_min >= 0.0 && t.lr_min <= t.lr) {
             bail!(
                 "train.lr must be in (0, 1] and train.lr_min in [0, lr] (got {} and {})",

@@ -13,13 +13,14 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
+use dpwm::input::repeat_rows;
 use dpwm::rng::Rng;
-use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, WorldModel};
+use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, Target, WorldModel};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::checkpoint;
-use crate::config::RunConfig;
+use crate::config::{RunConfig, TrainConfig};
 use crate::data::Dataset;
 use crate::eval::{EvalResult, evaluate};
 use crate::optim::{Adam, Grads, cosine_lr};
@@ -46,10 +47,14 @@ pub fn train_step(
     lr: f64,
     clip: f64,
 ) -> Step {
-    let n: usize = shards
+    // The batch's values, or its total weight where the values are weighted.
+    let n: f64 = shards
         .iter()
         .flatten()
-        .map(|p| p.target.dims().iter().product::<usize>())
+        .map(|p| match &p.weight {
+            None => p.target.dims().iter().product::<usize>() as f64,
+            Some(w) => w.clone().sum().into_scalar::<f64>(),
+        })
         .sum();
     let device = net.devices()[0].clone();
     let results: Vec<(Grads, f32)> = shards
@@ -60,15 +65,19 @@ pub fn train_step(
                 let fork = net.clone().fork(&device);
                 let loss = parts
                     .iter()
-                    .map(|p| match &p.horizons {
-                        None => fork.endpoint_loss(p.obs.clone(), &p.actions, p.target.clone()),
-                        Some(h) => {
-                            fork.horizons_loss(p.obs.clone(), &p.actions, h, p.target.clone())
+                    .map(|p| {
+                        let target = Target {
+                            values: p.target.clone(),
+                            weight: p.weight.clone(),
+                        };
+                        match &p.horizons {
+                            None => fork.endpoint_loss(p.obs.clone(), &p.actions, target),
+                            Some(h) => fork.horizons_loss(p.obs.clone(), &p.actions, h, target),
                         }
                     })
                     .reduce(|a, b| a + b)
                     .expect("a shard has at least one part")
-                    / n as f64;
+                    / n;
                 let grads = Grads::of(&fork, &loss.backward());
                 (grads, loss.into_scalar::<f32>())
             })
@@ -97,11 +106,13 @@ pub struct Step {
 }
 
 /// Normalized start observations, actions and normalized endpoint targets of some samples; with
-/// `horizons`, `P` targets per sample ([`WorldModel::horizons_loss`]).
+/// `horizons`, `P` targets per sample ([`WorldModel::horizons_loss`]); with `weight`, one
+/// weight per target value (`train.change_weight`).
 pub struct Part {
     pub obs: Tensor<2>,
     pub actions: ActionBatch,
     pub target: Tensor<2>,
+    pub weight: Option<Tensor<2>>,
     pub horizons: Option<Vec<usize>>,
 }
 
@@ -125,31 +136,44 @@ impl From<Window> for Sample {
 
 /// Deals `samples`, sorted by `K`, into `shards` shards of equal size and like `K` (window `i`
 /// to shard `i mod shards`), and cuts each into `buckets` parts of similar length, so that short
-/// sequences are not padded to the batch's longest (same loss, less compute).
+/// sequences are not padded to the batch's longest (same loss, less compute). `t` gives the
+/// shards, the buckets and the change weight.
 pub fn shards(
     data: &Dataset,
     mut samples: Vec<Sample>,
-    shards: usize,
-    buckets: usize,
+    t: &TrainConfig,
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Vec<Vec<Part>> {
     samples.sort_by_key(|s| s.window.k);
-    let shards = shards.clamp(1, samples.len().max(1));
+    let shards = t.shards.clamp(1, samples.len().max(1));
     (0..shards)
         .map(|s| {
             let mine: Vec<Sample> = samples.iter().skip(s).step_by(shards).cloned().collect();
-            let size = mine.len().div_ceil(buckets.max(1));
+            let size = mine.len().div_ceil(t.buckets.max(1));
             mine.chunks(size)
-                .map(|chunk| part(data, chunk, normalizer, device))
+                .map(|chunk| part(data, chunk, t.change_weight, normalizer, device))
                 .collect()
         })
         .collect()
 }
 
+/// The weight of each target value under `train.change_weight = w`: `1 + w` where the frame
+/// changed since the start (`|o_{t+K} − o_t| > CHANGED` in that channel), else 1 — the objects
+/// that moved, where they went and where they were.
+pub fn change_weight(obs: Tensor<2>, target: Tensor<2>, w: f64) -> Tensor<2> {
+    let p = target.dims()[0] / obs.dims()[0];
+    let changed = (target - repeat_rows(obs, p)).abs().greater_elem(CHANGED);
+    changed.float() * w + 1.0
+}
+
+/// A value changed by more than this (of the `[0, 1]` range) counts as changed.
+pub const CHANGED: f64 = 0.05;
+
 fn part(
     data: &Dataset,
     samples: &[Sample],
+    change: f64,
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Part {
@@ -170,10 +194,12 @@ fn part(
         Some(n) => (n.normalize(b.obs), n.normalize(target)),
         None => (b.obs, target),
     };
+    let weight = (change > 0.0).then(|| change_weight(obs.clone(), target.clone(), change));
     Part {
         obs,
         actions: b.actions,
         target,
+        weight,
         horizons,
     }
 }
@@ -198,6 +224,9 @@ pub fn train(
         .with_context(|| format!("cannot create run directory {}", dir.display()))?;
     let model_config = config.model_config(data)?;
     let t = &config.train;
+    if t.change_weight > 0.0 && !matches!(data.obs_space, dpwm::ObsSpace::Pixels { .. }) {
+        anyhow::bail!("train.change_weight weighs changed pixels: it needs frames, not states");
+    }
     let device = device.clone().autodiff();
     let normalizer = data.normalizer()?;
     let provenance = Provenance {
@@ -250,14 +279,7 @@ pub fn train(
                 Ok(Sample { window, extra })
             })
             .collect::<Result<_>>()?;
-        let shards = shards(
-            data,
-            samples,
-            t.shards,
-            t.buckets,
-            normalizer.as_ref(),
-            &device,
-        );
+        let shards = shards(data, samples, t, normalizer.as_ref(), &device);
         let lr = cosine_lr(step, t.steps, t.warmup, t.lr, t.lr_min);
         let Step {
             net: updated,

@@ -5,6 +5,7 @@ use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};
 use dpwm::rng::Rng;
 use dpwm::{ModelConfig, Network};
+use dpwm_trainer::config::TrainConfig;
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::optim::Adam;
 use dpwm_trainer::train::{Part, shards, train_step};
@@ -66,7 +67,12 @@ impl Setup {
     fn shards(&self, n: usize) -> Vec<Vec<Part>> {
         let normalizer = self.data.normalizer().unwrap();
         let w = self.windows.iter().map(|&w| w.into()).collect();
-        shards(&self.data, w, n, 2, normalizer.as_ref(), &self.device)
+        let t = TrainConfig {
+            shards: n,
+            buckets: 2,
+            ..Default::default()
+        };
+        shards(&self.data, w, &t, normalizer.as_ref(), &self.device)
     }
 
     /// Two optimizer steps on the batch in `n` shards: the losses and the final parameters.

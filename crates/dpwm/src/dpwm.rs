@@ -13,7 +13,7 @@ use crate::config::{DpwmConfig, ObsSpace};
 use crate::dynamics::Dynamics;
 use crate::input::{ActionBatch, repeat_rows};
 use crate::obs::{Decoder, ObsEncoder};
-use crate::world_model::{WorldModel, per_prefix_loss};
+use crate::world_model::{Target, WorldModel, per_prefix_loss};
 
 /// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
 /// the decoded frames.
@@ -139,7 +139,7 @@ impl WorldModel for Dpwm {
         obs: Tensor<2>,
         actions: &ActionBatch,
         horizons: &[usize],
-        target: Tensor<2>,
+        target: Target,
     ) -> Tensor<1> {
         if !self.causal() {
             return per_prefix_loss(self, obs, actions, horizons, target);
@@ -147,7 +147,7 @@ impl WorldModel for Dpwm {
         let p = horizons.len() / obs.dims()[0];
         let s = repeat_rows(self.encode(obs), p);
         let z = self.action_encoder.prefix_codes(actions, horizons);
-        (self.predict_from(s, z) - target).powi_scalar(2).sum()
+        target.loss(self.predict_from(s, z))
     }
 }
 

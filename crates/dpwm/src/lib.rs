@@ -45,4 +45,4 @@ pub use model::{Encoded, MAX_HORIZON, Model};
 pub use network::Network;
 pub use observation::Observation;
 pub use weights::{Metadata, Provenance};
-pub use world_model::WorldModel;
+pub use world_model::{Target, WorldModel};

@@ -9,7 +9,7 @@ use crate::dpwm::Dpwm;
 use crate::error::{Error, Result};
 use crate::init::reinit;
 use crate::input::ActionBatch;
-use crate::world_model::WorldModel;
+use crate::world_model::{Target, WorldModel};
 
 /// Most parameters a network may have (2^27, 512 MiB of f32: within wasm's 4 GiB with room for
 /// the file and the activations).
@@ -83,7 +83,7 @@ impl WorldModel for Network {
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.inner().rollout_encoded(s, actions)
     }
-    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Tensor<2>) -> Tensor<1> {
+    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Target) -> Tensor<1> {
         self.inner().endpoint_loss(obs, actions, target)
     }
     fn horizons_loss(
@@ -91,7 +91,7 @@ impl WorldModel for Network {
         obs: Tensor<2>,
         actions: &ActionBatch,
         horizons: &[usize],
-        target: Tensor<2>,
+        target: Target,
     ) -> Tensor<1> {
         self.inner().horizons_loss(obs, actions, horizons, target)
     }

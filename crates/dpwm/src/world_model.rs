@@ -24,10 +24,10 @@ pub trait WorldModel {
         self.rollout(s, actions)
     }
     /// The endpoint objective (Eq. `eq:k_step_loss`) of these samples, summed:
-    /// `Σ_b ‖forward(o_b, a_b) − o_{b,t+K_b}‖²` in normalized space, `[1]`. The trainer divides
-    /// the sum over a batch's parts by the batch's values.
-    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Tensor<2>) -> Tensor<1> {
-        (self.forward(obs, actions) - target).powi_scalar(2).sum()
+    /// `Σ_b ‖forward(o_b, a_b) − o_{b,t+K_b}‖²` in normalized space, `[1]` ([`Target::loss`]).
+    /// The trainer divides the sum over a batch's parts by the batch's values (or weights).
+    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Target) -> Tensor<1> {
+        target.loss(self.forward(obs, actions))
     }
     /// The endpoint objective at `P = horizons.len() / B` horizons of each sample, summed: row
     /// `b · P + p` of `target` is sample `b`'s observation `horizons[b · P + p]` steps on. By
@@ -38,9 +38,36 @@ pub trait WorldModel {
         obs: Tensor<2>,
         actions: &ActionBatch,
         horizons: &[usize],
-        target: Tensor<2>,
+        target: Target,
     ) -> Tensor<1> {
         per_prefix_loss(self, obs, actions, horizons, target)
+    }
+}
+
+/// What a prediction is scored against: the true observations and, optionally, a weight per
+/// value (beyond the paper: the trainer's `change_weight` for frames; none is the plain MSE).
+pub struct Target {
+    pub values: Tensor<2>,
+    pub weight: Option<Tensor<2>>,
+}
+
+impl Target {
+    /// `Σ w ⊙ (pred − values)²` (`w = 1` without a weight), `[1]`.
+    pub fn loss(self, pred: Tensor<2>) -> Tensor<1> {
+        let err = (pred - self.values).powi_scalar(2);
+        match self.weight {
+            None => err.sum(),
+            Some(w) => (err * w).sum(),
+        }
+    }
+}
+
+impl From<Tensor<2>> for Target {
+    fn from(values: Tensor<2>) -> Self {
+        Self {
+            values,
+            weight: None,
+        }
     }
 }
 
@@ -50,7 +77,7 @@ pub fn per_prefix_loss<M: WorldModel + ?Sized>(
     obs: Tensor<2>,
     actions: &ActionBatch,
     horizons: &[usize],
-    target: Tensor<2>,
+    target: Target,
 ) -> Tensor<1> {
     let p = horizons.len() / obs.dims()[0];
     model.endpoint_loss(repeat_rows(obs, p), &actions.prefixes_of(horizons), target)

@@ -35,7 +35,7 @@ fn endpoint_loss_is_the_summed_squared_error_of_forward() {
             .sum();
         let loss = m
             .network
-            .endpoint_loss(tensor(obs.clone()), &batch, tensor(target))
+            .endpoint_loss(tensor(obs.clone()), &batch, tensor(target).into())
             .into_scalar::<f32>();
         assert!(
             (loss - want).abs() <= 1e-5 * want.max(1.0),
@@ -43,7 +43,7 @@ fn endpoint_loss_is_the_summed_squared_error_of_forward() {
         );
         let zero = m
             .network
-            .endpoint_loss(tensor(obs), &batch, tensor(pred))
+            .endpoint_loss(tensor(obs), &batch, tensor(pred).into())
             .into_scalar::<f32>();
         assert_eq!(zero, 0.0, "{kind}: a perfect prediction costs nothing");
     }

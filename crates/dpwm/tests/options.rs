@@ -132,8 +132,14 @@ fn a_causal_phi_shares_one_pass_between_prefixes() {
         let obs = Tensor::<2>::from_data(burn::tensor::TensorData::new(obs, [2, 18]), &device());
         let target = Tensor::<2>::zeros([6, 18], &device());
         let loss = |l: Tensor<1>| l.into_scalar::<f32>();
-        let shared = loss(net.horizons_loss(obs.clone(), &batch, &horizons, target.clone()));
-        let each = loss(per_prefix_loss(net, obs.clone(), &batch, &horizons, target));
+        let shared = loss(net.horizons_loss(obs.clone(), &batch, &horizons, target.clone().into()));
+        let each = loss(per_prefix_loss(
+            net,
+            obs.clone(),
+            &batch,
+            &horizons,
+            target.into(),
+        ));
         assert!((shared - each).abs() < 1e-5 * each, "{shared} vs {each}");
         let x0 = obs.narrow(0, 1, 1);
         let one = ActionBatch::new(space, &[&a40], &device()).unwrap();
