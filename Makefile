@@ -32,8 +32,9 @@ test:
 # tiny models trained, evaluated and saved through wgpu agree with flex, and the npm package
 # reproduces their native outputs (docs/gpu.md). Its own target dir: another feature set
 # rebuilds burn. Built with ndarray too, so that both extra backends keep compiling.
+WGPU_TARGET := $(or $(CARGO_TARGET_DIR),target)/wgpu
 test-wgpu:
-	cargo test --release -p dpwm-trainer --features wgpu,ndarray --target-dir target/wgpu --test wgpu
+	cargo test --release -p dpwm-trainer --features wgpu,ndarray --target-dir $(WGPU_TARGET) --test wgpu
 	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && \
 	  node wgpu-golden.mjs ../../target/wgpu-golden
 
