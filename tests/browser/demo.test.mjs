@@ -101,10 +101,10 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   const gameFps = Number(await page.textContent("#game-fps"));
   const steps = Number(await page.textContent("#game-t"));
   await page.screenshot({ path: new URL("demo-play.png", shots).pathname, fullPage: true });
-  // The default mode re-anchors every 8 steps (docs/results.md), and says so; the one-pass mode still runs.
+  // The default mode re-anchors every 64 steps (docs/results.md), and says so; the one-pass mode still runs.
   const anchors = Number(await page.getAttribute("body", "data-game-anchors"));
-  assert.match(await page.textContent("#game-running"), /re-anchored every 8 steps/);
-  assert.equal(anchors, Math.floor((steps - 1) / 8), `${anchors} anchors after ${steps} steps`);
+  assert.match(await page.textContent("#game-running"), /re-anchored every 64 steps/);
+  assert.equal(anchors, Math.floor((steps - 1) / 64), `${anchors} anchors after ${steps} steps`);
   await page.selectOption("#game-mode", "once");
   assert.match(await page.textContent("#game-running"), /one pass from the real o₀/);
   await page.click("#game-toggle");
