@@ -1,8 +1,7 @@
 //! A training step's shards (`train.shards`): the batch is split, the objective is not, and the
 //! thread count does not change the numbers.
 
-use burn::module::{Module, ModuleVisitor, Param};
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 use dpwm::rng::Rng;
 use dpwm::{ModelConfig, Network};
 use dpwm_trainer::config::TrainConfig;
@@ -12,23 +11,7 @@ use dpwm_trainer::train::{Part, shards, train_step};
 use dpwm_trainer::windows::{Window, sample_window};
 
 mod common;
-use common::{collect_random, tmp};
-
-/// Every parameter's values, in module order.
-struct Values(Vec<f32>);
-
-impl ModuleVisitor for Values {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        self.0
-            .extend(param.val().into_data().iter::<f32>().collect::<Vec<_>>());
-    }
-}
-
-fn values(net: &Network) -> Vec<f32> {
-    let mut v = Values(vec![]);
-    net.visit(&mut v);
-    v.0
-}
+use common::{collect_random, parameters, tmp};
 
 /// 12 windows of K in 1..=40 from a real hopper-hop dataset, a cpu-small DPWM with `dropout`, and
 /// the batch cut into `n` shards.
@@ -86,7 +69,7 @@ impl Setup {
             net = s.net;
             losses.push(s.loss);
         }
-        (losses, values(&net))
+        (losses, parameters(&net))
     }
 }
 

@@ -12,35 +12,15 @@ mod fixtures;
 
 use std::path::{Path, PathBuf};
 
-use burn::module::{Module, ModuleVisitor, Param};
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 use dpwm::config::{ActionEncoderConfig, DynamicsConfig, StateEncoderConfig};
-use dpwm::{DpwmConfig, Model, ModelConfig, Network};
+use dpwm::{DpwmConfig, Model, ModelConfig};
 use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::{backend, eval, train};
 
-use common::{collect_pong, collect_random, tmp};
-
-/// Every parameter's values, in module order.
-struct Values(Vec<f32>);
-
-impl ModuleVisitor for Values {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        self.0.extend(param.val().into_data().iter::<f32>());
-    }
-}
-
-fn parameters(net: &Network) -> Vec<f32> {
-    let mut v = Values(vec![]);
-    net.visit(&mut v);
-    v.0
-}
-
-/// Largest `|a − b| / max(1, |a|)`.
-fn scaled(a: &[f32], b: &[f32]) -> f32 {
-    fixtures::scaled_diff(a, b)
-}
+use common::{collect_pong, collect_random, parameters, tmp};
+use fixtures::scaled_diff as scaled;
 
 /// A tiny DPWM for `data` (a small MLP codec, or two 8-channel conv blocks for frames).
 fn tiny(data: &Dataset, name: &str) -> RunConfig {

@@ -3,6 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::Tensor;
+use dpwm::Network;
 use dpwm_trainer::python;
 
 /// A fresh path under the temp dir, unique to this test process (nothing is created).
@@ -53,4 +56,20 @@ pub fn collect_pong(train: usize, eval: usize, steps: usize, out: &Path) {
         &steps,
     ];
     collect(&args, out);
+}
+
+/// Every parameter's values, in module order.
+struct Values(Vec<f32>);
+
+impl ModuleVisitor for Values {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        self.0.extend(param.val().into_data().iter::<f32>());
+    }
+}
+
+/// Every parameter's values of `net`, in module order.
+pub fn parameters(net: &Network) -> Vec<f32> {
+    let mut v = Values(vec![]);
+    net.visit(&mut v);
+    v.0
 }
