@@ -10,6 +10,9 @@
 //! - `pred.K{k}`: `Model::predict` (F32: raw state, or `C×H×W` frame in `[0, 1]`);
 //! - `pred.prefix`: `Model::predict_prefixes` on `actions.prefix`;
 //! - `rgba.K{k}`, `rgba.prefix`: the RGBA bytes the JS API returns (frames only).
+//!
+//! and `NAME.exact.safetensors`, the same outputs (`pred.*`, `rgba.*`) in exact mode
+//! ([`dpwm::Numerics::Exact`]), which every target must reproduce bit for bit ([`first_bit_difference`]).
 #![allow(dead_code)] // each test uses a subset
 
 use std::collections::BTreeMap;
@@ -88,6 +91,43 @@ pub fn serialize(io: &Io) -> Vec<u8> {
         )
     });
     safetensors::serialize(views, None).expect("serializable fixture")
+}
+
+/// The outputs (`pred.*`, `rgba.*`) of `io`.
+pub fn outputs(io: &Io) -> Io {
+    let output = |n: &String| n.starts_with("pred.") || n.starts_with("rgba.");
+    io.iter()
+        .filter(|(n, _)| output(n))
+        .map(|(n, v)| (n.clone(), v.clone()))
+        .collect()
+}
+
+/// The first output of `got` whose bits differ from `want`'s (every output of `want` must be
+/// there), as a message; `None` when all are bit-identical.
+pub fn first_bit_difference(want: &Io, got: &Io) -> Option<String> {
+    for (name, w) in want {
+        let Some(g) = got.get(name) else {
+            return Some(format!("{name}: missing"));
+        };
+        let (w, g): (Vec<u32>, Vec<u32>) = match (w, g) {
+            (Values::F32(w), Values::F32(g)) => (
+                w.iter().map(|x| x.to_bits()).collect(),
+                g.iter().map(|x| x.to_bits()).collect(),
+            ),
+            (Values::U8(w), Values::U8(g)) => (
+                w.iter().map(|&x| x as u32).collect(),
+                g.iter().map(|&x| x as u32).collect(),
+            ),
+            _ => return Some(format!("{name}: dtype differs")),
+        };
+        if w.len() != g.len() {
+            return Some(format!("{name}: {} values, want {}", g.len(), w.len()));
+        }
+        if let Some(i) = (0..w.len()).find(|&i| w[i] != g[i]) {
+            return Some(format!("{name}[{i}]: bits {:#x}, want {:#x}", g[i], w[i]));
+        }
+    }
+    None
 }
 
 /// Largest `|a − b| / max(1, |a|)` over two equally long arrays (`a` the reference).

@@ -137,6 +137,28 @@ impl WorldModel {
             .map_err(js_err)
     }
 
+    /// How predictions multiply: `"fast"` (the default, the quickest kernels of this target) or
+    /// `"exact"`: the same bits as the native crate gives in exact mode, on any CPU
+    /// (docs/numerics.md).
+    #[wasm_bindgen(getter)]
+    pub fn numerics(&self) -> String {
+        self.model.numerics().name().into()
+    }
+
+    /// Sets [`numerics`](Self::numerics): `"fast"` or `"exact"`.
+    #[wasm_bindgen(js_name = setNumerics)]
+    pub fn set_numerics(&mut self, mode: JsValue) -> Result<(), JsError> {
+        let numerics = match mode.as_string() {
+            Some(name) => name.parse::<dpwm::Numerics>(),
+            None => Err(format!(
+                "numerics: expected \"fast\" or \"exact\", got {}",
+                js::describe(&mode)
+            )),
+        };
+        let numerics = numerics.map_err(|e| JsError::new(&format!("setNumerics: {e}")))?;
+        self.model.set_numerics(numerics).map_err(js_err)
+    }
+
     /// The model's metadata as a plain object.
     #[wasm_bindgen(getter)]
     pub fn info(&self) -> Result<JsValue, JsError> {

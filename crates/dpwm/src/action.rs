@@ -227,13 +227,13 @@ pub struct ActionEncoder {
 
 /// The horizon code of each sample, `[B, n]`: `sin(ω_i ln K)` and `cos(ω_i ln K)` for the `n / 2`
 /// frequencies `ω_i = 2^i / 4` (the slowest turns 1.7 rad over `K = 1..1000`, so no two horizons
-/// of a prediction share a code).
+/// of a prediction share a code). `libm`'s `ln`, `sin` and `cos`: the same bits on every target.
 pub fn horizon_code(lengths: &[usize], n: usize, device: &Device) -> Tensor<2> {
     let mut v = Vec::with_capacity(lengths.len() * n);
     for &k in lengths {
-        let u = (k as f32).ln();
+        let u = libm::logf(k as f32);
         for i in 0..n / 2 {
-            let (s, c) = (u * (1u32 << i) as f32 / 4.0).sin_cos();
+            let (s, c) = libm::sincosf(u * (1u32 << i) as f32 / 4.0);
             v.extend([s, c]);
         }
     }
@@ -266,7 +266,7 @@ impl ActionEncoder {
     /// `[B, T, D]` final-layer tokens (after the final LayerNorm), before pooling.
     pub fn tokens(&self, actions: &ActionBatch) -> Tensor<3> {
         let mut x = match (&actions.values, &self.proj, &self.embed) {
-            (ActionValues::Continuous(a), Some(proj), _) => proj.forward(a.clone()),
+            (ActionValues::Continuous(a), Some(proj), _) => fused::linear(proj, a.clone()),
             (ActionValues::Discrete(a), _, Some(embed)) => embed.forward(a.clone()),
             _ => panic!("action kind does not match the encoder; ActionBatch::check guards this"),
         };
@@ -284,12 +284,7 @@ impl ActionEncoder {
     /// token and the horizon code: `[B, z_width]`, [`ActionEncoderConfig::z_width`]).
     pub fn forward(&self, actions: &ActionBatch) -> Tensor<2> {
         let tokens = self.tokens(actions);
-        let mask = actions.mask().float().unsqueeze_dim::<3>(2); // (B, T, 1)
-        let lengths = mask.clone().sum_dim(1); // (B, 1, 1)
-        let mean = (tokens.clone() * mask)
-            .sum_dim(1)
-            .div(lengths)
-            .squeeze_dim::<2>(1);
+        let mean = pool(tokens.clone(), &actions.lengths, mean_weight);
         let last = (self.last_token).then(|| pool(tokens, &actions.lengths, last_weight));
         self.code(mean, last, &actions.lengths)
     }
@@ -325,7 +320,7 @@ fn pool(tokens: Tensor<3>, horizons: &[usize], w: fn(usize, usize) -> f32) -> Te
         .flat_map(|&k| (0..t).map(move |i| w(k, i)))
         .collect();
     let w = Tensor::<3>::from_data(TensorData::new(w, [b, p, t]), &tokens.device());
-    w.matmul(tokens).reshape([b * p, d])
+    fused::matmul(w, tokens).reshape([b * p, d])
 }
 
 /// The mean over the first `k` steps.

@@ -2,7 +2,6 @@
 
 use burn::module::Module;
 use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::silu;
 use burn::tensor::{Device, Tensor};
 
 use crate::dropout::Dropout;
@@ -26,7 +25,9 @@ impl ResBlock {
     }
 
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let y = self.dropout.forward(silu(self.linear.forward(x.clone())));
+        let y = self
+            .dropout
+            .forward(fused::silu(fused::linear(&self.linear, x.clone())));
         fused::layer_norm(&self.norm, x + y)
     }
 }

@@ -5,12 +5,12 @@
 //! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`.
 
 use burn::module::Module;
-use burn::tensor::activation::sigmoid;
 use burn::tensor::{Device, Tensor};
 
 use crate::action::ActionEncoder;
 use crate::config::{DpwmConfig, ObsSpace};
 use crate::dynamics::Dynamics;
+use crate::fused;
 use crate::input::{ActionBatch, repeat_rows};
 use crate::obs::{Decoder, ObsEncoder};
 use crate::world_model::{Target, WorldModel, per_prefix_loss};
@@ -165,7 +165,7 @@ impl Dpwm {
             return match self.residual_gate {
                 false => x + out,
                 true => {
-                    let gate = sigmoid(out.clone().narrow(1, dim, dim) + 3.0);
+                    let gate = fused::sigmoid(out.clone().narrow(1, dim, dim) + 3.0);
                     x * gate + out.narrow(1, 0, dim)
                 }
             };

@@ -61,6 +61,9 @@ pub enum Error {
     /// A configuration value is invalid.
     #[error("invalid config: {0}")]
     Config(String),
+    /// Exact numerics asked of a model on another device than burn-flex.
+    #[error("exact numerics run on the CPU device (burn-flex) only; this model is on {device}")]
+    ExactDevice { device: String },
     /// A weights file could not be read or does not match its own metadata.
     #[error("weights file: {0}")]
     Weights(String),

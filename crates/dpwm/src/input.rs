@@ -1,7 +1,7 @@
 //! Batched, validated model inputs: action sequences of per-sample length `K` and the state
 //! normalization stored with the weights.
 
-use burn::tensor::{Bool, Device, Int, Tensor, TensorData};
+use burn::tensor::{Device, Int, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
 use crate::config::ActionSpace;
@@ -102,16 +102,6 @@ impl ActionBatch {
             ActionValues::Continuous(t) => t.device(),
             ActionValues::Discrete(t) => t.device(),
         }
-    }
-
-    /// `[B, T]`, true where a step is real (not padding).
-    pub fn mask(&self) -> Tensor<2, Bool> {
-        let t = self.steps();
-        let mut m = Vec::with_capacity(self.batch_size() * t);
-        for &len in &self.lengths {
-            m.extend((0..t).map(|i| i < len));
-        }
-        Tensor::from_data(TensorData::new(m, [self.batch_size(), t]), &self.device())
     }
 
     /// Steps `range` of every sample, with lengths clipped to it (used by rollouts).

@@ -40,6 +40,7 @@ pub use config::{
 };
 pub use dpwm::Dpwm;
 pub use error::{Error, Result};
+pub use fused::Numerics;
 pub use input::{ActionBatch, ActionValues, Normalizer};
 pub use model::{Encoded, MAX_HORIZON, Model};
 pub use network::Network;

@@ -7,6 +7,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::config::{ModelConfig, ObsSpace};
 use crate::error::{Error, Result, check_finite, check_len, check_values};
+use crate::fused::{Numerics, with_numerics};
 use crate::input::{ActionBatch, Normalizer};
 use crate::network::Network;
 use crate::observation::{Observation, frames_rgba, to_layout};
@@ -59,6 +60,8 @@ pub struct Model {
     pub device: Device,
     /// [`Model::fingerprint`], computed once.
     fingerprint: OnceLock<u64>,
+    /// How its predictions multiply ([`Model::set_numerics`]).
+    numerics: Numerics,
 }
 
 impl Model {
@@ -69,7 +72,25 @@ impl Model {
             meta,
             device,
             fingerprint: OnceLock::new(),
+            numerics: Numerics::Fast,
         }
+    }
+
+    /// How this model's predictions multiply: [`Numerics::Fast`] (the default) or
+    /// [`Numerics::Exact`], the same bits on every CPU and in wasm (docs/numerics.md). Exact
+    /// needs the CPU device (burn-flex): another backend's kernels are its own.
+    pub fn set_numerics(&mut self, numerics: Numerics) -> Result<()> {
+        if numerics == Numerics::Exact && self.device != Device::flex() {
+            return Err(Error::ExactDevice {
+                device: format!("{:?}", self.device),
+            });
+        }
+        self.numerics = numerics;
+        Ok(())
+    }
+
+    pub fn numerics(&self) -> Numerics {
+        self.numerics
     }
 
     /// A hash of the weights file this model is ([`Model::to_bytes`]): the same for a copy of
@@ -123,7 +144,7 @@ impl Model {
     /// (discrete actions as whole numbers). Returns `B` raw predicted observations.
     pub fn predict(&self, obs: &[f32], actions: &[&[f32]]) -> Result<Vec<f32>> {
         let (obs, batch) = self.inputs(obs, actions)?;
-        let pred = self.network.rollout(obs, &batch);
+        let pred = with_numerics(self.numerics, || self.network.rollout(obs, &batch));
         self.outputs(pred)
     }
 
@@ -140,7 +161,7 @@ impl Model {
         }
         let x = self.observations(obs, obs.len() / d)?;
         Ok(Encoded {
-            latent: self.network.encode(x),
+            latent: with_numerics(self.numerics, || self.network.encode(x)),
             fingerprint: self.fingerprint(),
             name: self.name(),
         })
@@ -167,7 +188,8 @@ impl Model {
                 });
             }
         };
-        self.outputs(self.network.rollout_encoded(s, &batch))
+        let pred = with_numerics(self.numerics, || self.network.rollout_encoded(s, &batch));
+        self.outputs(pred)
     }
 
     /// For one observation and `T` actions, the `T` predictions after each prefix `1..=T`, back
@@ -175,7 +197,8 @@ impl Model {
     pub fn predict_prefixes(&self, obs: &[f32], actions: &[f32]) -> Result<Vec<f32>> {
         let batch = self.actions(&[actions], true)?;
         check_len("observations", obs.len(), self.obs_len())?;
-        let pred = self.network.prefixes(self.observations(obs, 1)?, &batch);
+        let obs = self.observations(obs, 1)?;
+        let pred = with_numerics(self.numerics, || self.network.prefixes(obs, &batch));
         self.outputs(pred)
     }
 

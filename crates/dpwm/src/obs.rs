@@ -118,12 +118,12 @@ impl ObsEncoder {
                 for block in &self.convs {
                     x = block.forward(x);
                 }
-                proj.forward(x.flatten(1, 3))
+                fused::linear(proj, x.flatten(1, 3))
             }
             _ => {
                 let mut x = obs;
                 for (i, layer) in self.mlp.iter().enumerate() {
-                    x = layer.forward(x);
+                    x = fused::linear(layer, x);
                     if i + 1 < self.mlp.len() {
                         x = relu(x);
                     }
@@ -192,7 +192,7 @@ impl Decoder {
         let [b, _] = latent.dims();
         let (h, w) = bottleneck(height, width, self.deconvs.len() + 1);
         let c0 = self.proj.weight.dims()[1] / (h * w);
-        let mut x = self.proj.forward(latent).reshape([b, c0, h, w]);
+        let mut x = fused::linear(&self.proj, latent).reshape([b, c0, h, w]);
         for block in &self.deconvs {
             x = fused::group_norm_silu(&block.norm, transposed(&block.deconv, x));
         }

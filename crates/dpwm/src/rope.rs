@@ -11,14 +11,16 @@ pub struct Rope {
 }
 
 /// RoPE's `cos` and `sin` for positions `offset..offset + steps` and head size `d`, `[steps, d]`
-/// row-major (dims `i` and `i + d / 2` share a frequency).
+/// row-major (dims `i` and `i + d / 2` share a frequency); `libm`'s `pow` and `sin`/`cos`, the
+/// same bits on every target.
 pub fn rope_tables(steps: usize, d: usize, offset: usize, theta: f32) -> (Vec<f32>, Vec<f32>) {
     let freqs: Vec<f32> = (0..d / 2)
-        .map(|i| theta.powf(-2.0 * i as f32 / d as f32))
+        .map(|i| libm::powf(theta, -2.0 * i as f32 / d as f32))
         .collect();
     let (mut cos, mut sin) = (Vec::with_capacity(steps * d), Vec::with_capacity(steps * d));
     for p in offset..offset + steps {
-        let (s, c): (Vec<f32>, Vec<f32>) = freqs.iter().map(|f| (p as f32 * f).sin_cos()).unzip();
+        let (s, c): (Vec<f32>, Vec<f32>) =
+            freqs.iter().map(|f| libm::sincosf(p as f32 * f)).unzip();
         for _ in 0..2 {
             cos.extend_from_slice(&c);
             sin.extend_from_slice(&s);

@@ -1,7 +1,9 @@
 //! Cross-target golden fixtures (`tests/golden/`, format in `tests/fixtures.rs`): small seeded
 //! models, fixed inputs and the native outputs, which the wasm test and the Node test must
 //! reproduce. Missing fixtures are written; `DPWM_BLESS=1` rewrites them all. Existing ones are
-//! checked: the seeded weights must regenerate byte for byte, and the outputs must agree.
+//! checked: the seeded weights must regenerate byte for byte, and the outputs must agree; in
+//! exact mode (`NAME.exact.safetensors`) bit for bit, on any x86-64 (`make test-exact` runs this
+//! test again on emulated CPUs without AVX-512 or FMA).
 
 #[path = "../../../tests/fixtures.rs"]
 mod fixtures;
@@ -10,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use burn::tensor::Device;
 use dpwm::rng::Rng;
-use dpwm::{Model, ModelConfig, Normalizer, ObsSpace};
+use dpwm::{Model, ModelConfig, Normalizer, Numerics, ObsSpace};
 use fixtures::{Io, NAMES, Values, inputs, run};
 
 fn dir() -> PathBuf {
@@ -125,6 +127,47 @@ fn golden_fixtures_match_native_outputs() {
         let (worst, flips) = compare(name, &golden, &got, plane);
         eprintln!(
             "{name}: max scaled |Δ| {worst:e}, frame bytes flipped at a rounding edge {flips}"
+        );
+    }
+}
+
+/// In exact mode every output of every fixture has the stored bits. Missing files are written
+/// (`DPWM_BLESS=1` rewrites them).
+#[test]
+fn exact_fixtures_are_bit_identical() {
+    let bless = std::env::var_os("DPWM_BLESS").is_some();
+    for name in NAMES {
+        let weights = std::fs::read(dir().join(format!("{name}.safetensors"))).unwrap();
+        let inputs =
+            fixtures::parse(&std::fs::read(dir().join(format!("{name}.io.safetensors"))).unwrap());
+        let mut model = Model::from_bytes(&weights, &Device::flex()).unwrap();
+        model.set_numerics(Numerics::Exact).unwrap();
+        let mut io: Io = inputs
+            .iter()
+            .filter(|(n, _)| *n == "obs" || n.starts_with("actions."))
+            .map(|(n, v)| (n.clone(), v.clone()))
+            .collect();
+        run(&model, &mut io);
+        let got = fixtures::outputs(&io);
+        let path = dir().join(format!("{name}.exact.safetensors"));
+        if bless || !path.exists() {
+            write_atomic(&path, &fixtures::serialize(&got));
+            eprintln!("{name}: wrote exact outputs");
+            continue;
+        }
+        let want = fixtures::parse(&std::fs::read(&path).unwrap());
+        if let Some(diff) = fixtures::first_bit_difference(&want, &got) {
+            panic!("{name} in exact mode: {diff}");
+        }
+        let fast = fixtures::outputs(&inputs);
+        let worst = (fast.iter())
+            .filter_map(|(n, v)| match v {
+                Values::F32(v) => Some(fixtures::scaled_diff(v, got[n].f32())),
+                Values::U8(_) => None,
+            })
+            .fold(0.0, f32::max);
+        eprintln!(
+            "{name}: exact outputs bit-identical; max scaled |exact − stored fast| {worst:e}"
         );
     }
 }

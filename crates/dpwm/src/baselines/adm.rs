@@ -13,12 +13,12 @@
 
 use burn::module::Module;
 use burn::nn::{Linear, LinearConfig};
-use burn::tensor::activation::sigmoid;
 use burn::tensor::{Device, Tensor};
 
 use super::step::{ActionInput, endpoints, prefix_steps};
 use crate::blocks::ResBlock;
 use crate::config::AdmConfig;
+use crate::fused;
 use crate::input::ActionBatch;
 use crate::rng::Rng;
 use crate::world_model::WorldModel;
@@ -44,16 +44,16 @@ impl GruLayer {
     pub fn forward(&self, x: Tensor<3>) -> Tensor<3> {
         let [b, t, _] = x.dims();
         let hidden = self.hh.weight.dims()[0];
-        let gi = self.ih.forward(x); // (B, T, 3H), all steps at once
+        let gi = fused::linear(&self.ih, x); // (B, T, 3H), all steps at once
         let mut h = Tensor::<2>::zeros([b, hidden], &gi.device());
         let mut out = Vec::with_capacity(t);
         for step in 0..t {
             let gi = gi.clone().narrow(1, step, 1).squeeze_dim::<2>(1);
-            let gh = self.hh.forward(h.clone());
+            let gh = fused::linear(&self.hh, h.clone());
             let gate = |g: &Tensor<2>, i: usize| g.clone().narrow(1, i * hidden, hidden);
-            let r = sigmoid(gate(&gi, 0) + gate(&gh, 0));
-            let z = sigmoid(gate(&gi, 1) + gate(&gh, 1));
-            let n = (gate(&gi, 2) + r * gate(&gh, 2)).tanh();
+            let r = fused::sigmoid(gate(&gi, 0) + gate(&gh, 0));
+            let z = fused::sigmoid(gate(&gi, 1) + gate(&gh, 1));
+            let n = fused::tanh(gate(&gi, 2) + r * gate(&gh, 2));
             h = (z.clone().neg() + 1.0) * n + z * h;
             out.push(h.clone());
         }
@@ -135,7 +135,7 @@ impl WorldModel for Adm {
         for block in &self.blocks {
             h = block.forward(h);
         }
-        obs + self.head.forward(h)
+        obs + fused::linear(&self.head, h)
     }
 
     fn rollout(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {

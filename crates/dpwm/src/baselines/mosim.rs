@@ -25,6 +25,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use super::step::{ActionInput, Stepwise};
 use crate::blocks::ResBlock;
 use crate::config::{MoSimConfig, ResMlpConfig};
+use crate::fused;
 
 #[derive(Module, Debug)]
 pub struct ResMlp {
@@ -45,11 +46,11 @@ impl ResMlp {
     }
 
     fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let mut h = self.input.forward(x);
+        let mut h = fused::linear(&self.input, x);
         for block in &self.blocks {
             h = block.forward(h);
         }
-        self.out.forward(h)
+        fused::linear(&self.out, h)
     }
 }
 
@@ -128,7 +129,7 @@ impl MoSim {
         );
         let m = (self.m_net.forward(zq) + eye).reshape([b, nv, nv]);
         let force = self.b_net.forward(z.clone()) + self.a_net.forward(a.clone());
-        let accel = m.matmul(force.unsqueeze_dim::<3>(2)).squeeze_dim::<2>(2)
+        let accel = fused::matmul(m, force.unsqueeze_dim::<3>(2)).squeeze_dim::<2>(2)
             + self.c_net.forward(Tensor::cat(vec![z, a], 1));
         let scale = self.std.clone().narrow(1, nq, nv) / self.dt;
         Tensor::cat(vec![q_dot, accel * scale], 1)
@@ -163,10 +164,9 @@ pub fn quaternion_rate(q: Tensor<2>, omega: Tensor<2>) -> Tensor<2> {
 pub fn renormalize_quaternion(x: Tensor<2>) -> Tensor<2> {
     let [_, s] = x.dims();
     let quat = x.clone().narrow(1, 3, 4);
-    let norm = quat
-        .clone()
-        .powi_scalar(2)
-        .sum_dim(1)
+    // The four squares added in order, as plain ops: the same bits on every target.
+    let c = |i| quat.clone().narrow(1, i, 1);
+    let norm = (c(0) * c(0) + c(1) * c(1) + c(2) * c(2) + c(3) * c(3))
         .sqrt()
         .clamp_min(1e-12);
     Tensor::cat(

@@ -8,11 +8,11 @@
 
 use burn::module::Module;
 use burn::nn::{Linear, LinearConfig};
-use burn::tensor::activation::silu;
 use burn::tensor::{Device, Tensor};
 
 use super::step::{ActionInput, Stepwise};
 use crate::config::OneStepConfig;
+use crate::fused;
 
 #[derive(Module, Debug)]
 pub struct OneStep {
@@ -54,8 +54,8 @@ impl Stepwise for OneStep {
     fn step(&self, s: Tensor<2>, a: Tensor<2>) -> Tensor<2> {
         let mut h = Tensor::cat(vec![s.clone(), a], 1);
         for layer in &self.layers {
-            h = silu(layer.forward(h));
+            h = fused::silu(fused::linear(layer, h));
         }
-        s + self.out.forward(h)
+        s + fused::linear(&self.out, h)
     }
 }

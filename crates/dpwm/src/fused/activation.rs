@@ -52,7 +52,12 @@ pub fn silu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     map(x, activation::silu, |x| x / (1.0 + exp(-x)))
 }
 
-/// `σ(x) = 1 / (1 + e^{−x})`, the decoder's last activation.
+/// `tanh(x)`, the GRU's candidate state (ADM): `libm`'s, the same bits on every target.
+pub fn tanh<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    map(x, Tensor::tanh, libm::tanhf)
+}
+
+/// `σ(x) = 1 / (1 + e^{−x})`: the decoder's last activation, ADM's gates, the residual gate.
 pub fn sigmoid<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     map(x, activation::sigmoid, |x| 1.0 / (1.0 + exp(-x)))
 }

@@ -6,6 +6,7 @@ use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{Tensor, TensorData};
 
 use super::kernel::{on_cpu_inference, wide};
+use super::linear::matmul;
 
 /// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
 /// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's
@@ -47,7 +48,7 @@ pub fn conv2d(
         .map(|sample| {
             let cols = im2col(sample, [c, h, w], [oh, ow], k, stride, padding);
             let cols = Tensor::from_data(TensorData::new(cols, [c * k * k, oh * ow]), &device);
-            weight.clone().matmul(cols)
+            matmul(weight.clone(), cols)
         })
         .collect();
     let y: Tensor<3> = match b {
@@ -118,7 +119,7 @@ pub fn conv_transpose2d(x: Tensor<4>, weight: Tensor<4>, bias: Option<Tensor<1>>
     // Sample by sample, so `P` (`C'·16 × H·W`) stays in cache for the gathers.
     for (bi, sample) in out.chunks_exact_mut(c_out * 4 * plane).enumerate() {
         let x = x.clone().slice(bi..bi + 1).reshape([c, plane]);
-        let p = weight.clone().matmul(x).into_data();
+        let p = matmul(weight.clone(), x).into_data();
         let p = p.as_slice::<f32>().expect("float tensors are f32");
         let mut halves = vec![0f32; 2 * w];
         wide(

@@ -1,8 +1,67 @@
-//! What the fused kernels share: the device check, the one-pass map, the vector-width
-//! dispatch and the branch-free `exp`/`erfc` they vectorize.
+//! What the fused kernels share: the device check, the numerics mode, the one-pass map, the
+//! vector-width dispatch and the branch-free `exp`/`erfc` they vectorize.
+
+use std::cell::Cell;
 
 use burn::backend::flex::FlexTensor;
 use burn::tensor::{Device, Tensor};
+
+/// How burn-flex inference multiplies matrices (docs/numerics.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Numerics {
+    /// The fastest kernel of each target: `gemm`'s, which picks FMA and AVX-512 where the CPU has
+    /// them, so another CPU or wasm rounds differently (within 1e-6 on a DPWM pass).
+    #[default]
+    Fast,
+    /// Every product and convolution as one fixed-order sum without FMA: the same bits on every
+    /// x86-64, aarch64 and wasm (every other inference kernel already is).
+    Exact,
+}
+
+impl Numerics {
+    /// Its name in configs, on the command line and in JS: `"fast"` or `"exact"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Numerics::Fast => "fast",
+            Numerics::Exact => "exact",
+        }
+    }
+}
+
+impl std::str::FromStr for Numerics {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "fast" => Ok(Numerics::Fast),
+            "exact" => Ok(Numerics::Exact),
+            other => Err(format!(
+                "numerics: expected \"fast\" or \"exact\", got {other:?}"
+            )),
+        }
+    }
+}
+
+thread_local! {
+    static NUMERICS: Cell<Numerics> = const { Cell::new(Numerics::Fast) };
+}
+
+/// Runs `f` with `numerics` on this thread, then gives the thread its mode back (also on a panic).
+pub fn with_numerics<R>(numerics: Numerics, f: impl FnOnce() -> R) -> R {
+    struct Restore(Numerics);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            NUMERICS.with(|n| n.set(self.0));
+        }
+    }
+    let _restore = Restore(NUMERICS.with(|n| n.replace(numerics)));
+    f()
+}
+
+/// This thread's mode ([`with_numerics`]).
+pub(crate) fn exact() -> bool {
+    NUMERICS.with(|n| n.get()) == Numerics::Exact
+}
 
 /// burn-flex without autodiff. (An autodiff device compares equal to its inner device, so the
 /// check must ask for autodiff too: leaving the graph would cut the gradients.)

@@ -5,7 +5,9 @@
 //! its own node, and more passes backward. Here the forward is one pass that keeps
 //! `x̂ = (x − μ)/σ` and `1/σ` per row, and the backward one more:
 //! `dx = (1/σ)·(g·γ − mean(g·γ) − x̂·mean(g·γ·x̂))`, `dγ = Σ g·x̂`, `dβ = Σ g` over the rows.
-//! Inference (and every other backend) runs burn's LayerNorm.
+//! Inference on burn-flex runs the same forward (its statistics in one fixed order on every
+//! target, where burn-flex's reductions follow the CPU's vector width); other backends run
+//! burn's LayerNorm.
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
@@ -13,7 +15,7 @@ use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::{LayerNorm, LayerNormConfig};
 use burn::tensor::{Device, Shape, Tensor, TensorData};
 
-use super::kernel::{contiguous, lane_sum, wide};
+use super::kernel::{contiguous, lane_sum, on_cpu_inference, wide};
 
 /// LayerNorm as a backend operation; autodiff (feature `autodiff`) adds the backward pass.
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
@@ -29,9 +31,20 @@ pub trait LayerNormOps: Backend {
     }
 }
 
-impl LayerNormOps for Flex {}
+impl LayerNormOps for Flex {
+    fn fused_layer_norm(
+        x: FlexTensor,
+        gamma: FlexTensor,
+        beta: FlexTensor,
+        epsilon: f64,
+    ) -> FlexTensor {
+        let shape = x.layout().shape().clone();
+        tensor(normalize(x, gamma, beta, epsilon, None), shape)
+    }
+}
 
-/// `norm(x)`: on a flex autodiff device the op with its own backward; burn's elsewhere. For
+/// `norm(x)`: on burn-flex the kernel below (with its own backward on an autodiff device);
+/// burn's elsewhere. For
 /// LayerNorms built with the default `ε` (`LayerNormConfig::new(d)`, as every one of the model
 /// crate): burn keeps `ε` private, so this cannot read another one.
 pub fn layer_norm<const D: usize>(norm: &LayerNorm, x: Tensor<D>) -> Tensor<D> {
@@ -39,7 +52,8 @@ pub fn layer_norm<const D: usize>(norm: &LayerNorm, x: Tensor<D>) -> Tensor<D> {
     let [width] = norm.gamma.dims();
     let fits = x.dtype() == DType::F32 && x.dims()[D - 1] == width;
     let training = device == Device::flex() && device.is_autodiff() && cfg!(feature = "autodiff");
-    let Some(beta) = norm.beta.as_ref().filter(|_| training && fits) else {
+    let ours = training || on_cpu_inference(&device);
+    let Some(beta) = norm.beta.as_ref().filter(|_| ours && fits) else {
         return norm.forward(x);
     };
     let epsilon = LayerNormConfig::new(width).epsilon;
@@ -77,39 +91,14 @@ impl LayerNormKernels for Flex {
         beta: FlexTensor,
         epsilon: f64,
     ) -> [FlexTensor; 3] {
-        let (x, gamma, beta) = (contiguous(x), contiguous(gamma), contiguous(beta));
         let shape = x.layout().shape().clone();
-        let (xs, g, b) = (values(&x), values(&gamma), values(&beta));
-        let (n, d) = (xs.len(), g.len());
-        let (mut y, mut xhat, mut rstd) = (Vec::with_capacity(n), Vec::with_capacity(n), vec![]);
-        let (ys, hs) = (
-            &mut y.spare_capacity_mut()[..n],
-            &mut xhat.spare_capacity_mut()[..n],
-        );
-        wide(
-            #[inline(always)]
-            || {
-                let rows = xs.chunks_exact(d).zip(ys.chunks_exact_mut(d));
-                for ((row, y), h) in rows.zip(hs.chunks_exact_mut(d)) {
-                    let mean = lane_sum(row, |x| x) / d as f64;
-                    let var = lane_sum(row, |x| (x - mean) * (x - mean)) / d as f64;
-                    let (mean, r) = (mean as f32, (1.0 / (var + epsilon).sqrt()) as f32);
-                    for j in 0..d {
-                        let v = (row[j] - mean) * r;
-                        h[j].write(v);
-                        y[j].write(v * g[j] + b[j]);
-                    }
-                    rstd.push(r);
-                }
-            },
-        );
-        // SAFETY: the loop above wrote every value of both (`n` is a whole number of rows).
-        unsafe { (y.set_len(n), xhat.set_len(n)) };
-        let rows = Shape::from(vec![rstd.len()]);
+        let mut saved = (Vec::new(), Vec::new());
+        let y = normalize(x, gamma, beta, epsilon, Some(&mut saved));
+        let rows = Shape::from(vec![saved.1.len()]);
         [
             tensor(y, shape.clone()),
-            tensor(xhat, shape),
-            tensor(rstd, rows),
+            tensor(saved.0, shape),
+            tensor(saved.1, rows),
         ]
     }
 
@@ -147,6 +136,50 @@ impl LayerNormKernels for Flex {
         let (dgamma, dbeta) = (narrow(dgamma), narrow(dbeta));
         [grad, tensor(dgamma, shape.clone()), tensor(dbeta, shape)]
     }
+}
+
+/// `y = γ·x̂ + β` row by row, the statistics as [`lane_sum`]s in f64; with `saved`, also `x̂` and
+/// `1/σ` per row (for the backward).
+fn normalize(
+    x: FlexTensor,
+    gamma: FlexTensor,
+    beta: FlexTensor,
+    epsilon: f64,
+    mut saved: Option<&mut (Vec<f32>, Vec<f32>)>,
+) -> Vec<f32> {
+    let (x, gamma, beta) = (contiguous(x), contiguous(gamma), contiguous(beta));
+    let (xs, g, b) = (values(&x), values(&gamma), values(&beta));
+    let (n, d) = (xs.len(), g.len());
+    let mut y = vec![0.0f32; n];
+    if let Some((xhat, rstd)) = saved.as_deref_mut() {
+        (*xhat, *rstd) = (vec![0.0f32; n], Vec::with_capacity(n / d.max(1)));
+    }
+    wide(
+        #[inline(always)]
+        || {
+            for (i, (row, y)) in xs.chunks_exact(d).zip(y.chunks_exact_mut(d)).enumerate() {
+                let mean = lane_sum(row, |x| x) / d as f64;
+                let var = lane_sum(row, |x| (x - mean) * (x - mean)) / d as f64;
+                let (mean, r) = (mean as f32, (1.0 / (var + epsilon).sqrt()) as f32);
+                match saved.as_deref_mut() {
+                    Some((xhat, rstd)) => {
+                        let h = &mut xhat[i * d..][..d];
+                        for j in 0..d {
+                            h[j] = (row[j] - mean) * r;
+                            y[j] = h[j] * g[j] + b[j];
+                        }
+                        rstd.push(r);
+                    }
+                    None => {
+                        for j in 0..d {
+                            y[j] = (row[j] - mean) * r * g[j] + b[j];
+                        }
+                    }
+                }
+            }
+        },
+    );
+    y
 }
 
 /// The values of a contiguous f32 tensor.

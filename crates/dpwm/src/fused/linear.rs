@@ -5,6 +5,8 @@
 //! in order, eight of its rows per pass over the output rows, each output adding its products in
 //! order of `k`. Natively gemm's AVX-512 kernels win beyond a few rows, in wasm beyond `φ`'s
 //! short sequences: hence the thresholds (measured in docs/benchmarks.md, "Why the fast paths").
+//! In exact mode ([`Numerics::Exact`](super::Numerics)) every product of the models takes this
+//! kernel, whatever its size: one order of the sums on every target.
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
@@ -12,7 +14,7 @@ use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::Linear;
 use burn::tensor::{Tensor, TensorData};
 
-use super::kernel::{contiguous, on_cpu_inference, wide};
+use super::kernel::{contiguous, exact, on_cpu_inference, wide};
 
 /// At most this many rows take the kernel; gemm's blocked products win on more (natively on
 /// more than a few: AVX-512 with FMA).
@@ -33,15 +35,15 @@ pub trait LinearOps: Backend {
     }
 }
 
-/// `linear.forward(x)`: the kernel for a few rows on burn-flex inference, burn's `Linear`
-/// otherwise.
+/// `linear.forward(x)`: the kernel for a few rows (any number in exact mode) on burn-flex
+/// inference, burn's `Linear` otherwise.
 pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
     let dims = x.dims();
     let weight = linear.weight.val();
     let [n_in, n_out] = weight.dims();
     let rows = dims[..D - 1].iter().product::<usize>();
     let f32s = x.dtype() == DType::F32 && weight.dtype() == DType::F32;
-    if !on_cpu_inference(&x.device()) || rows > MAX_ROWS || !f32s {
+    if !on_cpu_inference(&x.device()) || (rows > MAX_ROWS && !exact()) || !f32s {
         return linear.forward(x);
     }
     let x = x.reshape([rows, n_in]).into_dispatch();
@@ -54,6 +56,35 @@ pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
     let mut out = dims;
     out[D - 1] = n_out;
     y.reshape(out)
+}
+
+/// `a·b` for `a: [.., M, K]` and `b: [.., K, N]` with the same leading dims: in exact mode on
+/// burn-flex inference one [`few_rows`] per matrix (each output adds its products in order of
+/// `k`), burn's `matmul` otherwise.
+pub fn matmul<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> Tensor<D> {
+    let (da, db) = (a.dims(), b.dims());
+    let [m, k, n] = [da[D - 2], da[D - 1], db[D - 1]];
+    let f32s = a.dtype() == DType::F32 && b.dtype() == DType::F32;
+    let same_batch = da[..D - 2] == db[..D - 2] && db[D - 2] == k;
+    if !(exact() && on_cpu_inference(&a.device())) || !f32s || !same_batch || m * k * n == 0 {
+        return a.matmul(b);
+    }
+    let device = a.device();
+    let host = |t: Tensor<D>| -> Vec<f32> { t.into_data().try_into_vec().expect("f32 tensors") };
+    let (a, b) = (host(a), host(b));
+    let mut y = vec![0.0f32; a.len() / k * n];
+    wide(
+        #[inline(always)]
+        || {
+            let pairs = a.chunks_exact(m * k).zip(b.chunks_exact(k * n));
+            for ((a, b), y) in pairs.zip(y.chunks_exact_mut(m * n)) {
+                few_rows(a, b, [k, n], y);
+            }
+        },
+    );
+    let mut shape = da;
+    shape[D - 1] = n;
+    Tensor::from_data(TensorData::new(y, shape), &device)
 }
 
 impl LinearOps for Flex {
