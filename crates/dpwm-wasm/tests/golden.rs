@@ -1,5 +1,6 @@
 //! The native golden fixtures (`tests/golden/`), recomputed in wasm: once through the Rust API
-//! (float outputs) and once through the JS API (`WorldModel`, as `pkg/` exports it).
+//! (float outputs) and once through the JS API (`WorldModel`, as `pkg/` exports it); in exact
+//! mode both must give the native exact outputs' bits.
 //! Run with `wasm-pack test --node --release crates/dpwm-wasm`.
 #![cfg(target_arch = "wasm32")]
 
@@ -7,9 +8,9 @@
 mod fixtures;
 
 use burn::tensor::Device;
-use dpwm::{Model, ObsSpace, Observation};
+use dpwm::{Model, Numerics, ObsSpace, Observation};
 use dpwm_wasm::WorldModel;
-use fixtures::{HORIZONS, Io, Values, frame_flips, scaled_diff, steps, tolerance};
+use fixtures::{HORIZONS, Io, Values, frame_flips, run, scaled_diff, steps, tolerance};
 use js_sys::{Float32Array, Uint8Array, Uint8ClampedArray};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test};
@@ -20,11 +21,16 @@ macro_rules! fixture {
             $name,
             include_bytes!(concat!("../../../tests/golden/", $name, ".safetensors")),
             include_bytes!(concat!("../../../tests/golden/", $name, ".io.safetensors")),
+            include_bytes!(concat!(
+                "../../../tests/golden/",
+                $name,
+                ".exact.safetensors"
+            )),
         )
     };
 }
 
-const FIXTURES: [(&str, &[u8], &[u8]); 5] = [
+const FIXTURES: [(&str, &[u8], &[u8], &[u8]); 5] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),
@@ -60,7 +66,7 @@ fn js_output(v: JsValue) -> Values {
 
 #[wasm_bindgen_test]
 fn golden_fixtures_match_native_in_wasm() {
-    for (name, weights, io) in FIXTURES {
+    for (name, weights, io, _) in FIXTURES {
         let io = fixtures::parse(io);
         let model = Model::from_bytes(weights, &Device::flex()).unwrap();
         let api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
@@ -120,5 +126,56 @@ fn golden_fixtures_match_native_in_wasm() {
         console_log!(
             "{name}: max scaled |Δ| {worst:e}, frame bytes flipped at a rounding edge {bytes}"
         );
+    }
+}
+
+#[wasm_bindgen_test]
+fn exact_fixtures_are_bit_identical_in_wasm() {
+    for (name, weights, io, exact) in FIXTURES {
+        let (io, want) = (fixtures::parse(io), fixtures::parse(exact));
+        // The Rust API.
+        let mut model = Model::from_bytes(weights, &Device::flex()).unwrap();
+        model.set_numerics(Numerics::Exact).unwrap();
+        let mut got: Io = (io.iter())
+            .filter(|(n, _)| *n == "obs" || n.starts_with("actions."))
+            .map(|(n, v)| (n.clone(), v.clone()))
+            .collect();
+        run(&model, &mut got);
+        if let Some(diff) = fixtures::first_bit_difference(&want, &fixtures::outputs(&got)) {
+            panic!("{name} in exact mode, Rust API in wasm: {diff}");
+        }
+        // The JS API: states as floats, frames as the RGBA bytes.
+        let mut api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
+            .map_err(JsValue::from)
+            .unwrap();
+        api.set_numerics("exact".into())
+            .map_err(JsValue::from)
+            .unwrap();
+        assert_eq!(api.numerics(), "exact");
+        let key = |kind: &str, out: &Values| match out {
+            Values::F32(_) => format!("pred.{kind}"),
+            Values::U8(_) => format!("rgba.{kind}"),
+        };
+        let mut js = Io::new();
+        for k in HORIZONS {
+            let (o, a) = js_inputs(&io, &model, &format!("actions.K{k}"));
+            let out = js_output(api.predict(o, a).map_err(JsValue::from).unwrap());
+            js.insert(key(&format!("K{k}"), &out), out);
+        }
+        let (o, a) = js_inputs(&io, &model, "actions.prefix");
+        let out = js_output(api.predict_prefixes(o, a).map_err(JsValue::from).unwrap());
+        js.insert(key("prefix", &out), out);
+        let want: Io = (want.into_iter())
+            .filter(|(n, _)| js.contains_key(n))
+            .collect();
+        assert_eq!(
+            want.len(),
+            js.len(),
+            "{name}: every JS output has its exact golden"
+        );
+        if let Some(diff) = fixtures::first_bit_difference(&want, &js) {
+            panic!("{name} in exact mode, JS API: {diff}");
+        }
+        console_log!("{name}: exact mode bit-identical to native (Rust and JS API)");
     }
 }
