@@ -55,9 +55,19 @@ export class WorldModel {
      */
     predict(obs: any, actions: any): any;
     /**
+     * Sets [`numerics`](Self::numerics): `"fast"` or `"exact"`.
+     */
+    setNumerics(mode: any): void;
+    /**
      * The model's metadata as a plain object.
      */
     readonly info: any;
+    /**
+     * How predictions multiply: `"fast"` (the default, the quickest kernels of this target) or
+     * `"exact"`: the same bits as the native crate gives in exact mode, on any CPU
+     * (docs/numerics.md).
+     */
+    readonly numerics: string;
 }
 
 /**
@@ -78,10 +88,12 @@ export interface InitOutput {
     readonly worldmodel_encode: (a: number, b: any) => [number, number, number];
     readonly worldmodel_fromBytes: (a: any) => [number, number, number];
     readonly worldmodel_info: (a: number) => [number, number, number];
+    readonly worldmodel_numerics: (a: number) => [number, number];
     readonly worldmodel_predict: (a: number, b: any, c: any) => [number, number, number];
     readonly worldmodel_predictBatch: (a: number, b: any, c: any) => [number, number, number];
     readonly worldmodel_predictEncoded: (a: number, b: number, c: any) => [number, number, number];
     readonly worldmodel_predictPrefixes: (a: number, b: any, c: any) => [number, number, number];
+    readonly worldmodel_setNumerics: (a: number, b: any) => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;
     readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;
     readonly __wbindgen_free: (a: number, b: number, c: number) => void;

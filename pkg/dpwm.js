@@ -89,6 +89,24 @@ export class WorldModel {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
+     * How predictions multiply: `"fast"` (the default, the quickest kernels of this target) or
+     * `"exact"`: the same bits as the native crate gives in exact mode, on any CPU
+     * (docs/numerics.md).
+     * @returns {string}
+     */
+    get numerics() {
+        let deferred1_0;
+        let deferred1_1;
+        try {
+            const ret = wasm.worldmodel_numerics(this.__wbg_ptr);
+            deferred1_0 = ret[0];
+            deferred1_1 = ret[1];
+            return getStringFromWasm0(ret[0], ret[1]);
+        } finally {
+            wasm.__wbindgen_free(deferred1_0, deferred1_1, 1);
+        }
+    }
+    /**
      * `B` endpoint predictions in one batched pass (e.g. candidate plans): `obs` is one
      * observation shared by every sequence (encoded once) or `B` of them back to back,
      * `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
@@ -147,6 +165,16 @@ export class WorldModel {
             throw takeFromExternrefTable0(ret[1]);
         }
         return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * Sets [`numerics`](Self::numerics): `"fast"` or `"exact"`.
+     * @param {any} mode
+     */
+    setNumerics(mode) {
+        const ret = wasm.worldmodel_setNumerics(this.__wbg_ptr, mode);
+        if (ret[1]) {
+            throw takeFromExternrefTable0(ret[0]);
+        }
     }
 }
 if (Symbol.dispose) WorldModel.prototype[Symbol.dispose] = WorldModel.prototype.free;

@@ -1,8 +1,9 @@
 // The golden fixtures of tests/golden/ (format: tests/fixtures.rs), read from JS, and the same
 // agreement rules as the Rust tests.
 import { readFile } from "node:fs/promises";
+import { HORIZONS } from "./exact.mjs";
 
-export const HORIZONS = [1, 7, 20, 100];
+export { HORIZONS };
 export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim"];
 const goldenDir = new URL("../golden/", import.meta.url);
 
@@ -19,11 +20,16 @@ export function parseSafetensors(buf) {
   return out;
 }
 
-/** Fixture `name` of `dir` (a file URL ending in "/"; tests/golden/ by default). */
+/**
+ * Fixture `name` of `dir` (a file URL ending in "/"; tests/golden/ by default): `weights`, `io`
+ * and, where the fixture has them, its `exact` outputs.
+ */
 export async function fixture(name, dir = goldenDir) {
-  const weights = new Uint8Array(await readFile(new URL(`${name}.safetensors`, dir)));
-  const io = parseSafetensors(await readFile(new URL(`${name}.io.safetensors`, dir)));
-  return { weights, io };
+  const read = (suffix) => readFile(new URL(`${name}${suffix}`, dir));
+  const weights = new Uint8Array(await read(".safetensors"));
+  const io = parseSafetensors(await read(".io.safetensors"));
+  const exact = await read(".exact.safetensors").then(parseSafetensors, () => null);
+  return { weights, io, exact };
 }
 
 /** As `tolerance` in tests/fixtures.rs: 1e-6 for DPWM, 1e-6 per step for rollout models. */

@@ -3,6 +3,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { WorldModel } from "./setup.mjs";
 import { HORIZONS, NAMES, actionsFor, checkFixture, fixture, scaledDiff } from "./fixtures.mjs";
+import { exactOutputs, firstBitDifference } from "./exact.mjs";
 
 for (const name of NAMES) {
   test(`golden ${name}: Node matches native`, async (t) => {
@@ -10,6 +11,29 @@ for (const name of NAMES) {
     t.diagnostic(`${name}: max scaled |Δ| ${worst.toExponential(2)}, frame bytes flipped at a rounding edge ${flips}`);
   });
 }
+
+for (const name of NAMES) {
+  test(`golden ${name}: in exact mode Node gives native's bits`, async () => {
+    const { weights, io, exact } = await fixture(name);
+    assert.ok(exact, `${name}.exact.safetensors is missing`);
+    assert.equal(firstBitDifference(exact, exactOutputs(WorldModel, weights, io)), null);
+  });
+}
+
+test("numerics: fast by default, exact on request, anything else a clear error", async () => {
+  const { weights } = await fixture("state-dpwm");
+  const model = WorldModel.fromBytes(weights);
+  assert.equal(model.numerics, "fast");
+  model.setNumerics("exact");
+  assert.equal(model.numerics, "exact");
+  for (const bad of ["EXACT", 1, undefined, { mode: "exact" }]) {
+    assert.throws(() => model.setNumerics(bad), /setNumerics: numerics: expected "fast" or "exact", got/);
+  }
+  assert.equal(model.numerics, "exact");
+  model.setNumerics("fast");
+  assert.equal(model.numerics, "fast");
+  model.free();
+});
 
 test("predictBatch equals one predict per sequence", async () => {
   const { weights, io } = await fixture("state-dpwm");
