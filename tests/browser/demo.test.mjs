@@ -1,7 +1,8 @@
 // The Pong demo (www/, served as `make demo` serves it) in headless Chromium: the page loads
 // the model, its pixel MSE and Pong's object metrics at t = 1, 16 and 100 match the native
 // prediction's (www/assets/episode.json, written by `dpwm episode`), and a broken weights file
-// gives a clear message. Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png,
+// gives a clear message; and in exact mode the package in the page gives the native exact
+// outputs' bits for every golden fixture (tests/golden/). Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png,
 // demo-play.png after 3 s of re-anchored play holding ↑) and
 // reports the predicted frames per second.
 // Needs Debian's /usr/bin/chromium (or $CHROMIUM) and www/pkg (`make www/pkg`).
@@ -10,6 +11,7 @@ import assert from "node:assert/strict";
 import { spawn } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
 import { chromium } from "playwright-core";
+import { NAMES } from "../node/fixtures.mjs";
 
 const root = new URL("../../", import.meta.url);
 const www = new URL("www/", root);
@@ -115,6 +117,34 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   t.diagnostic(`replay ${fps.toFixed(1)} predicted frames/s (last prediction ${ms} ms; ${paints} paints in 1 s); play mode ${gameFps.toFixed(1)} frames/s over ${steps} steps`);
   assert.ok(fps > 0 && gameFps > 0 && steps > 0);
   assert.ok(paints >= 10, `the page painted ${paints} times in 1 s while replaying`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("exact mode: Chromium gives the native exact outputs' bits for every golden fixture", async () => {
+  const page = await browser.newPage();
+  const errors = await open(page);
+  // The fixtures and the check beside the page: tests/golden/ as /golden/, tests/node/exact.mjs.
+  const file = (path) => readFileSync(new URL(path, root));
+  await page.route("**/golden/*", (route) =>
+    route.fulfill({ body: file(`tests/golden/${new URL(route.request().url()).pathname.split("/").pop()}`) }),
+  );
+  await page.route("**/exact.mjs", (route) =>
+    route.fulfill({ body: file("tests/node/exact.mjs"), contentType: "text/javascript" }),
+  );
+  const diffs = await page.evaluate(async (names) => {
+    const { default: init, WorldModel } = await import("/pkg/dpwm.js");
+    await init();
+    const { exactOutputs, firstBitDifference, parseSafetensors } = await import("/exact.mjs");
+    const get = async (f) => new Uint8Array(await (await fetch(`/golden/${f}`)).arrayBuffer());
+    const out = {};
+    for (const name of names) {
+      const [weights, io, exact] = await Promise.all(["", ".io", ".exact"].map((s) => get(`${name}${s}.safetensors`)));
+      out[name] = firstBitDifference(parseSafetensors(exact), exactOutputs(WorldModel, weights, parseSafetensors(io)));
+    }
+    return out;
+  }, NAMES);
+  assert.deepEqual(diffs, Object.fromEntries(NAMES.map((n) => [n, null])));
   assert.deepEqual(errors, []);
   await page.close();
 });

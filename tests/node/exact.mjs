@@ -4,6 +4,19 @@
 
 export const HORIZONS = [1, 7, 20, 100];
 
+/** The named arrays of a safetensors file (F32 → Float32Array, U8 → Uint8Array). */
+export function parseSafetensors(buf) {
+  const n = Number(new DataView(buf.buffer, buf.byteOffset, 8).getBigUint64(0, true));
+  const header = JSON.parse(new TextDecoder().decode(buf.subarray(8, 8 + n)));
+  const out = {};
+  for (const [name, t] of Object.entries(header)) {
+    if (name === "__metadata__") continue;
+    const bytes = new Uint8Array(buf.subarray(8 + n + t.data_offsets[0], 8 + n + t.data_offsets[1]));
+    out[name] = t.dtype === "F32" ? new Float32Array(bytes.buffer) : bytes;
+  }
+  return out;
+}
+
 /**
  * Fixture outputs from `WorldModel` in exact mode, keyed as the exact file keys them: `pred.K{k}`
  * and `pred.prefix` for states (Float32Array), `rgba.*` for frames (Uint8ClampedArray).

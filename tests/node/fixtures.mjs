@@ -1,24 +1,11 @@
 // The golden fixtures of tests/golden/ (format: tests/fixtures.rs), read from JS, and the same
 // agreement rules as the Rust tests.
 import { readFile } from "node:fs/promises";
-import { HORIZONS } from "./exact.mjs";
+import { HORIZONS, parseSafetensors } from "./exact.mjs";
 
-export { HORIZONS };
+export { HORIZONS, parseSafetensors };
 export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim"];
 const goldenDir = new URL("../golden/", import.meta.url);
-
-/** The named arrays of a safetensors file (F32 → Float32Array, U8 → Uint8Array). */
-export function parseSafetensors(buf) {
-  const n = Number(new DataView(buf.buffer, buf.byteOffset, 8).getBigUint64(0, true));
-  const header = JSON.parse(new TextDecoder().decode(buf.subarray(8, 8 + n)));
-  const out = {};
-  for (const [name, t] of Object.entries(header)) {
-    if (name === "__metadata__") continue;
-    const bytes = new Uint8Array(buf.subarray(8 + n + t.data_offsets[0], 8 + n + t.data_offsets[1]));
-    out[name] = t.dtype === "F32" ? new Float32Array(bytes.buffer) : bytes;
-  }
-  return out;
-}
 
 /**
  * Fixture `name` of `dir` (a file URL ending in "/"; tests/golden/ by default): `weights`, `io`
