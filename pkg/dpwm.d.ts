@@ -63,9 +63,9 @@ export class WorldModel {
      */
     readonly info: any;
     /**
-     * How predictions multiply: `"fast"` (the default, the quickest kernels of this target) or
-     * `"exact"`: the same bits as the native crate gives in exact mode, on any CPU
-     * (docs/numerics.md).
+     * How predictions multiply: `"exact"` (the default): the same bits as the native crate gives
+     * in exact mode, on any CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
+     * native build picks by speed (docs/numerics.md).
      */
     readonly numerics: string;
 }

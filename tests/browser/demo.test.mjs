@@ -1,5 +1,5 @@
 // The Pong demo (www/, served as `make demo` serves it) in headless Chromium: the page loads
-// the model, its pixel MSE and Pong's object metrics at t = 1, 16 and 100 match the native
+// the model, its pixel MSE and Pong's object metrics at t = 1, 16 and 100 equal the native
 // prediction's (www/assets/episode.json, written by `dpwm episode`), and a broken weights file
 // gives a clear message; and in exact mode the package in the page gives the native exact
 // outputs' bits for every golden fixture (tests/golden/). Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png,
@@ -66,16 +66,15 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
     const mse = Number(await page.getAttribute("#mse", "data-value"));
     const native = episode.native_mse[step - 1];
     t.diagnostic(`t=${step}: page MSE ${mse.toExponential(4)}, native ${native.toExponential(4)}, copy o_0 ${episode.copy_mse[step - 1].toExponential(4)}`);
-    // A few bytes may flip at rounding edges between native and wasm (docs/numerics.md).
-    assert.ok(Math.abs(mse - native) <= 1e-7 + 1e-4 * native, `t=${step}: page ${mse} vs native ${native}`);
-    // The objects, by the same dpwm::objects code: equal unless a flipped byte crosses ½.
+    // The package predicts in exact mode and `dpwm episode` scored it so (docs/numerics.md):
+    // the same frame bytes, so the same MSE and objects, to the last bit.
+    assert.equal(mse, native, `t=${step}: page ${mse} vs native ${native}`);
     const objects = JSON.parse(await page.getAttribute("body", "data-objects"));
     const expected = episode.objects[step - 1];
     t.diagnostic(`t=${step}: page objects ${JSON.stringify(objects)}, native ${JSON.stringify(expected)}`);
-    for (const [key, want] of Object.entries(expected)) {
-      const got = objects[key];
-      assert.ok(got === want || (got !== null && want !== null && Math.abs(got - want) <= 0.5), `t=${step} ${key}: page ${got} vs native ${want}`);
-    }
+    // (episode.json writes each f32 in its shortest form; Math.fround gives back its bits.)
+    const f32 = Object.fromEntries(Object.entries(expected).map(([k, v]) => [k, v === null ? null : Math.fround(v)]));
+    assert.deepEqual(objects, f32, `t=${step}: the page's objects`);
     await page.screenshot({ path: new URL(`demo-t${step}.png`, shots).pathname, fullPage: true });
   }
   await page.screenshot({ path: new URL("demo.png", shots).pathname, fullPage: true });

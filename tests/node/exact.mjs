@@ -18,13 +18,12 @@ export function parseSafetensors(buf) {
 }
 
 /**
- * Fixture outputs from `WorldModel` in exact mode, keyed as the exact file keys them: `pred.K{k}`
+ * Fixture outputs from `WorldModel` in exact mode (its default), keyed as the exact file keys them: `pred.K{k}`
  * and `pred.prefix` for states (Float32Array), `rgba.*` for frames (Uint8ClampedArray).
  */
 export function exactOutputs(WorldModel, weights, io) {
   const model = WorldModel.fromBytes(weights);
-  model.setNumerics("exact");
-  if (model.numerics !== "exact") throw new Error(`numerics reads ${model.numerics}`);
+  if (model.numerics !== "exact") throw new Error(`the package's default numerics is ${model.numerics}, not exact`);
   const kind = model.info.obsSpace.type === "pixels" ? "rgba" : "pred";
   const actions = (v) => (model.info.actionSpace.type === "discrete" ? Uint8Array.from(v) : v);
   const out = {};

@@ -89,13 +89,15 @@ export function actionsFor(model, values) {
 }
 
 /**
- * Recomputes fixture `name` (`{ weights, io }`) with the package's `WorldModel` and asserts the
+ * Recomputes fixture `name` (`{ weights, io }`) with the package's `WorldModel` in fast mode
+ * (exact mode has its own check, `exact.mjs`) and asserts the
  * agreement rules of tests/fixtures.rs: floats within `tolerance`, frames equal up to
  * rounding-edge flips (`tol(name, steps)`: `tolerance` unless given). Returns the largest scaled
  * difference and the bytes flipped.
  */
 export function checkFixture(WorldModel, name, { weights, io }, tol = tolerance) {
   const model = WorldModel.fromBytes(weights);
+  model.setNumerics("fast");
   const space = model.info.obsSpace;
   const plane = space.type === "pixels" ? space.height * space.width : 0;
   const compare = (key, out, steps) => {

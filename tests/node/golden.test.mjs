@@ -20,12 +20,13 @@ for (const name of NAMES) {
   });
 }
 
-test("numerics: fast by default, exact on request, anything else a clear error", async () => {
+test("numerics: exact by default, fast on request, anything else a clear error", async () => {
   const { weights } = await fixture("state-dpwm");
   const model = WorldModel.fromBytes(weights);
+  assert.equal(model.numerics, "exact");
+  model.setNumerics("fast");
   assert.equal(model.numerics, "fast");
   model.setNumerics("exact");
-  assert.equal(model.numerics, "exact");
   for (const bad of ["EXACT", 1, undefined, { mode: "exact" }]) {
     assert.throws(() => model.setNumerics(bad), /setNumerics: numerics: expected "fast" or "exact", got/);
   }

@@ -2,6 +2,7 @@
 //! normalized space (Tab. 2), or on `[0, 1]` pixels (Tab. 5).
 
 use anyhow::Result;
+use dpwm::fused::with_numerics;
 use dpwm::{Model, Normalizer, ObsSpace, WorldModel};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
@@ -130,11 +131,11 @@ fn score(
             &model.device,
         );
         let obs = b.obs.to_data().try_to_vec::<f32>().expect("f32");
-        let pred = normalizer.denormalize(
-            model
-                .network
-                .rollout(normalizer.normalize(b.obs), &b.actions),
-        );
+        let obs_n = normalizer.normalize(b.obs);
+        let pred = with_numerics(model.numerics(), || {
+            model.network.rollout(obs_n, &b.actions)
+        });
+        let pred = normalizer.denormalize(pred);
         let pred = pred.into_data().try_to_vec::<f32>().expect("f32");
         let target = b.target.into_data().try_to_vec::<f32>().expect("f32");
         for ((p, t), o) in pred.chunks(d).zip(target.chunks(d)).zip(obs.chunks(d)) {

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
 use clap::{Parser, Subcommand};
-use dpwm::Model;
+use dpwm::{Model, Numerics};
 use dpwm_trainer::config::RunConfig;
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::{backend, eval, python, report, repro, train};
@@ -63,6 +63,9 @@ enum Command {
         /// The model's name in tables (default: the run directory's name).
         #[arg(long)]
         name: Option<String>,
+        /// fast, or exact: the bits the npm package computes (docs/numerics.md).
+        #[arg(long, default_value = "fast")]
+        numerics: Numerics,
     },
     /// Export a held-out episode slice for the browser demo: frames, actions, native MSE per t.
     Episode {
@@ -85,6 +88,9 @@ enum Command {
         pictures: Option<PathBuf>,
         #[arg(long, default_value = "www/assets")]
         out: PathBuf,
+        /// exact (the page's numerics, so that it reproduces these scores bit for bit), or fast.
+        #[arg(long, default_value = "exact")]
+        numerics: Numerics,
     },
     /// One Markdown table and one plot for several runs.
     Report {
@@ -207,11 +213,13 @@ fn run(command: Command) -> Result<()> {
             reanchor,
             pictures,
             out,
+            numerics,
         } => {
             if let Some(n) = reanchor.iter().find(|&&n| !(1..=MAX_ANCHOR).contains(&n)) {
                 bail!("--reanchor: {n} is outside 1..={MAX_ANCHOR}");
             }
-            let model = Model::load(&weights, &Device::flex())?;
+            let mut model = Model::load(&weights, &Device::flex())?;
+            model.set_numerics(numerics)?;
             let data = Dataset::load(&data)?;
             let request = dpwm_trainer::episode::Slice {
                 episode,
@@ -232,9 +240,11 @@ fn run(command: Command) -> Result<()> {
             seed,
             out,
             name,
+            numerics,
         } => {
             check_eval_args(&horizons, windows)?;
-            let model = Model::load(&weights, &Device::flex())?;
+            let mut model = Model::load(&weights, &Device::flex())?;
+            model.set_numerics(numerics)?;
             let data = Dataset::load(&data)?;
             data.check_fits(model.config(), &format!("{}: config", weights.display()))?;
             let c = dpwm_trainer::config::EvalConfig {

@@ -6,7 +6,7 @@ use burn::module::Module;
 use burn::tensor::Device;
 use dpwm::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_CALL_VALUES};
 use dpwm::weights::MAX_FILE_BYTES;
-use dpwm::{ActionSpace, MAX_HORIZON, Model, ObsSpace, Observation};
+use dpwm::{ActionSpace, MAX_HORIZON, Model, Numerics, ObsSpace, Observation};
 use js_sys::{Float32Array, Uint8ClampedArray};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -132,14 +132,17 @@ impl WorldModel {
                 ))
             })?,
         };
-        Model::from_bytes(&data, &device())
-            .map(|model| WorldModel { model })
-            .map_err(js_err)
+        let mut model = Model::from_bytes(&data, &device()).map_err(js_err)?;
+        if cfg!(not(feature = "ndarray")) {
+            // Exact costs wasm nothing (docs/numerics.md), so the package predicts exactly.
+            model.set_numerics(Numerics::Exact).map_err(js_err)?;
+        }
+        Ok(WorldModel { model })
     }
 
-    /// How predictions multiply: `"fast"` (the default, the quickest kernels of this target) or
-    /// `"exact"`: the same bits as the native crate gives in exact mode, on any CPU
-    /// (docs/numerics.md).
+    /// How predictions multiply: `"exact"` (the default): the same bits as the native crate gives
+    /// in exact mode, on any CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
+    /// native build picks by speed (docs/numerics.md).
     #[wasm_bindgen(getter)]
     pub fn numerics(&self) -> String {
         self.model.numerics().name().into()

@@ -1,6 +1,7 @@
 //! The native golden fixtures (`tests/golden/`), recomputed in wasm: once through the Rust API
-//! (float outputs) and once through the JS API (`WorldModel`, as `pkg/` exports it); in exact
-//! mode both must give the native exact outputs' bits.
+//! (float outputs) and once through the JS API (`WorldModel`, as `pkg/` exports it): in fast
+//! mode within the tolerances of `tests/fixtures.rs`; in exact mode (the package's default) both
+//! must give the native exact outputs' bits.
 //! Run with `wasm-pack test --node --release crates/dpwm-wasm`.
 #![cfg(target_arch = "wasm32")]
 
@@ -69,7 +70,10 @@ fn golden_fixtures_match_native_in_wasm() {
     for (name, weights, io, _) in FIXTURES {
         let io = fixtures::parse(io);
         let model = Model::from_bytes(weights, &Device::flex()).unwrap();
-        let api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
+        let mut api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
+            .map_err(JsValue::from)
+            .unwrap();
+        api.set_numerics("fast".into())
             .map_err(JsValue::from)
             .unwrap();
         let obs = match &io["obs"] {
@@ -145,13 +149,14 @@ fn exact_fixtures_are_bit_identical_in_wasm() {
             panic!("{name} in exact mode, Rust API in wasm: {diff}");
         }
         // The JS API: states as floats, frames as the RGBA bytes.
-        let mut api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
+        let api = WorldModel::from_bytes(js_sys::Uint8Array::from(weights).into())
             .map_err(JsValue::from)
             .unwrap();
-        api.set_numerics("exact".into())
-            .map_err(JsValue::from)
-            .unwrap();
-        assert_eq!(api.numerics(), "exact");
+        assert_eq!(
+            api.numerics(),
+            "exact",
+            "the package predicts exactly by default"
+        );
         let key = |kind: &str, out: &Values| match out {
             Values::F32(_) => format!("pred.{kind}"),
             Values::U8(_) => format!("rgba.{kind}"),
