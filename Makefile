@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test). Both start
 # with scripts/setup.sh, which installs what is missing on a fresh machine.
 PY := .venv/bin/python
-.PHONY: test test-wgpu repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
+.PHONY: test test-exact test-wgpu bench-numerics repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
 
 # wasm builds: .cargo/config.toml's flags plus the cargo home remapped in the dependencies'
 # source paths (panic messages), so that the package's bytes do not depend on where the cargo
@@ -22,11 +22,25 @@ test:
 	bash scripts/setup.sh test
 	$(MAKE) --no-print-directory pkg www/pkg
 	cargo test --workspace --release
+	$(MAKE) --no-print-directory test-exact
 	wasm-pack test --node --release crates/dpwm-wasm
 	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test
 	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && \
 	  CHROMIUM="$$(bash ../../scripts/setup.sh browser)" node --test
 	$(MAKE) --no-print-directory test-wgpu
+
+# Exact mode on other x86-64 CPUs: the exact golden test again under QEMU's user-mode emulation
+# of a CPU without AVX (Nehalem) and of one with AVX2 and FMA but no AVX-512 (Haswell), where gemm
+# and burn-flex pick other kernels: every output must keep its bits (docs/numerics.md).
+test-exact:
+ifeq ($(shell uname -m),x86_64)
+	for cpu in Nehalem Haswell-v1; do \
+	  CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="qemu-x86_64 -cpu $$cpu" \
+	    cargo test --release -p dpwm --test golden exact || exit 1; \
+	done
+else
+	@echo "test-exact: emulates x86-64 CPUs, skipped on $(shell uname -m)"
+endif
 
 # The trainer on burn's wgpu backend (lavapipe, Mesa's CPU Vulkan driver, where there is no GPU):
 # tiny models trained, evaluated and saved through wgpu agree with flex, and the npm package
@@ -86,11 +100,23 @@ reference: $(REF_STAMP)
 bench-torch: $(REF_STAMP)
 	$(REF) tests/reference/train_speed.py --threads 1,2
 
-# The benchmarks' models, freshly initialized: the paper-size state DPWM and the cpu-small Pong one.
+# The benchmarks' models, freshly initialized: the paper-size state DPWM and the cpu-small Pong one;
+# for bench-numerics also the cpu-small state DPWM and baselines.
 bench-models:
 	mkdir -p $(BENCH)
 	cargo run --release -p dpwm --example init -- cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
 	cargo run --release -p dpwm --example init -- pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
+	cargo run --release -p dpwm --example init -- cheetah-run dpwm cpu-small $(BENCH)/state-cpu-small.safetensors
+	cargo run --release -p dpwm --example init -- cheetah-run one_step cpu-small $(BENCH)/one-step.safetensors
+	cargo run --release -p dpwm --example init -- cheetah-run adm cpu-small $(BENCH)/adm.safetensors
+	cargo run --release -p dpwm --example init -- humanoid-walk mosim cpu-small $(BENCH)/mosim.safetensors
+
+# What exact numerics cost, natively and in wasm (docs/numerics.md), on every model kind and the demo's model.
+NUMERICS_MODELS = $(addprefix $(CURDIR)/$(BENCH)/,state-paper.safetensors state-cpu-small.safetensors \
+  pong-cpu-small.safetensors one-step.safetensors adm.safetensors mosim.safetensors) $(CURDIR)/www/assets/pong.safetensors
+bench-numerics: pkg bench-models
+	cargo bench -p dpwm --bench numerics -- $(NUMERICS_ARGS) $(NUMERICS_MODELS)
+	node benches/node/numerics.mjs $(NUMERICS_ARGS) $(NUMERICS_MODELS)
 
 # Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
 BENCH := target/bench
@@ -104,6 +130,7 @@ bench: pkg $(REF_STAMP) bench-models
 	node benches/node/predict.mjs $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/onnx.mjs $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
 	cargo bench -p dpwm --bench onnx -- $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
+	$(MAKE) --no-print-directory bench-numerics
 
 # One iteration of every benchmark that needs no PyTorch (run by .ci/run, so they cannot rot).
 bench-smoke: pkg bench-models
@@ -111,3 +138,4 @@ bench-smoke: pkg bench-models
 	cargo bench -p dpwm-trainer --bench train_step -- --test
 	node benches/node/predict.mjs --reps 1 --warmup-ms 0 $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg $(BENCH)/pong-cpu-small.safetensors
+	$(MAKE) --no-print-directory bench-numerics NUMERICS_ARGS="--rounds 1"

@@ -116,6 +116,8 @@ test_() {
   find_browser >/dev/null || apt_missing+=(chromium)
   # The wgpu test (make test-wgpu) needs a Vulkan driver: Mesa's lavapipe runs on the CPU.
   compgen -G '/usr/share/vulkan/icd.d/lvp_icd.*.json' >/dev/null || apt_missing+=(mesa-vulkan-drivers)
+  # The exact-mode test on emulated x86-64 CPUs (make test-exact) runs under QEMU's user mode.
+  [ "$(uname -m)" != x86_64 ] || command -v qemu-x86_64 >/dev/null || apt_missing+=(qemu-user)
   apt_install
   find_browser >/dev/null || die "no browser runs (tried \$CHROMIUM, chromium, google-chrome, google-chrome-stable)"
 }

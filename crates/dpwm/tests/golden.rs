@@ -172,6 +172,33 @@ fn exact_fixtures_are_bit_identical() {
     }
 }
 
+/// In exact mode a prediction has the same bits alone or in a batch of other horizons (what lets
+/// the page, one sequence per call, reproduce `dpwm episode`, 16 per call).
+#[test]
+fn exact_predictions_do_not_depend_on_the_batch() {
+    for name in NAMES {
+        let weights = std::fs::read(dir().join(format!("{name}.safetensors"))).unwrap();
+        let io = fixtures::parse(&std::fs::read(dir().join(format!("{name}.io.safetensors"))).unwrap());
+        let mut model = Model::from_bytes(&weights, &Device::flex()).unwrap();
+        model.set_numerics(Numerics::Exact).unwrap();
+        let obs = match &io["obs"] {
+            Values::F32(v) => model.observation(dpwm::Observation::F32(v)),
+            Values::U8(v) => model.observation(dpwm::Observation::U8(v)),
+        }
+        .unwrap();
+        let seqs: Vec<&[f32]> = (fixtures::HORIZONS.iter())
+            .map(|k| io[&format!("actions.K{k}")].f32())
+            .collect();
+        let n = seqs.len();
+        let batch = model.predict(&obs.repeat(n), &seqs).unwrap();
+        let alone: Vec<f32> = (seqs.iter())
+            .flat_map(|a| model.predict(&obs, &[a]).unwrap())
+            .collect();
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert!(bits(&batch) == bits(&alone), "{name}: a batch changes the bits");
+    }
+}
+
 fn write_atomic(path: &Path, bytes: &[u8]) {
     let tmp = path.with_extension("tmp");
     std::fs::write(&tmp, bytes).unwrap();
