@@ -31,7 +31,10 @@ macro_rules! fixture {
     };
 }
 
-const FIXTURES: [(&str, &[u8], &[u8], &[u8]); 5] = [
+/// A fixture's name and its three files: weights, inputs and fast outputs, exact outputs.
+type Fixture = (&'static str, &'static [u8], &'static [u8], &'static [u8]);
+
+const FIXTURES: [Fixture; 5] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),

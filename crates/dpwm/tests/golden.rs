@@ -178,7 +178,8 @@ fn exact_fixtures_are_bit_identical() {
 fn exact_predictions_do_not_depend_on_the_batch() {
     for name in NAMES {
         let weights = std::fs::read(dir().join(format!("{name}.safetensors"))).unwrap();
-        let io = fixtures::parse(&std::fs::read(dir().join(format!("{name}.io.safetensors"))).unwrap());
+        let io =
+            fixtures::parse(&std::fs::read(dir().join(format!("{name}.io.safetensors"))).unwrap());
         let mut model = Model::from_bytes(&weights, &Device::flex()).unwrap();
         model.set_numerics(Numerics::Exact).unwrap();
         let obs = match &io["obs"] {
@@ -195,7 +196,10 @@ fn exact_predictions_do_not_depend_on_the_batch() {
             .flat_map(|a| model.predict(&obs, &[a]).unwrap())
             .collect();
         let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert!(bits(&batch) == bits(&alone), "{name}: a batch changes the bits");
+        assert!(
+            bits(&batch) == bits(&alone),
+            "{name}: a batch changes the bits"
+        );
     }
 }
 

@@ -66,7 +66,8 @@ pub fn matmul<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> Tensor<D> {
     let [m, k, n] = [da[D - 2], da[D - 1], db[D - 1]];
     let f32s = a.dtype() == DType::F32 && b.dtype() == DType::F32;
     let same_batch = da[..D - 2] == db[..D - 2] && db[D - 2] == k;
-    if !(exact() && on_cpu_inference(&a.device())) || !f32s || !same_batch || m * k * n == 0 {
+    let ours = exact() && on_cpu_inference(&a.device()) && f32s && same_batch && m * k * n > 0;
+    if !ours {
         return a.matmul(b);
     }
     let device = a.device();

@@ -7,9 +7,10 @@
 //! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`,
 //! `attention.rs` for `φ`'s windowed attention and `linear.rs` for products of a few rows. Only
 //! burn-flex without autodiff takes this path; training and other devices run burn's ops, and
-//! `tests/fused.rs` holds the two to the same numbers. GELU (`gelu.rs`) is the exception: a
-//! backend extension with its own backward, so training on flex runs it too, and so is
-//! LayerNorm (`layer_norm.rs`, training only).
+//! `tests/fused.rs` holds the two to the same numbers. GELU (`gelu.rs`) and LayerNorm
+//! (`layer_norm.rs`) are backend extensions with their own backward, so training on flex runs
+//! them too. [`Numerics::Exact`] sends every product through `linear.rs`'s kernel: with it,
+//! these kernels give the same bits on every target (docs/numerics.md).
 
 mod activation;
 mod attention;
