@@ -148,7 +148,7 @@ impl WorldModel {
         self.model.numerics().name().into()
     }
 
-    /// Sets [`numerics`](Self::numerics): `"fast"` or `"exact"`.
+    /// Sets `numerics`: `"fast"` or `"exact"`.
     #[wasm_bindgen(js_name = setNumerics)]
     pub fn set_numerics(&mut self, mode: JsValue) -> Result<(), JsError> {
         let numerics = match mode.as_string() {
