@@ -1,6 +1,7 @@
 //! Training throughput (samples/s) of one optimizer step — forward, backward, Adam — for the DPWM
 //! state model on cheetah-run shapes, K ~ U{1..100}, per preset, CPU backend and number of shards
-//! (the batch's parallel parts; rayon's threads: `RAYON_NUM_THREADS`).
+//! (the batch's parallel parts; rayon's threads: `RAYON_NUM_THREADS`), and for the Pong pixel
+//! DPWM of the demo (preset cpu-recipe, batch 16, K drawn as its config draws it, `mix` up to 400).
 //! `cargo bench -p dpwm-trainer --bench train_step [--features ndarray,wgpu]`; figures in
 //! docs/benchmarks.md (wgpu: docs/gpu.md).
 
@@ -10,21 +11,48 @@ use dpwm::rng::Rng;
 use dpwm::{ActionBatch, ActionSpace, ModelConfig, Network};
 use dpwm_trainer::optim::Adam;
 use dpwm_trainer::train::{Part, train_step};
+use dpwm_trainer::windows::{HorizonDist, sample_k};
+
+/// The shapes of one benchmarked step.
+struct Shapes {
+    space: ActionSpace,
+    /// Values per observation (a state, or a `3×160×160` frame).
+    obs: usize,
+    horizons: HorizonDist,
+    k_max: usize,
+}
+
+const STATE: Shapes = Shapes {
+    space: ActionSpace::Continuous { dim: 6 },
+    obs: 18,
+    horizons: HorizonDist::Uniform,
+    k_max: 100,
+};
+const PONG: Shapes = Shapes {
+    space: ActionSpace::Discrete { n: 4 },
+    obs: 3 * 160 * 160,
+    horizons: HorizonDist::Mix,
+    k_max: 400,
+};
 
 /// A batch dealt into `shards` shards of 4 parts of similar K each (as `train::shards` cuts it).
-fn inputs(device: &Device, batch: usize, shards: usize) -> Vec<Vec<Part>> {
+fn inputs(device: &Device, shapes: &Shapes, batch: usize, shards: usize) -> Vec<Vec<Part>> {
     let mut rng = Rng::new(1);
     let mut seqs: Vec<Vec<f32>> = (0..batch)
         .map(|_| {
-            (0..rng.range(1, 100) * 6)
-                .map(|_| (2.0 * rng.uniform() - 1.0) as f32)
+            let k = sample_k(&mut rng, shapes.horizons, shapes.k_max);
+            (0..k * shapes.space.step_len())
+                .map(|_| match shapes.space {
+                    ActionSpace::Discrete { n } => rng.range(0, n - 1) as f32,
+                    ActionSpace::Continuous { .. } => (2.0 * rng.uniform() - 1.0) as f32,
+                })
                 .collect()
         })
         .collect();
     seqs.sort_by_key(Vec::len);
     let mut values = |n: usize| {
-        let v: Vec<f32> = (0..n * 18).map(|_| rng.normal() as f32).collect();
-        Tensor::from_data(TensorData::new(v, [n, 18]), device)
+        let v: Vec<f32> = (0..n * shapes.obs).map(|_| rng.normal() as f32).collect();
+        Tensor::from_data(TensorData::new(v, [n, shapes.obs]), device)
     };
     (0..shards)
         .map(|s| {
@@ -32,9 +60,7 @@ fn inputs(device: &Device, batch: usize, shards: usize) -> Vec<Vec<Part>> {
             mine.chunks(mine.len().div_ceil(4))
                 .map(|chunk| {
                     let refs: Vec<&[f32]> = chunk.iter().map(|v| v.as_slice()).collect();
-                    let actions =
-                        ActionBatch::new(ActionSpace::Continuous { dim: 6 }, &refs, device)
-                            .unwrap();
+                    let actions = ActionBatch::new(shapes.space, &refs, device).unwrap();
                     Part {
                         obs: values(chunk.len()),
                         actions,
@@ -60,17 +86,25 @@ fn bench(c: &mut Criterion) {
         // wgpu (built with --features wgpu): here lavapipe, a Vulkan driver on the CPU
         // (docs/gpu.md); its cpu-small step only, one shard.
         let gpu = backend == "wgpu";
-        for (preset, batch) in [("cpu-small", 64), ("paper", 256)] {
+        let steps = [
+            ("cheetah-run", "cpu-small", 64, &STATE),
+            ("cheetah-run", "paper", 256, &STATE),
+            ("pong", "cpu-recipe", 16, &PONG),
+        ];
+        for (env, preset, batch, shapes) in steps {
             for shards in [1, 2] {
-                if gpu && (preset == "paper" || shards == 2) {
+                if gpu && (preset != "cpu-small" || shards == 2) {
                     continue;
                 }
                 let device = dpwm_trainer::backend::device(backend).unwrap().autodiff();
-                let config = ModelConfig::preset("dpwm", preset, "cheetah-run").unwrap();
+                let config = ModelConfig::preset("dpwm", preset, env).unwrap();
                 let mut net = Some(Network::new(&config, 0, &device).unwrap());
                 let mut adam = Adam::default();
-                let parts = inputs(&device, batch, shards);
-                let name = format!("{backend}/{preset}/batch{batch}/shards{shards}");
+                let parts = inputs(&device, shapes, batch, shards);
+                let name = match env {
+                    "pong" => format!("{backend}/pong-{preset}/batch{batch}/shards{shards}"),
+                    _ => format!("{backend}/{preset}/batch{batch}/shards{shards}"),
+                };
                 group.throughput(Throughput::Elements(batch as u64));
                 group.bench_function(name, |b| {
                     b.iter(|| {
