@@ -33,7 +33,11 @@ pub fn collectors_dir() -> anyhow::Result<PathBuf> {
     if dir.join("collect/__main__.py").exists() {
         return Ok(dir);
     }
-    let tmp = std::env::temp_dir().join(format!("dpwm-collect-{hash:016x}.{}", std::process::id()));
+    // Unique per call: threads of one process (the tests) may write it at the same time.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let pid = std::process::id();
+    let tmp = std::env::temp_dir().join(format!("dpwm-collect-{hash:016x}.{pid}.{call}"));
     std::fs::create_dir_all(tmp.join("collect"))
         .with_context(|| format!("cannot create {}", tmp.display()))?;
     for (name, text) in COLLECT {

@@ -1,12 +1,20 @@
 //! The convolutions of `E` and `D` on burn-flex inference: one matrix product per sample each,
 //! with im2col in the input's channel-major layout before it (`E`) or a gather of the taps after
-//! it (`D`), with none of burn-flex's NHWC copies, strided writes or col2im scatter.
+//! it (`D`), with none of burn-flex's NHWC copies, strided writes or col2im scatter. Training on
+//! burn-flex runs the same products with their own backward (`conv_train.rs`).
 
+use burn::backend::Dispatch;
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
-use burn::tensor::{Tensor, TensorData};
+use burn::tensor::{Device, Tensor, TensorData};
 
-use super::kernel::{on_cpu_inference, wide};
+use super::conv_train::ConvOps;
+use super::kernel::{on_cpu_inference, on_cpu_training, wide};
 use super::linear::matmul;
+
+/// `b`, or zeros for a convolution without bias (the training kernels take one).
+fn bias_or_zeros(bias: Option<Tensor<1>>, channels: usize, device: &Device) -> Tensor<1> {
+    bias.unwrap_or_else(|| Tensor::zeros([channels], device))
+}
 
 /// `conv2d(x, weight) + bias` (`[B, C, H, W]` by `[C', C, k, k]`, dilation 1, one group) as
 /// im2col and one matrix product per sample: the columns `C·k·k × H'·W'` keep the input's
@@ -24,7 +32,13 @@ pub fn conv2d(
 ) -> Tensor<4> {
     let device = x.device();
     let [b, c, h, w] = x.dims();
-    let [c_out, _, k, _] = weight.dims();
+    let [c_out, _, k, kw] = weight.dims();
+    if on_cpu_training(&device) && k == kw {
+        let bias = bias_or_zeros(bias, c_out, &device).into_dispatch();
+        let (x, weight) = (x.into_dispatch(), weight.into_dispatch());
+        let y = <Dispatch as ConvOps>::unfolded_conv2d(x, weight, bias, stride, padding);
+        return Tensor::from_dispatch(y);
+    }
     if !on_cpu_inference(&device) {
         const MIN_CHANNELS: usize = 5;
         let (x, weight) = match MIN_CHANNELS.checked_sub(c).filter(|&pad| pad > 0) {
@@ -46,7 +60,8 @@ pub fn conv2d(
     let mut ys: Vec<Tensor<2>> = v
         .chunks_exact(c * h * w)
         .map(|sample| {
-            let cols = im2col(sample, [c, h, w], [oh, ow], k, stride, padding);
+            let mut cols = vec![0f32; c * k * k * oh * ow];
+            im2col(sample, [c, h, w], [oh, ow], k, stride, padding, &mut cols);
             let cols = Tensor::from_data(TensorData::new(cols, [c * k * k, oh * ow]), &device);
             matmul(weight.clone(), cols)
         })
@@ -62,17 +77,19 @@ pub fn conv2d(
     y.reshape([b, c_out, oh, ow])
 }
 
-/// The columns of one sample for [`conv2d`]: row `(ci, ki, kj)` holds input pixel
-/// `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`, zero outside the frame.
-fn im2col(
+/// The columns of one sample for [`conv2d`], written into `cols` (zeros, `C·k·k × H'·W'`): row
+/// `(ci, ki, kj)` holds input pixel `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`, zero
+/// outside the frame.
+#[inline(always)]
+pub(super) fn im2col(
     sample: &[f32],
-    [c, h, w]: [usize; 3],
+    [_, h, w]: [usize; 3],
     [oh, ow]: [usize; 2],
     k: usize,
     stride: usize,
     padding: usize,
-) -> Vec<f32> {
-    let mut cols = vec![0f32; c * k * k * oh * ow];
+    cols: &mut [f32],
+) {
     for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
         let (ci, ki, kj) = (row / (k * k), row / k % k, row % k);
         let src = &sample[ci * h * w..][..h * w];
@@ -83,13 +100,14 @@ fn im2col(
             let Some(iy) = (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) else {
                 continue;
             };
-            let line = &src[iy * w..][..w];
-            for (x, d) in dst.iter_mut().enumerate().take(x_hi).skip(x_lo) {
-                *d = line[stride * x + kj - padding];
+            if x_lo < x_hi {
+                let line = src[iy * w..][..w][stride * x_lo + kj - padding..].iter();
+                for (d, &v) in dst[x_lo..x_hi].iter_mut().zip(line.step_by(stride)) {
+                    *d = v;
+                }
             }
         }
     }
-    cols
 }
 
 /// `conv_transpose2d(x, weight) + bias` for the blocks of `D`: `[B, C, H, W]` by `[C, C', 4, 4]`,
@@ -97,11 +115,18 @@ fn im2col(
 /// contribution, `P = Wᵀ·x` (`C'·16 × H·W`); output pixel `(2y + a, 2x + b)` then gathers the four
 /// taps `k_y ≡ a + 1`, `k_x ≡ b + 1 (mod 2)` (as `o = 2i − 1 + k`), each from `P` at the input
 /// pixel it came from. (burn-flex scatters all 16 taps back instead.)
-/// Other devices, autodiff and other kernels: burn's `conv_transpose2d`.
+/// Training on burn-flex: the same product and gather with their own backward. Other devices
+/// and other kernels: burn's `conv_transpose2d`.
 pub fn conv_transpose2d(x: Tensor<4>, weight: Tensor<4>, bias: Option<Tensor<1>>) -> Tensor<4> {
     let device = x.device();
     let [b, c, h, w] = x.dims();
     let [_, c_out, kh, kw] = weight.dims();
+    if on_cpu_training(&device) && (kh, kw) == (4, 4) {
+        let bias = bias_or_zeros(bias, c_out, &device).into_dispatch();
+        let (x, weight) = (x.into_dispatch(), weight.into_dispatch());
+        let y = <Dispatch as ConvOps>::gathered_conv_transpose2d(x, weight, bias);
+        return Tensor::from_dispatch(y);
+    }
     if !on_cpu_inference(&device) || (kh, kw) != (4, 4) {
         let options = ConvTransposeOptions::new([2, 2], [1, 1], [0, 0], [1, 1], 1);
         return burn::tensor::module::conv_transpose2d(x, weight, bias, options);
@@ -145,7 +170,7 @@ const TAPS: [[(usize, isize); 2]; 2] = [[(1, 0), (3, -1)], [(0, 1), (2, 0)]];
 /// Row `oy` of one output channel of [`conv_transpose2d`] from its 16 tap planes (`H·W` each):
 /// the even and the odd columns summed apart in `halves` (contiguous adds), then interleaved.
 #[inline(always)]
-fn output_row(
+pub(super) fn output_row(
     line: &mut [f32],
     planes: &[f32],
     oy: usize,

@@ -69,6 +69,12 @@ pub(crate) fn on_cpu_inference(device: &Device) -> bool {
     *device == Device::flex() && !device.is_autodiff()
 }
 
+/// burn-flex with autodiff, where the backend extensions (feature `autodiff`) run their own
+/// backward kernels.
+pub(crate) fn on_cpu_training(device: &Device) -> bool {
+    *device == Device::flex() && device.is_autodiff() && cfg!(feature = "autodiff")
+}
+
 /// `f` on every value in one pass on burn-flex inference; burn's `op` otherwise.
 pub(super) fn map<const D: usize>(
     x: Tensor<D>,
@@ -153,6 +159,23 @@ pub(super) fn lane_sum(xs: &[f32], f: impl Fn(f64) -> f64) -> f64 {
     for chunk in chunks {
         for (a, &x) in acc.iter_mut().zip(chunk) {
             *a += f(x as f64);
+        }
+    }
+    acc.iter().sum::<f64>() + rest
+}
+
+/// `Σ a·b` in f64, in 8 running sums like [`lane_sum`].
+#[inline(always)]
+pub(super) fn lane_dot(a: &[f32], b: &[f32]) -> f64 {
+    const LANES: usize = 8;
+    let mut acc = [0.0f64; LANES];
+    let (a8, b8) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let rest: f64 = (a8.remainder().iter().zip(b8.remainder()))
+        .map(|(&a, &b)| a as f64 * b as f64)
+        .sum();
+    for (a, b) in a8.zip(b8) {
+        for k in 0..LANES {
+            acc[k] += a[k] as f64 * b[k] as f64;
         }
     }
     acc.iter().sum::<f64>() + rest

@@ -13,9 +13,9 @@ use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::{LayerNorm, LayerNormConfig};
-use burn::tensor::{Device, Shape, Tensor, TensorData};
+use burn::tensor::{Shape, Tensor, TensorData};
 
-use super::kernel::{contiguous, lane_sum, on_cpu_inference, wide};
+use super::kernel::{contiguous, lane_sum, on_cpu_inference, on_cpu_training, wide};
 
 /// LayerNorm as a backend operation; autodiff (feature `autodiff`) adds the backward pass.
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
@@ -51,8 +51,7 @@ pub fn layer_norm<const D: usize>(norm: &LayerNorm, x: Tensor<D>) -> Tensor<D> {
     let device = x.device();
     let [width] = norm.gamma.dims();
     let fits = x.dtype() == DType::F32 && x.dims()[D - 1] == width;
-    let training = device == Device::flex() && device.is_autodiff() && cfg!(feature = "autodiff");
-    let ours = training || on_cpu_inference(&device);
+    let ours = on_cpu_training(&device) || on_cpu_inference(&device);
     let Some(beta) = norm.beta.as_ref().filter(|_| ours && fits) else {
         return norm.forward(x);
     };
