@@ -87,21 +87,36 @@ class ActionEncoder(nn.Module):
         self.layers = nn.ModuleList(EncoderLayer(c) for _ in range(c["layers"]))
         self.norm = nn.LayerNorm(d)
         self.window = c["window"]
+        self.causal = c.get("causal", False)
+        self.last_token = c.get("last_token", False)
+        self.horizon_code = c.get("horizon_code", 0)
 
     def forward(self, actions, lengths=None):
         """actions: (B, T, A) floats or (B, T) int64 indices; `lengths` (B,) real steps
-        (default: all T). The mean of the final-LayerNorm tokens of the real steps."""
+        (default: all T). The mean of the final-LayerNorm tokens of the real steps; with the
+        options beyond the paper, then the last real token and the horizon code of ln K."""
         x = self.proj(actions) if hasattr(self, "proj") else self.embed(actions)
         b, t = x.shape[:2]
         lengths = torch.full((b,), t) if lengths is None else lengths
         pos = torch.arange(t)
         real = pos[None, :] < lengths[:, None]  # (B, T)
-        band = (pos[:, None] - pos[None, :]).abs() <= self.window // 2
+        ahead = pos[:, None] - pos[None, :]  # query i minus key j
+        if self.causal:
+            band = (ahead >= 0) & (ahead <= self.window)
+        else:
+            band = ahead.abs() <= self.window // 2
         allowed = (band[None] & real[:, None, :])[:, None]  # (B, 1, T, T)
         for layer in self.layers:
             x = layer(x, allowed)
+        x = self.norm(x)
         w = real[..., None].float()
-        return (self.norm(x) * w).sum(1) / w.sum(1)
+        z = [(x * w).sum(1) / w.sum(1)]
+        if self.last_token:
+            z.append(x[torch.arange(b), lengths - 1])
+        if self.horizon_code:
+            u = torch.log(lengths.float())[:, None] * (2.0 ** torch.arange(self.horizon_code // 2) / 4)
+            z.append(torch.stack([u.sin(), u.cos()], dim=-1).flatten(1))
+        return torch.cat(z, dim=-1)
 
 
 class FilmBlock(nn.Module):
@@ -202,8 +217,10 @@ class Dpwm(nn.Module):
         pixels = c["obs"]["type"] == "pixels"
         d_out = c["latent"] if pixels else c["obs"]["dim"]
         self.obs_encoder = ObsEncoder(c)
-        self.action_encoder = ActionEncoder(c["action_encoder"], c["actions"])
-        self.dynamics = Dynamics(c["dynamics"], c["latent"] + c["action_encoder"]["d_model"], d_out)
+        a = c["action_encoder"]
+        self.action_encoder = ActionEncoder(a, c["actions"])
+        z_width = a["d_model"] * (2 if a.get("last_token") else 1) + a.get("horizon_code", 0)
+        self.dynamics = Dynamics(c["dynamics"], c["latent"] + z_width, d_out)
         if pixels:
             self.decoder = Decoder(c)
 
