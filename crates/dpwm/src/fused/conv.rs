@@ -3,6 +3,8 @@
 //! it (`D`), with none of burn-flex's NHWC copies, strided writes or col2im scatter. Training on
 //! burn-flex runs the same products with their own backward (`conv_train.rs`).
 
+use std::borrow::Cow;
+
 use burn::backend::Dispatch;
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{Device, Tensor, TensorData};
@@ -79,7 +81,9 @@ pub fn conv2d(
 
 /// The columns of one sample for [`conv2d`], written into `cols` (zeros, `C·k·k × H'·W'`): row
 /// `(ci, ki, kj)` holds input pixel `(s·y + ki − p, s·x + kj − p)` at column `(y, x)`, zero
-/// outside the frame.
+/// outside the frame. Each input line is first split into its `s` phases (phase `r` holds
+/// columns `r, r + s, …`), so that every line of the columns is one contiguous copy: input
+/// column `s·x + q` is phase `q mod s` at `x + ⌊q / s⌋`.
 #[inline(always)]
 pub(super) fn im2col(
     sample: &[f32],
@@ -90,22 +94,41 @@ pub(super) fn im2col(
     padding: usize,
     cols: &mut [f32],
 ) {
+    let pw = w.div_ceil(stride);
+    let phases: Cow<[f32]> = match stride {
+        1 => Cow::Borrowed(sample),
+        _ => {
+            let mut phases = vec![0f32; sample.len() / w * stride * pw];
+            let lines = sample
+                .chunks_exact(w)
+                .zip(phases.chunks_exact_mut(stride * pw));
+            for (line, dst) in lines {
+                for (r, dst) in dst.chunks_exact_mut(pw).enumerate() {
+                    dst.iter_mut()
+                        .zip(line[r..].iter().step_by(stride))
+                        .for_each(|(d, &v)| *d = v);
+                }
+            }
+            Cow::Owned(phases)
+        }
+    };
     for (row, dst) in cols.chunks_exact_mut(oh * ow).enumerate() {
         let (ci, ki, kj) = (row / (k * k), row / k % k, row % k);
-        let src = &sample[ci * h * w..][..h * w];
         // Output columns whose input column lies inside the frame.
         let x_lo = padding.saturating_sub(kj).div_ceil(stride);
         let x_hi = ow.min((w + padding).saturating_sub(kj).div_ceil(stride));
+        if x_lo >= x_hi {
+            continue;
+        }
+        let q = kj as isize - padding as isize;
+        let (phase, shift) = (q.rem_euclid(stride as isize), q.div_euclid(stride as isize));
+        let first = (x_lo as isize + shift) as usize;
         for (y, dst) in dst.chunks_exact_mut(ow).enumerate() {
             let Some(iy) = (stride * y + ki).checked_sub(padding).filter(|&iy| iy < h) else {
                 continue;
             };
-            if x_lo < x_hi {
-                let line = src[iy * w..][..w][stride * x_lo + kj - padding..].iter();
-                for (d, &v) in dst[x_lo..x_hi].iter_mut().zip(line.step_by(stride)) {
-                    *d = v;
-                }
-            }
+            let line = (ci * h + iy) * stride * pw + phase as usize * pw;
+            dst[x_lo..x_hi].copy_from_slice(&phases[line + first..][..x_hi - x_lo]);
         }
     }
 }
