@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test). Both start
 # with scripts/setup.sh, which installs what is missing on a fresh machine.
 PY := .venv/bin/python
-.PHONY: test test-exact test-wgpu bench-numerics repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
+.PHONY: test test-exact test-exact-aarch64 test-wgpu bench-numerics repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
 
 # wasm builds: .cargo/config.toml's flags plus the cargo home remapped in the dependencies'
 # source paths (panic messages), so that the package's bytes do not depend on where the cargo
@@ -41,6 +41,16 @@ ifeq ($(shell uname -m),x86_64)
 else
 	@echo "test-exact: emulates x86-64 CPUs, skipped on $(shell uname -m)"
 endif
+
+# Exact mode on aarch64 (NEON): the same test cross-compiled and run under QEMU's aarch64 user
+# mode. Not in `make test`: it needs a cross linker and a build of burn for aarch64 (~7 min here).
+AARCH64_LINUX := CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU
+test-exact-aarch64:
+	bash scripts/setup.sh aarch64
+	$(AARCH64_LINUX)_LINKER=aarch64-linux-gnu-gcc \
+	  $(AARCH64_LINUX)_RUNNER="qemu-aarch64 -L /usr/aarch64-linux-gnu" \
+	  cargo test --release -p dpwm --test golden --target aarch64-unknown-linux-gnu \
+	    --target-dir $(or $(CARGO_TARGET_DIR),target)/aarch64 exact
 
 # The trainer on burn's wgpu backend (lavapipe, Mesa's CPU Vulkan driver, where there is no GPU):
 # tiny models trained, evaluated and saved through wgpu agree with flex, and the npm package

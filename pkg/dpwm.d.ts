@@ -55,7 +55,7 @@ export class WorldModel {
      */
     predict(obs: any, actions: any): any;
     /**
-     * Sets [`numerics`](Self::numerics): `"fast"` or `"exact"`.
+     * Sets `numerics`: `"fast"` or `"exact"`.
      */
     setNumerics(mode: any): void;
     /**

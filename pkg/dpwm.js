@@ -167,7 +167,7 @@ export class WorldModel {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
-     * Sets [`numerics`](Self::numerics): `"fast"` or `"exact"`.
+     * Sets `numerics`: `"fast"` or `"exact"`.
      * @param {any} mode
      */
     setNumerics(mode) {

@@ -9,6 +9,7 @@
 #   bash scripts/setup.sh test     pkg + venv + a browser, the fonts and a Vulkan driver (lavapipe)
 #                                  (what `make test` needs)
 #   bash scripts/setup.sh ci       test + rustfmt and clippy (what .ci/run needs)
+#   bash scripts/setup.sh aarch64  the aarch64 target, a cross linker and QEMU (make test-exact-aarch64)
 #   bash scripts/setup.sh browser  prints the browser `make test` drives
 #
 # Runs as root (Debian, this project's machines) or as a user with passwordless sudo (GitHub's
@@ -122,6 +123,14 @@ test_() {
   find_browser >/dev/null || die "no browser runs (tried \$CHROMIUM, chromium, google-chrome, google-chrome-stable)"
 }
 
+aarch64() {
+  need_rust
+  rustup target list --installed | grep -qx aarch64-unknown-linux-gnu || rustup target add aarch64-unknown-linux-gnu
+  command -v aarch64-linux-gnu-gcc >/dev/null || apt_missing+=(gcc-aarch64-linux-gnu libc6-dev-arm64-cross)
+  command -v qemu-aarch64 >/dev/null || apt_missing+=(qemu-user)
+  apt_install
+}
+
 ci() {
   test_
   rustup component list --installed | grep -q '^rustfmt' || rustup component add rustfmt
@@ -134,6 +143,7 @@ case "${1:-}" in
   venv) venv ;;
   test) test_ ;;
   ci) ci ;;
+  aarch64) aarch64 ;;
   browser) find_browser || die "no browser found: run 'bash scripts/setup.sh test'" ;;
-  *) die "usage: bash scripts/setup.sh demo|pkg|venv|test|ci|browser" ;;
+  *) die "usage: bash scripts/setup.sh demo|pkg|venv|test|ci|aarch64|browser" ;;
 esac
