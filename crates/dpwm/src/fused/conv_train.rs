@@ -18,7 +18,7 @@ use burn::backend::{Backend, backend_extension};
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{Shape, TensorData};
 
-use super::conv::{im2col, output_row};
+use super::columns::{im2col, output_row};
 use super::kernel::{contiguous, lane_sum, wide};
 
 /// The two convolutions as backend operations; autodiff (feature `autodiff`) adds the backward

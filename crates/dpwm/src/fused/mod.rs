@@ -15,6 +15,7 @@
 
 mod activation;
 mod attention;
+mod columns;
 mod conv;
 mod conv_train;
 mod gelu;
