@@ -75,6 +75,8 @@ fn inputs(device: &Device, shapes: &Shapes, batch: usize, shards: usize) -> Vec<
 }
 
 fn bench(c: &mut Criterion) {
+    // As `dpwm` itself runs.
+    dpwm_trainer::memory::keep_freed_memory();
     let mut group = c.benchmark_group("train_step");
     group
         .sample_size(10)

@@ -6,6 +6,7 @@ pub mod config;
 pub mod data;
 pub mod episode;
 pub mod eval;
+pub mod memory;
 pub mod object_scores;
 pub mod optim;
 pub mod python;

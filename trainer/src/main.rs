@@ -113,6 +113,7 @@ enum Command {
 /// Every failure is one line on stderr naming the problem (clap's usage text and anyhow's chain
 /// of causes folded into it) and exit status 1; `--help` and `--version` print as usual.
 fn main() -> ExitCode {
+    dpwm_trainer::memory::keep_freed_memory();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(),

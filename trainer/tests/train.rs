@@ -305,3 +305,10 @@ fn warm_up_rises_linearly_then_follows_the_cosine() {
         "no warm-up: the paper's schedule"
     );
 }
+
+/// `dpwm` keeps freed memory in the process (src/memory.rs): glibc takes both settings.
+#[test]
+fn the_allocator_keeps_freed_memory() {
+    let glibc = cfg!(all(target_os = "linux", target_env = "gnu"));
+    assert_eq!(dpwm_trainer::memory::keep_freed_memory(), glibc);
+}
