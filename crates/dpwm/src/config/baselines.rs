@@ -47,7 +47,7 @@ pub struct OneStepConfig {
 }
 
 impl OneStepConfig {
-    /// `paper`: 4 layers of 512 ([`paper`]); `cpu-small`: 3 of 256.
+    /// `paper`: 4 layers of 512 (this file's `mod paper`); `cpu-small`: 3 of 256.
     pub fn preset(name: &str, obs: ObsSpace, actions: ActionSpace) -> Result<Self> {
         let (width, layers) = match name {
             "paper" => (paper::one_step_width(), paper::one_step_layers()),

@@ -59,7 +59,7 @@ pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
 }
 
 /// `a·b` for `a: [.., M, K]` and `b: [.., K, N]` with the same leading dims: in exact mode on
-/// burn-flex inference one [`few_rows`] per matrix (each output adds its products in order of
+/// burn-flex inference one `few_rows` product per matrix (each output adds its products in order of
 /// `k`), burn's `matmul` otherwise.
 pub fn matmul<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> Tensor<D> {
     let (da, db) = (a.dims(), b.dims());
