@@ -15,11 +15,11 @@ use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::ops::FloatTensorOps;
 use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, backend_extension};
+use burn::tensor::Shape;
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
-use burn::tensor::{Shape, TensorData};
 
 use super::columns::{im2col, output_row};
-use super::kernel::{contiguous, lane_sum, wide};
+use super::kernel::{contiguous, lane_sum, tensor, values, wide};
 
 /// The two convolutions as backend operations; autodiff (feature `autodiff`) adds the backward
 /// passes; the default bodies are burn's own ops.
@@ -277,15 +277,6 @@ fn batch_sum<const D: usize>(t: FlexTensor, shape: [usize; D]) -> FlexTensor {
 
 fn dims<const D: usize>(t: &FlexTensor) -> [usize; D] {
     t.layout().shape().dims::<D>()
-}
-
-/// The values of a contiguous f32 tensor.
-fn values(t: &FlexTensor) -> &[f32] {
-    &t.storage::<f32>()[..t.layout().num_elements()]
-}
-
-fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D]) -> FlexTensor {
-    FlexTensor::from_data(TensorData::new(v, shape))
 }
 
 #[cfg(feature = "autodiff")]

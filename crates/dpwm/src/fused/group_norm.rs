@@ -11,9 +11,11 @@ use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::GroupNorm;
-use burn::tensor::{Shape, Tensor, TensorData, activation};
+use burn::tensor::{Shape, Tensor, activation};
 
-use super::kernel::{contiguous, exp, lane_dot, lane_sum, on_cpu_inference, on_cpu_training, wide};
+use super::kernel::{
+    contiguous, exp, lane_dot, lane_sum, on_cpu_inference, on_cpu_training, tensor, values, wide,
+};
 
 /// `SiLU(GroupNorm(x))` as a backend operation; autodiff (feature `autodiff`) adds the
 /// backward pass. Flex only (the function below sends every other device to burn's ops).
@@ -230,15 +232,6 @@ fn forward(
             }
         },
     );
-}
-
-/// The values of a contiguous f32 tensor.
-fn values(t: &FlexTensor) -> &[f32] {
-    &t.storage::<f32>()[..t.layout().num_elements()]
-}
-
-fn tensor(v: Vec<f32>, shape: Shape) -> FlexTensor {
-    FlexTensor::from_data(TensorData::new(v, shape))
 }
 
 #[cfg(feature = "autodiff")]

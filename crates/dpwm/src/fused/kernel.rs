@@ -4,7 +4,7 @@
 use std::cell::Cell;
 
 use burn::backend::flex::FlexTensor;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Shape, Tensor, TensorData};
 
 /// How burn-flex inference multiplies matrices (docs/numerics.md).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -73,6 +73,16 @@ pub(crate) fn on_cpu_inference(device: &Device) -> bool {
 /// backward kernels.
 pub(crate) fn on_cpu_training(device: &Device) -> bool {
     *device == Device::flex() && device.is_autodiff() && cfg!(feature = "autodiff")
+}
+
+/// The values of a contiguous f32 tensor.
+pub(super) fn values(t: &FlexTensor) -> &[f32] {
+    &t.storage::<f32>()[..t.layout().num_elements()]
+}
+
+/// A flex tensor of `v`.
+pub(super) fn tensor(v: Vec<f32>, shape: impl Into<Shape>) -> FlexTensor {
+    FlexTensor::from_data(TensorData::new(v, shape))
 }
 
 /// `f` on every value in one pass on burn-flex inference; burn's `op` otherwise.

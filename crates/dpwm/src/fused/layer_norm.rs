@@ -13,9 +13,11 @@ use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::{LayerNorm, LayerNormConfig};
-use burn::tensor::{Shape, Tensor, TensorData};
+use burn::tensor::{Shape, Tensor};
 
-use super::kernel::{contiguous, lane_sum, on_cpu_inference, on_cpu_training, wide};
+use super::kernel::{
+    contiguous, lane_sum, on_cpu_inference, on_cpu_training, tensor, values, wide,
+};
 
 /// LayerNorm as a backend operation; autodiff (feature `autodiff`) adds the backward pass.
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
@@ -179,15 +181,6 @@ fn normalize(
         },
     );
     y
-}
-
-/// The values of a contiguous f32 tensor.
-fn values(t: &FlexTensor) -> &[f32] {
-    &t.storage::<f32>()[..t.layout().num_elements()]
-}
-
-fn tensor(v: Vec<f32>, shape: Shape) -> FlexTensor {
-    FlexTensor::from_data(TensorData::new(v, shape))
 }
 
 /// `(Σ a·b, Σ a·b·c)` in f64, in 8 running sums each so the loop vectorizes.
