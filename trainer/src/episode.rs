@@ -101,26 +101,23 @@ fn mse(truth: &[u8], rgba: &[u8]) -> f64 {
     sum / truth.len() as f64
 }
 
-/// The RGBA predictions of frames `1..=T` from `o0` (RGB bytes), re-anchored every `every`
-/// steps (`every ≥ T`: one pass from `o_0` each); 16 prefixes per call stay within a call's
+/// The RGBA predictions of frames `1..=T` from `start`, the model's input at `t = 0` (RGB
+/// bytes: `frames` frames, `o_0` last), re-anchored every `every` steps (`every ≥ T`: one pass
+/// from `o_0` each) on the model's own last frames; 16 prefixes per call stay within a call's
 /// limits.
-fn predict_slice(model: &Model, o0: &[u8], actions: &[f32], every: usize) -> Result<Vec<u8>> {
-    let mut anchor = o0.to_vec();
+fn predict_slice(model: &Model, start: &[u8], actions: &[f32], every: usize) -> Result<Vec<u8>> {
     let mut pred: Vec<u8> = vec![];
+    let mut seen = start.to_vec();
     for a in (0..actions.len()).step_by(every.max(1)) {
-        if a > 0 {
-            let last = &pred[pred.len() - anchor.len() / 3 * 4..];
-            anchor = last
-                .chunks_exact(4)
-                .flat_map(|p| [p[0], p[1], p[2]])
-                .collect();
-        }
-        let s = model.encode(&model.observation(dpwm::Observation::U8(&anchor))?)?;
+        let anchor = &seen[seen.len() - start.len()..];
+        let s = model.encode(&model.observation(dpwm::Observation::U8(anchor))?)?;
         let end = (a + every).min(actions.len());
         for chunk in (a + 1..=end).collect::<Vec<_>>().chunks(16) {
             let seqs: Vec<&[f32]> = chunk.iter().map(|&t| &actions[a..t]).collect();
             pred.extend(model.frames_rgba(&model.predict_encoded(&s, &seqs)?)?);
         }
+        let rgb = pred[seen.len() / 3 * 4 - start.len() / 3 * 4..].chunks_exact(4);
+        seen.extend(rgb.flat_map(|p| [p[0], p[1], p[2]]));
     }
     Ok(pred)
 }
@@ -227,7 +224,13 @@ pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Resul
 
     // One pass from o_0 per frame, and the same with every re-anchoring period asked for.
     let truth = |t: usize| &frames[t * n..(t + 1) * n];
-    let one_pass = predict_slice(model, truth(0), actions, steps)?;
+    // The model's input at t = 0: o_0 and the frames before it (o_0 repeated before step 0).
+    let input: Vec<u8> = (0..model.config().frames())
+        .rev()
+        .flat_map(|back| &all[start.saturating_sub(back) * n..][..n])
+        .copied()
+        .collect();
+    let one_pass = predict_slice(model, &input, actions, steps)?;
     let (native_mse, objects) = scores(&one_pass, truth, height, width)?;
     if let Some(path) = pictures {
         let ts: Vec<usize> = [1, 16, 100].into_iter().filter(|&t| t <= steps).collect();
@@ -238,7 +241,7 @@ pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Resul
     let reanchored = reanchor
         .iter()
         .map(|&every| {
-            let pred = predict_slice(model, truth(0), actions, every)?;
+            let pred = predict_slice(model, &input, actions, every)?;
             let (native_mse, objects) = scores(&pred, truth, height, width)?;
             Ok(Reanchored {
                 every,

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::EvalConfig;
 use crate::data::Dataset;
 use crate::object_scores::{ObjectScores, compare_frames, stats};
-use crate::windows::{Window, batch, eval_windows, observation};
+use crate::windows::{Window, batch, eval_windows, last_observation, observation};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HorizonScore {
@@ -126,16 +126,19 @@ fn score(
         let b = batch(
             &data.eval,
             part,
-            data.obs_space,
+            (data.obs_space, model.config().frames()),
             data.action_space,
             &model.device,
         );
-        let obs = b.obs.to_data().try_to_vec::<f32>().expect("f32");
-        let obs_n = normalizer.normalize(b.obs);
-        let pred = with_numerics(model.numerics(), || {
-            model.network.rollout(obs_n, &b.actions)
-        });
-        let pred = normalizer.denormalize(pred);
+        let o_t = last_observation(b.obs.clone(), d);
+        let obs = o_t.into_data().try_to_vec::<f32>().expect("f32");
+        // States are normalized; frames (which a model may read several of) are not.
+        let rollout =
+            |obs| with_numerics(model.numerics(), || model.network.rollout(obs, &b.actions));
+        let pred = match &model.meta.normalizer {
+            Some(n) => n.denormalize(rollout(n.normalize(b.obs))),
+            None => rollout(b.obs),
+        };
         let pred = pred.into_data().try_to_vec::<f32>().expect("f32");
         let target = b.target.into_data().try_to_vec::<f32>().expect("f32");
         for ((p, t), o) in pred.chunks(d).zip(target.chunks(d)).zip(obs.chunks(d)) {

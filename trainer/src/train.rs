@@ -15,7 +15,9 @@ use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use dpwm::input::repeat_rows;
 use dpwm::rng::Rng;
-use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, Target, WorldModel};
+use dpwm::{
+    ActionBatch, Metadata, Model, ModelConfig, Network, Normalizer, Provenance, Target, WorldModel,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -25,7 +27,7 @@ use crate::data::Dataset;
 use crate::eval::{EvalResult, evaluate};
 use crate::optim::{Adam, Grads, cosine_lr};
 use crate::report::write_run;
-use crate::windows::{Window, batch, observations, sample_k, sample_window};
+use crate::windows::{Window, batch, last_observation, observations, sample_k, sample_window};
 
 /// A stream seed for `(seed, step)`.
 pub fn step_seed(seed: u64, step: u64) -> u64 {
@@ -137,11 +139,12 @@ impl From<Window> for Sample {
 /// Deals `samples`, sorted by `K`, into `shards` shards of equal size and like `K` (window `i`
 /// to shard `i mod shards`), and cuts each into `buckets` parts of similar length, so that short
 /// sequences are not padded to the batch's longest (same loss, less compute). `t` gives the
-/// shards, the buckets and the change weight.
+/// shards, the buckets and the change weight; `frames` the observations one input holds.
 pub fn shards(
     data: &Dataset,
     mut samples: Vec<Sample>,
     t: &TrainConfig,
+    frames: usize,
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Vec<Vec<Part>> {
@@ -152,7 +155,7 @@ pub fn shards(
             let mine: Vec<Sample> = samples.iter().skip(s).step_by(shards).cloned().collect();
             let size = mine.len().div_ceil(t.buckets.max(1));
             mine.chunks(size)
-                .map(|chunk| part(data, chunk, t.change_weight, normalizer, device))
+                .map(|chunk| part(data, chunk, (t.change_weight, frames), normalizer, device))
                 .collect()
         })
         .collect()
@@ -160,10 +163,13 @@ pub fn shards(
 
 /// The weight of each target value under `train.change_weight = w`: `1 + w` where the frame
 /// changed since the start (`|o_{t+K} − o_t| > CHANGED` in that channel), else 1 — the objects
-/// that moved, where they went and where they were.
+/// that moved, where they went and where they were. `obs` may hold several frames per input
+/// (the last is `o_t`).
 pub fn change_weight(obs: Tensor<2>, target: Tensor<2>, w: f64) -> Tensor<2> {
-    let p = target.dims()[0] / obs.dims()[0];
-    let changed = (target - repeat_rows(obs, p)).abs().greater_elem(CHANGED);
+    let [b, d] = [obs.dims()[0], target.dims()[1]];
+    let p = target.dims()[0] / b;
+    let o_t = last_observation(obs, d);
+    let changed = (target - repeat_rows(o_t, p)).abs().greater_elem(CHANGED);
     changed.float() * w + 1.0
 }
 
@@ -173,13 +179,13 @@ pub const CHANGED: f64 = 0.05;
 fn part(
     data: &Dataset,
     samples: &[Sample],
-    change: f64,
+    (change, frames): (f64, usize),
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Part {
     let windows: Vec<Window> = samples.iter().map(|s| s.window).collect();
     let (space, train) = (data.obs_space, &data.train);
-    let b = batch(train, &windows, space, data.action_space, device);
+    let b = batch(train, &windows, (space, frames), data.action_space, device);
     // Every sample supervises as many horizons (the extra ones, then its own K).
     let horizons = (samples.iter().any(|s| !s.extra.is_empty())).then(|| {
         (samples.iter())
@@ -279,7 +285,8 @@ pub fn train(
                 Ok(Sample { window, extra })
             })
             .collect::<Result<_>>()?;
-        let shards = shards(data, samples, t, normalizer.as_ref(), &device);
+        let frames = meta.config.frames();
+        let shards = shards(data, samples, t, frames, normalizer.as_ref(), &device);
         let lr = cosine_lr(step, t.steps, t.warmup, t.lr, t.lr_min);
         let Step {
             net: updated,
@@ -327,7 +334,16 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Netw
     };
     let model =
         Model::load(path, device).with_context(|| format!("train.init {}", path.display()))?;
-    if model.meta.config != meta.config {
+    // A one-frame DPWM may start a run that reads more frames (`ObsEncoder::reading_frames`).
+    let mut read_as = model.meta.config.clone();
+    let widen = match (&mut read_as, &meta.config) {
+        (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) if a.frames == 1 && b.frames > 1 => {
+            a.frames = b.frames;
+            Some(b.frames)
+        }
+        _ => None,
+    };
+    if read_as != meta.config {
         anyhow::bail!(
             "train.init {} holds a different model ({} {:?}) than this run's config ({} {:?})",
             path.display(),
@@ -343,7 +359,14 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Netw
             path.display()
         );
     }
-    Ok((model.network, model.meta.provenance.steps))
+    let steps = model.meta.provenance.steps;
+    Ok(match (model.network, widen) {
+        (Network::Dpwm(mut d), Some(frames)) => {
+            d.obs_encoder = d.obs_encoder.reading_frames(frames);
+            (Network::Dpwm(d), steps)
+        }
+        (network, _) => (network, steps),
+    })
 }
 
 /// Trains `config` into `dir`, evaluates the result on the dataset's evaluation split at the

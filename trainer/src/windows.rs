@@ -106,6 +106,21 @@ pub fn observation(e: &Episode, t: usize, space: ObsSpace) -> Vec<f32> {
     }
 }
 
+/// A model's input at `t` when it reads `frames` observations ([`dpwm::DpwmConfig::frames`]):
+/// `o_{t−frames+1} … o_t` back to back, the episode's first observation repeated before its
+/// start (no motion seen yet).
+pub fn model_input(e: &Episode, t: usize, space: ObsSpace, frames: usize) -> Vec<f32> {
+    (0..frames)
+        .flat_map(|i| observation(e, (t + i + 1).saturating_sub(frames), space))
+        .collect()
+}
+
+/// The last of the `[B, frames · D]` inputs' observations, `o_t`: `[B, D]`.
+pub fn last_observation(obs: Tensor<2>, d: usize) -> Tensor<2> {
+    let [b, n] = obs.dims();
+    obs.slice([0..b, n - d..n])
+}
+
 /// `[B · P, D]` raw observations: row `b · P + p` is window `b`'s `horizons[b · P + p]` steps
 /// after its start.
 pub fn observations(
@@ -125,7 +140,8 @@ pub fn observations(
     Tensor::from_data(TensorData::new(v, [horizons.len(), obs.numel()]), device)
 }
 
-/// A batch on the device: raw start observations, padded actions, and raw endpoint targets.
+/// A batch on the device: raw start observations (`[B, frames · D]`, see [`model_input`]),
+/// padded actions, and raw endpoint targets (`[B, D]`).
 pub struct Batch {
     pub obs: Tensor<2>,
     pub actions: ActionBatch,
@@ -135,17 +151,20 @@ pub struct Batch {
 pub fn batch(
     episodes: &[Episode],
     windows: &[Window],
-    obs: ObsSpace,
+    (obs, frames): (ObsSpace, usize),
     actions: ActionSpace,
     device: &Device,
 ) -> Batch {
     let (b, d, step) = (windows.len(), obs.numel(), actions.step_len());
     let t = windows.iter().map(|w| w.k).max().unwrap_or(1);
-    let (mut o, mut target) = (Vec::with_capacity(b * d), Vec::with_capacity(b * d));
+    let (mut o, mut target) = (
+        Vec::with_capacity(b * d * frames),
+        Vec::with_capacity(b * d),
+    );
     let mut a = vec![0f32; b * t * step];
     for (i, w) in windows.iter().enumerate() {
         let e = &episodes[w.episode];
-        o.extend(observation(e, w.start, obs));
+        o.extend(model_input(e, w.start, obs, frames));
         target.extend(observation(e, w.start + w.k, obs));
         a[i * t * step..(i * t + w.k) * step]
             .copy_from_slice(&e.actions[w.start * step..(w.start + w.k) * step]);
@@ -159,10 +178,10 @@ pub fn batch(
             ActionValues::Discrete(Tensor::from_data(TensorData::new(ids, [b, t]), device))
         }
     };
-    let tensor = |v: Vec<f32>| Tensor::from_data(TensorData::new(v, [b, d]), device);
+    let tensor = |v: Vec<f32>, n| Tensor::from_data(TensorData::new(v, [b, n]), device);
     Batch {
-        obs: tensor(o),
+        obs: tensor(o, d * frames),
         actions: ActionBatch::from_tensors(values, windows.iter().map(|w| w.k).collect()),
-        target: tensor(target),
+        target: tensor(target, d),
     }
 }

@@ -54,7 +54,7 @@ fn a_weight_of_ones_is_the_plain_loss_and_changes_weigh_more() {
     let (data, config, samples) = pong_batch(&dir);
     let device = Device::flex().autodiff();
     let step = |t: &TrainConfig, ones: bool| {
-        let mut parts = shards(&data, samples.clone(), t, None, &device);
+        let mut parts = shards(&data, samples.clone(), t, 1, None, &device);
         if ones {
             for p in parts.iter_mut().flatten() {
                 p.weight = Some(p.target.ones_like());
@@ -78,7 +78,7 @@ fn a_weight_of_ones_is_the_plain_loss_and_changes_weigh_more() {
     // The weighted loss is `Σ w (pred − target)² / Σ w` over the batch, by hand from `forward`
     // (in f64; the step sums 460 800 values in f32).
     let (w_loss, w_norm) = step(&weighted, false);
-    let parts: Vec<Part> = shards(&data, samples, &weighted, None, &device)
+    let parts: Vec<Part> = shards(&data, samples, &weighted, 1, None, &device)
         .into_iter()
         .flatten()
         .collect();

@@ -52,7 +52,7 @@ fn dmc_collect_load_and_sample() {
         let b = batch(
             &data.train,
             &[w],
-            data.obs_space,
+            (data.obs_space, 1),
             data.action_space,
             &burn::tensor::Device::flex(),
         );
@@ -142,7 +142,7 @@ fn pong_collect_and_load() {
     let b = batch(
         &data.eval,
         &windows[1].1,
-        data.obs_space,
+        (data.obs_space, 1),
         data.action_space,
         &burn::tensor::Device::flex(),
     );

@@ -55,7 +55,7 @@ impl Setup {
             buckets: 2,
             ..Default::default()
         };
-        shards(&self.data, w, &t, normalizer.as_ref(), &self.device)
+        shards(&self.data, w, &t, 1, normalizer.as_ref(), &self.device)
     }
 
     /// Two optimizer steps on the batch in `n` shards: the losses and the final parameters.

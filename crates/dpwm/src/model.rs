@@ -134,8 +134,14 @@ impl Model {
         &self.meta.config
     }
 
-    /// Values in one flattened observation.
+    /// Values in one input observation: one flattened observation, or for a model that reads
+    /// several frames ([`crate::DpwmConfig::frames`]) that many frames back to back, oldest first.
     pub fn obs_len(&self) -> usize {
+        self.config().frames() * self.pred_len()
+    }
+
+    /// Values in one predicted observation (one state, or one frame).
+    pub fn pred_len(&self) -> usize {
         self.config().obs().numel()
     }
 
@@ -232,7 +238,7 @@ impl Model {
         )?;
         check_work(
             "predicted observation values",
-            queries * self.obs_len(),
+            queries * self.pred_len(),
             MAX_CALL_VALUES,
         )?;
         let batch = ActionBatch::new(space, actions, &self.device)?;

@@ -1,7 +1,7 @@
 //! `E` and `D`, the observation encoder and decoder (paper Sec. 2.3, "Observation
 //! encoder/decoder", and App. `app:hyper`).
 
-use burn::module::Module;
+use burn::module::{Module, Param};
 use burn::nn::conv::{Conv2d, Conv2dConfig, ConvTranspose2d, ConvTranspose2dConfig};
 use burn::nn::{GroupNorm, GroupNormConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::tensor::activation::relu;
@@ -87,7 +87,10 @@ impl ObsEncoder {
                     .iter()
                     .enumerate()
                     .map(|(i, &out)| {
-                        let c_in = if i == 0 { channels } else { widths[i - 1] };
+                        let c_in = match i {
+                            0 => channels * c.frames,
+                            _ => widths[i - 1],
+                        };
                         ConvBlock::new(c_in, out, c.pixel_codec.groups, device)
                     })
                     .collect();
@@ -102,19 +105,13 @@ impl ObsEncoder {
         }
     }
 
-    /// `[B, D_obs]` (a state, or a flattened `C×H×W` frame) → `[B, latent]`.
+    /// `[B, D_obs]` (a state, or `frames` flattened `C×H×W` frames back to back, stacked here
+    /// as `frames·C` channels) → `[B, latent]`.
     pub fn forward(&self, obs: Tensor<2>, space: &ObsSpace) -> Tensor<2> {
         match (*space, &self.proj) {
-            (
-                ObsSpace::Pixels {
-                    channels,
-                    height,
-                    width,
-                },
-                Some(proj),
-            ) => {
-                let [b, _] = obs.dims();
-                let mut x = obs.reshape([b, channels, height, width]);
+            (ObsSpace::Pixels { height, width, .. }, Some(proj)) => {
+                let [b, n] = obs.dims();
+                let mut x = obs.reshape([b, n / (height * width), height, width]);
                 for block in &self.convs {
                     x = block.forward(x);
                 }
@@ -131,6 +128,21 @@ impl ObsEncoder {
                 x
             }
         }
+    }
+}
+
+impl ObsEncoder {
+    /// This one-frame encoder as one that reads `frames` frames ([`DpwmConfig::frames`]) and,
+    /// until trained further, looks at the last alone: the first convolution's weights on the
+    /// earlier frames are zero, so the model predicts exactly as before (a warm start).
+    pub fn reading_frames(mut self, frames: usize) -> Self {
+        if let Some(first) = self.convs.first_mut() {
+            let w = first.conv.weight.val();
+            let [o, c, kh, kw] = w.dims();
+            let zeros = Tensor::zeros([o, c * (frames - 1), kh, kw], &w.device());
+            first.conv.weight = Param::from_tensor(Tensor::cat(vec![zeros, w], 1).detach());
+        }
+        self
     }
 }
 

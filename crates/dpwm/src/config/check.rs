@@ -57,3 +57,7 @@ pub(super) fn is_zero(n: &usize) -> bool {
 pub(super) fn is_false(b: &bool) -> bool {
     !*b
 }
+
+pub(super) fn is_one(n: &usize) -> bool {
+    *n == 1
+}

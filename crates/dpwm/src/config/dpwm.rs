@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{bad, check_dropout, depth, is_false, is_zero, unknown_preset, width, within};
+use super::check::{
+    bad, check_dropout, depth, is_false, is_one, is_zero, unknown_preset, width, within,
+};
 use super::env::{ActionSpace, ObsSpace};
 use crate::error::Result;
 
@@ -142,10 +144,19 @@ pub struct DpwmConfig {
     /// (the gate starts near 1: `σ(3) ≈ 0.95`).
     #[serde(default, skip_serializing_if = "is_false")]
     pub residual_gate: bool,
+    /// Beyond the paper (1: the paper's `E(o_t)`): a pixel model reads the last `frames` frames,
+    /// `E(o_{t−frames+1}, …, o_t)` stacked as channels, so that its input holds motion (where
+    /// Pong's ball is going). `D` still draws one frame.
+    #[serde(default = "one_frame", skip_serializing_if = "is_one")]
+    pub frames: usize,
 }
 
 fn paper_latent() -> usize {
     256
+}
+
+fn one_frame() -> usize {
+    1
 }
 
 impl DpwmConfig {
@@ -161,6 +172,7 @@ impl DpwmConfig {
             dynamics: Default::default(),
             residual: false,
             residual_gate: false,
+            frames: one_frame(),
         }
     }
 
@@ -232,6 +244,10 @@ impl DpwmConfig {
         }
         if c.residual_gate && !c.residual {
             return bad("residual_gate needs residual = true".into());
+        }
+        within("frames", c.frames, 1, 4)?;
+        if c.frames > 1 && !matches!(c.obs, ObsSpace::Pixels { .. }) {
+            return bad("frames > 1 is for pixel observations".into());
         }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
             let p = &c.pixel_codec;

@@ -68,6 +68,14 @@ impl ModelConfig {
         }
     }
 
+    /// Observations one input holds: [`DpwmConfig::frames`] for DPWM, 1 for every other model.
+    pub fn frames(&self) -> usize {
+        match self {
+            ModelConfig::Dpwm(c) => c.frames,
+            _ => 1,
+        }
+    }
+
     pub fn actions(&self) -> ActionSpace {
         match self {
             ModelConfig::Dpwm(c) => c.actions,

@@ -1,0 +1,150 @@
+//! `model.frames` (pixels, beyond the paper): a DPWM that reads `o_{t−1}, o_t`. Its inputs are
+//! the frames before each window's start (the first repeated before the episode's), a one-frame
+//! model warm-starts it exactly, and it trains and evaluates like any other.
+
+use dpwm::{ModelConfig, Numerics};
+use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
+use dpwm_trainer::data::Dataset;
+use dpwm_trainer::windows::{Window, batch, model_input, observation};
+use dpwm_trainer::{eval, train};
+
+mod common;
+use common::{collect_pong, tmp};
+
+fn flex() -> burn::tensor::Device {
+    burn::tensor::Device::flex()
+}
+
+/// A cpu-small Pong DPWM with two small conv blocks, reading `frames` frames.
+fn run(data: &Dataset, frames: usize, steps: u64) -> RunConfig {
+    let mut config = ModelConfig::preset("dpwm", "cpu-recipe", "pong").unwrap();
+    if let ModelConfig::Dpwm(c) = &mut config {
+        c.pixel_codec.channels = vec![8, 8];
+        c.frames = frames;
+    }
+    RunConfig {
+        name: format!("frames{frames}"),
+        data: data.dir.clone(),
+        model: ModelSpec {
+            kind: "dpwm".into(),
+            config: Some(config),
+            ..Default::default()
+        },
+        train: TrainConfig {
+            steps,
+            batch: 4,
+            k_max: 8,
+            checkpoint_every: 10,
+            ..Default::default()
+        },
+        eval: EvalConfig {
+            horizons: vec![1, 4],
+            curve: vec![2],
+            windows: 4,
+            batch: 4,
+            ..Default::default()
+        },
+    }
+}
+
+#[test]
+fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
+    let dir = tmp("frames");
+    collect_pong(1, 1, 40, &dir.join("data"));
+    let data = Dataset::load(&dir.join("data")).unwrap();
+    let (space, e) = (data.obs_space, &data.train[0]);
+
+    // The input at t is o_{t−1}, o_t; before the episode's start, o_0 is repeated.
+    let obs = |t| observation(e, t, space);
+    assert_eq!(model_input(e, 5, space, 2), [obs(4), obs(5)].concat());
+    assert_eq!(model_input(e, 0, space, 2), [obs(0), obs(0)].concat());
+    assert_eq!(model_input(e, 5, space, 1), obs(5));
+    let w = Window {
+        episode: 0,
+        start: 5,
+        k: 3,
+    };
+    let b = batch(&data.train, &[w], (space, 2), data.action_space, &flex());
+    assert_eq!(b.obs.dims(), [1, 2 * space.numel()]);
+    assert_eq!(b.target.dims(), [1, space.numel()]);
+
+    // A one-frame model, then a two-frame run from it whose learning rate cannot move an f32
+    // weight: it predicts as the one-frame model whatever the earlier frame is.
+    let base_dir = dir.join("base");
+    let base = train::train(&run(&data, 1, 2), &data, &base_dir, &flex(), false, None).unwrap();
+    let mut c = run(&data, 2, 1);
+    c.train.init = Some(base_dir.join("model.safetensors"));
+    (c.train.lr, c.train.lr_min) = (1e-30, 1e-30);
+    let mut tuned = train::train(&c, &data, &dir.join("tuned"), &flex(), false, None).unwrap();
+    let mut base = base.model;
+    assert_eq!(tuned.model.config().frames(), 2);
+    assert_eq!(tuned.model.obs_len(), 2 * base.obs_len());
+    let first = &tuned.model.tensor_shapes()[0];
+    assert_eq!(
+        first.1,
+        [8, 6, 4, 4],
+        "{first:?}: E's first convolution reads 6 channels"
+    );
+    for m in [&mut base, &mut tuned.model] {
+        m.set_numerics(Numerics::Exact).unwrap();
+    }
+    let actions = [1.0f32, 2.0, 3.0, 0.0];
+    let one = base.predict(&obs(9), &[&actions]).unwrap();
+    for before in [obs(8), obs(30), vec![0.0; space.numel()]] {
+        let two = tuned.model.predict(&[before, obs(9)].concat(), &[&actions]);
+        let gap = one.iter().zip(two.unwrap()).map(|(a, b)| (a - b).abs());
+        assert!(gap.fold(0f32, f32::max) < 1e-6);
+    }
+    // One frame is not a two-frame model's input: refused, naming the lengths.
+    let e = tuned.model.predict(&obs(9), &[&actions]).unwrap_err();
+    assert!(
+        e.to_string().contains(&(2 * space.numel()).to_string()),
+        "{e}"
+    );
+
+    // Trained further it reads o_{t−1}, and evaluates like any model.
+    let mut c = run(&data, 2, 3);
+    c.train.init = Some(base_dir.join("model.safetensors"));
+    let moved = train::train(&c, &data, &dir.join("moved"), &flex(), false, None).unwrap();
+    let p = |before: &[f32]| {
+        let input = [before, &obs(9)[..]].concat();
+        moved.model.predict(&input, &[&actions]).unwrap()
+    };
+    let blank = vec![0.0; space.numel()];
+    assert!(
+        p(&obs(8)) != p(&blank),
+        "the earlier frame matters once trained"
+    );
+    let horizons = c.eval.all_horizons();
+    let r = eval::evaluate(&moved.model, "frames2", &data, &horizons, &c.eval).unwrap();
+    assert!(
+        r.scores
+            .iter()
+            .all(|h| h.windows > 0 && h.mse_raw.is_finite())
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn frames_are_for_pixels_at_most_four_and_unnamed_when_one() {
+    let with = |env: &str, frames: usize| {
+        let mut c = ModelConfig::preset("dpwm", "cpu-recipe", env).unwrap();
+        if let ModelConfig::Dpwm(d) = &mut c {
+            d.frames = frames;
+        }
+        c
+    };
+    let e = with("hopper-hop", 2).validate().unwrap_err().to_string();
+    assert!(e.contains("frames > 1 is for pixel observations"), "{e}");
+    let e = with("pong", 5).validate().unwrap_err().to_string();
+    assert!(e.contains("frames = 5 is outside 1..=4"), "{e}");
+    with("pong", 4).validate().unwrap();
+    // One frame (the paper's E) is not written, so one-frame weights files stay as they were.
+    let json = |c: &ModelConfig| serde_json::to_string(c).unwrap();
+    assert!(!json(&with("pong", 1)).contains("frames"));
+    assert!(json(&with("pong", 2)).contains("\"frames\":2"));
+    assert_eq!(
+        ModelConfig::from_json(&json(&with("pong", 2))).unwrap(),
+        with("pong", 2)
+    );
+}
