@@ -22,7 +22,15 @@ use dpwm::{ActionSpace, Model, ObsSpace, Observation};
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 
 /// The fixtures, by file stem.
-pub const NAMES: [&str; 5] = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim"];
+/// `two-frame-dpwm` is the pixel DPWM reading two frames (`frames = 2`).
+pub const NAMES: [&str; 6] = [
+    "state-dpwm",
+    "pixel-dpwm",
+    "adm",
+    "one-step",
+    "mosim",
+    "two-frame-dpwm",
+];
 /// Endpoint horizons of every fixture: below, at and well above the attention window.
 pub const HORIZONS: [usize; 4] = [1, 7, 20, 100];
 
@@ -207,14 +215,15 @@ fn prefix_len(model: &Model) -> usize {
     }
 }
 
-/// Seeded inputs: a state from N(0, 1) or a frame of random bytes, and actions per horizon.
+/// Seeded inputs: a state from N(0, 1) or the model's frames of random bytes, and actions per
+/// horizon.
 pub fn inputs(model: &Model, seed: u64) -> Io {
     let mut rng = Rng::new(1000 + seed);
     let mut io = Io::new();
     let obs = match model.config().obs() {
         ObsSpace::State { dim } => Values::F32((0..dim).map(|_| rng.normal() as f32).collect()),
         space @ ObsSpace::Pixels { .. } => Values::U8(
-            (0..space.numel())
+            (0..space.numel() * model.config().frames())
                 .map(|_| rng.range(0, 255) as u8)
                 .collect(),
         ),

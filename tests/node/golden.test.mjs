@@ -20,6 +20,23 @@ for (const name of NAMES) {
   });
 }
 
+test("a two-frame model says so and takes its two frames back to back, oldest first", async () => {
+  const { weights, io } = await fixture("two-frame-dpwm");
+  const model = WorldModel.fromBytes(weights);
+  assert.equal(model.info.frames, 2);
+  const frame = 160 * 160 * 3;
+  assert.equal(io.obs.length, 2 * frame);
+  const a = actionsFor(model, io["actions.K7"]);
+  // The earlier frame matters, and one frame alone is refused, naming what it takes.
+  const swapped = new Uint8Array([...io.obs.subarray(frame), ...io.obs.subarray(0, frame)]);
+  assert.notDeepEqual(model.predict(swapped, a), model.predict(io.obs, a));
+  assert.throws(() => model.predict(io.obs.subarray(0, frame), a), /observations: expected 153600 values, got 76800/);
+  const one = WorldModel.fromBytes((await fixture("pixel-dpwm")).weights);
+  assert.equal(one.info.frames, 1);
+  model.free();
+  one.free();
+});
+
 test("numerics: exact by default, fast on request, anything else a clear error", async () => {
   const { weights } = await fixture("state-dpwm");
   const model = WorldModel.fromBytes(weights);
@@ -50,7 +67,7 @@ test("predictBatch equals one predict per sequence", async () => {
 });
 
 test("predictEncoded equals predict and predictBatch, for states and frames", async () => {
-  for (const name of ["state-dpwm", "pixel-dpwm"]) {
+  for (const name of ["state-dpwm", "pixel-dpwm", "two-frame-dpwm"]) {
     const { weights, io } = await fixture(name);
     const model = WorldModel.fromBytes(weights);
     const seqs = HORIZONS.map((k) => actionsFor(model, io[`actions.K${k}`]));

@@ -58,7 +58,10 @@ struct Info<'a> {
     env: &'a str,
     obs_space: ObsSpace,
     action_space: ActionSpace,
-    /// Values of one observation as `predict` takes it (`H×W×3` for frames).
+    /// Observations one input holds: a model with `frames` > 1 takes that many frames back to
+    /// back, oldest first, wherever it takes an observation (1 for every other model).
+    frames: usize,
+    /// The longest horizon it was trained on.
     k_max: usize,
     max_horizon: usize,
     parameters: usize,
@@ -171,6 +174,7 @@ impl WorldModel {
             env: &m.env,
             obs_space: m.obs_space,
             action_space: m.action_space,
+            frames: m.config.frames(),
             k_max: m.provenance.k_max,
             max_horizon: dpwm::MAX_HORIZON,
             parameters: self.model.network.num_params(),

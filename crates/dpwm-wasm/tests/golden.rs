@@ -34,12 +34,13 @@ macro_rules! fixture {
 /// A fixture's name and its three files: weights, inputs and fast outputs, exact outputs.
 type Fixture = (&'static str, &'static [u8], &'static [u8], &'static [u8]);
 
-const FIXTURES: [Fixture; 5] = [
+const FIXTURES: [Fixture; 6] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),
     fixture!("one-step"),
     fixture!("mosim"),
+    fixture!("two-frame-dpwm"),
 ];
 
 /// The fixture's inputs as the JS API takes them.

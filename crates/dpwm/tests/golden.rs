@@ -23,7 +23,7 @@ fn dir() -> PathBuf {
 fn build(name: &str) -> Model {
     let (kind, env) = match name {
         "state-dpwm" => ("dpwm", "cheetah-run"),
-        "pixel-dpwm" => ("dpwm", "pong"),
+        "pixel-dpwm" | "two-frame-dpwm" => ("dpwm", "pong"),
         "adm" => ("adm", "cheetah-run"),
         "one-step" => ("one_step", "cheetah-run"),
         "mosim" => ("mosim", "humanoid-walk"),
@@ -39,6 +39,7 @@ fn build(name: &str) -> Model {
             c.action_encoder.d_model = 32;
             c.dynamics.hidden = 64;
             c.dynamics.blocks = 2;
+            c.frames = if name == "two-frame-dpwm" { 2 } else { 1 };
         }
         ModelConfig::Adm(c) => c.hidden = 32,
         ModelConfig::OneStep(c) => c.width = 32,
