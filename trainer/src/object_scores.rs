@@ -2,11 +2,9 @@
 //! (median, 90th percentile) and row IoU, and the ball drawn within 4 px, for the model and for
 //! both references on the same windows.
 
+pub use dpwm::objects::BALL_RADIUS;
 use dpwm::objects::{Comparison, PaddleError, compare};
 use serde::{Deserialize, Serialize};
-
-/// A ball counts as drawn where the truth has it when its centre is this close (pixels).
-pub const BALL_RADIUS: f32 = 4.0;
 
 /// One predictor's object metrics over a horizon's windows.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -26,6 +24,12 @@ pub struct ObjectStats {
     pub ball_found: f64,
     /// The median distance where it does.
     pub ball_error_median: f64,
+    /// The median and 90th percentile of the largest ball weight within [`BALL_RADIUS`] of the
+    /// truth's ball (`Comparison::ball_peak`): how near the model is to drawing it (½ draws).
+    #[serde(default)]
+    pub ball_peak_median: f64,
+    #[serde(default)]
+    pub ball_peak_p90: f64,
 }
 
 /// The model's and both references' metrics at one horizon.
@@ -78,6 +82,7 @@ pub fn stats(c: &[Comparison]) -> ObjectStats {
     let o: Vec<PaddleError> = c.iter().filter_map(|x| x.opponent).collect();
     let ball: Vec<f32> = c.iter().filter_map(|x| x.ball).collect();
     let mut found: Vec<f32> = ball.iter().copied().filter(|&d| d <= BALL_RADIUS).collect();
+    let mut peak: Vec<f32> = c.iter().filter_map(|x| x.ball_peak).collect();
     let dy = |v: &[PaddleError]| v.iter().map(|e| e.dy).collect::<Vec<_>>();
     let iou = |v: &[PaddleError]| mean(&v.iter().map(|e| e.iou).collect::<Vec<_>>());
     let (mut ady, mut ody) = (dy(&a), dy(&o));
@@ -93,5 +98,7 @@ pub fn stats(c: &[Comparison]) -> ObjectStats {
         ball_windows: ball.len(),
         ball_found: found.len() as f64 / ball.len().max(1) as f64,
         ball_error_median: quantile(&mut found, 0.5),
+        ball_peak_median: quantile(&mut peak, 0.5),
+        ball_peak_p90: quantile(&mut peak, 0.9),
     }
 }

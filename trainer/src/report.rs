@@ -90,18 +90,19 @@ fn objects_table(s: &mut String, results: &[EvalResult], names: &[String], horiz
     let env = results.first().map(|r| r.env.as_str()).unwrap_or("");
     let _ = writeln!(
         s,
-        "\n**{env}: objects** (agent paddle |Δy| median / p90 in px and row IoU; opponent |Δy| median; ball drawn within 4 px of the truth's; by colour, `dpwm::objects`)\n"
+        "\n**{env}: objects** (agent paddle |Δy| median / p90 in px and row IoU; opponent |Δy| median; ball drawn within 4 px of the truth's, and the median largest ball weight there, ½ drawing it; by colour, `dpwm::objects`)\n"
     );
     let _ = writeln!(s, "| K | {} | copy o_t | mean o |", names.join(" | "));
     let _ = writeln!(s, "|---:|{}---:|---:|", "---:|".repeat(names.len()));
     let cell = |o: &ObjectStats| {
         format!(
-            "{:.1} / {:.1}, IoU {:.2}; opp. {:.1}; ball {:.0} %",
+            "{:.1} / {:.1}, IoU {:.2}; opp. {:.1}; ball {:.0} % (w {:.2})",
             o.agent_dy_median,
             o.agent_dy_p90,
             o.agent_iou,
             o.opponent_dy_median,
-            100.0 * o.ball_found
+            100.0 * o.ball_found,
+            o.ball_peak_median
         )
     };
     for &k in horizons {

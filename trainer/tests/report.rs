@@ -88,6 +88,7 @@ fn object_metrics_summarize_misses_as_the_worst_and_render_for_pong() {
         agent: Some(PaddleError { dy, iou }),
         opponent: None,
         ball,
+        ball_peak: ball.map(|d| if d.is_finite() { 0.9 } else { 0.25 }),
     };
     // Ten windows: eight within 2 px, a smear (no paddle drawn: 160 px, IoU 0) and one at 9 px.
     let mut c: Vec<Comparison> = (0..8)
@@ -103,6 +104,7 @@ fn object_metrics_summarize_misses_as_the_worst_and_render_for_pong() {
     assert_eq!((s.agent_dy_median, s.agent_dy_p90), (1.0, 9.0));
     assert!((s.agent_iou - (8.0 * 0.9 + 0.5) / 10.0).abs() < 1e-6);
     assert!((s.ball_found - 8.0 / 9.0).abs() < 1e-9 && s.ball_error_median == 1.0);
+    assert!((s.ball_peak_median, s.ball_peak_p90) == (0.9f32 as f64, 0.9f32 as f64));
     assert!(s.opponent_dy_median.is_nan());
     let mut r = result("pong-dpwm", "pong", &[(1, 3e-4)], 9e-4, 5e-4);
     r.scores[0].objects = Some(ObjectScores {
@@ -113,7 +115,7 @@ fn object_metrics_summarize_misses_as_the_worst_and_render_for_pong() {
     let t = report::table(&[r], &[1]);
     assert!(t.contains("**pong: objects**"), "{t}");
     assert!(
-        t.contains("| 1 | 1.0 / 9.0, IoU 0.77; opp. NaN; ball 89 % |"),
+        t.contains("| 1 | 1.0 / 9.0, IoU 0.77; opp. NaN; ball 89 % (w 0.90) |"),
         "{t}"
     );
 }

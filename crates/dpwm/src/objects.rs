@@ -11,6 +11,8 @@ pub const BACKGROUND: [u8; 3] = [144, 72, 17];
 pub const AGENT: [u8; 3] = [92, 186, 92];
 pub const OPPONENT: [u8; 3] = [213, 130, 74];
 pub const BALL: [u8; 3] = [236, 236, 236];
+/// A ball counts as drawn where the truth has it when its centre is this close (pixels).
+pub const BALL_RADIUS: f32 = 4.0;
 /// The paddles' columns in the 160-wide crop (the agent's on the right).
 pub const AGENT_COLUMNS: std::ops::Range<usize> = 140..144;
 pub const OPPONENT_COLUMNS: std::ops::Range<usize> = 16..20;
@@ -125,6 +127,9 @@ pub struct Comparison {
     pub opponent: Option<PaddleError>,
     /// The distance of the predicted ball from the true one (infinite when none is drawn).
     pub ball: Option<f32>,
+    /// The largest ball weight `w` of the prediction within [`BALL_RADIUS`] of the true ball's
+    /// centre: how near a model is to drawing it there (drawn from `w > ½`).
+    pub ball_peak: Option<f32>,
 }
 
 /// Compares two `H×W×3` RGB frames by their objects.
@@ -138,7 +143,26 @@ pub fn compare(pred: &[u8], truth: &[u8], width: usize) -> Comparison {
             Some((pr, pc)) => ((pr - r).powi(2) + (pc - c).powi(2)).sqrt(),
             None => f32::INFINITY,
         }),
+        ball_peak: t.ball.map(|centre| ball_peak(pred, width, centre)),
     }
+}
+
+/// The largest ball weight among the pixels within [`BALL_RADIUS`] of `(row, column)`.
+fn ball_peak(rgb: &[u8], width: usize, (r, c): (f32, f32)) -> f32 {
+    let (height, radius) = (rgb.len() / (3 * width), BALL_RADIUS);
+    let span = |centre: f32, n: usize| {
+        let lo = (centre - radius).ceil().max(0.0) as usize;
+        lo..((centre + radius).floor() as usize + 1).min(n)
+    };
+    let mut peak = 0f32;
+    for y in span(r, height) {
+        for x in span(c, width) {
+            if (y as f32 - r).powi(2) + (x as f32 - c).powi(2) <= radius * radius {
+                peak = peak.max(weight(&rgb[(y * width + x) * 3..], BALL));
+            }
+        }
+    }
+    peak
 }
 
 /// A [`Comparison`] as the page and `episode.json` show it: `null` where the true frame lacks the

@@ -83,6 +83,13 @@ fn a_shift_scores_its_size_and_a_blur_scores_as_a_miss() {
     let a = blurred.agent.unwrap();
     assert_eq!((a.dy, a.iou), (160.0, 0.0));
     assert_eq!(blurred.ball, Some(f32::INFINITY));
+    // The smeared ball's weight where it was: 4 rows spread over 49, about 4/49 (the colours
+    // round to bytes); the exact ball's is 1, and a ball 3 px off still lies within the radius.
+    let peak = blurred.ball_peak.unwrap();
+    assert!((peak - 4.0 / 49.0).abs() < 0.01, "{peak}");
+    assert_eq!((same.ball_peak, shifted.ball_peak), (Some(1.0), Some(1.0)));
+    let far = compare(&scene(40, 100, (60, 80)), &truth, W);
+    assert_eq!(far.ball_peak, Some(0.0));
     // A light blur (±2 rows) keeps weights over ½ on the paddle's rows: still the paddle.
     let light = compare(&smear(&truth, 2), &truth, W).agent.unwrap();
     assert!(light.dy <= 1.0 && light.iou >= 0.8, "{light:?}");
@@ -90,4 +97,5 @@ fn a_shift_scores_its_size_and_a_blur_scores_as_a_miss() {
     let mut no_ball = scene(40, 100, (60, 70));
     paint(&mut no_ball, 60..64, 70..72, BACKGROUND);
     assert_eq!(compare(&truth, &no_ball, W).ball, None);
+    assert_eq!(compare(&truth, &no_ball, W).ball_peak, None);
 }
