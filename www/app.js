@@ -83,10 +83,15 @@ async function main() {
   const { height: h, width: w } = episode;
   const actions = Uint8Array.from(episode.actions);
   const n = h * w * 3;
-  const frame = (t) => frames.subarray(t * n, (t + 1) * n);
+  // A model reading several frames (info.frames) takes o_0 with the frames before it, which the
+  // export puts first (episode.before of them).
+  const before = episode.before ?? 0, reads = model.info.frames;
+  if (reads > before + 1) throw new Error(`the model reads ${reads} frames; the episode has ${before + 1} up to o_0`);
+  const frame = (t) => frames.subarray((before + t) * n, (before + t + 1) * n);
   const o0 = frame(0);
+  const input0 = frames.subarray((before + 1 - reads) * n, (before + 1) * n);
   // Every prediction starts from o_0: its encoding E(o_0) is computed once.
-  const s0 = model.encode(o0);
+  const s0 = model.encode(input0);
   showMeta(model.info, episode);
 
   // Replay: frame t is predict(o_0, a_{0:t}).
@@ -126,7 +131,9 @@ async function main() {
 
   // Play: the held action is appended every frame; the model imagines from the start frame and
   // the actions since. Re-anchoring makes its own frame the start every N steps.
-  let played = [], start = s0, anchored = 0, steps = 0, lastFrame = rgba(o0);
+  // `recent`: the last `reads` frames (RGBA), the input a re-anchoring encodes.
+  const first = () => Array.from({ length: reads }, (_, i) => rgba(input0.subarray(i * n, (i + 1) * n)));
+  let played = [], start = s0, anchored = 0, steps = 0, recent = first();
   let held = 0, running = false;
   const gameTick = rate();
   const limit = model.info.maxHorizon;
@@ -154,7 +161,7 @@ async function main() {
     played = [];
     start = s0;
     anchored = steps = 0;
-    lastFrame = rgba(o0);
+    recent = first();
     $("game-t").textContent = "0";
     draw($("dream"), rgba(o0), w, h);
     describeMode();
@@ -163,8 +170,10 @@ async function main() {
     if (!running) return false;
     if (played.length >= anchorEvery()) {
       if ($("game-mode").value === "anchor") {
-        // The last imagined frame becomes the start: encoded once, as o_0 is.
-        const next = model.encode(lastFrame);
+        // The last imagined frames become the start: encoded once, as o_0 is.
+        const input = new Uint8ClampedArray(reads * h * w * 4);
+        recent.forEach((f, i) => input.set(f, i * f.length));
+        const next = model.encode(input);
         if (start !== s0) start.free();
         start = next;
         anchored++;
@@ -179,7 +188,7 @@ async function main() {
     const t0 = performance.now();
     const pred = model.predictEncoded(start, Uint8Array.from(played));
     $("game-ms").textContent = (performance.now() - t0).toFixed(1);
-    lastFrame = pred;
+    recent = [...recent.slice(1), pred];
     draw($("dream"), pred, w, h);
     $("game-t").textContent = steps;
     $("game-fps").textContent = gameTick().toFixed(1);

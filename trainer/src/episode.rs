@@ -21,8 +21,11 @@ pub struct EpisodeSlice {
     /// Dataset file of the evaluation episode, and the first step of the slice.
     pub source: String,
     pub start: usize,
-    /// `T` actions; `frames.rgb.gz` holds the `T + 1` frames `o_0 … o_T` (`H×W×3` bytes each).
+    /// `T` actions; `frames.rgb.gz` holds the `before + T + 1` frames `o_{−before} … o_T`
+    /// (`H×W×3` bytes each; the episode's first frame repeated before its start).
     pub actions: Vec<u8>,
+    /// Frames before `o_0` that the model reads with it (`frames − 1`, [`dpwm::DpwmConfig::frames`]).
+    pub before: usize,
     pub height: usize,
     pub width: usize,
     /// Native `mse[t−1]`, t = 1..=T: the pixel MSE (values in `[0, 1]`, over `H×W×3`) of the
@@ -219,18 +222,18 @@ pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Resul
         bail!("frames must be stored as bytes")
     };
     let n = height * width * 3;
-    let frames = &all[start * n..(start + steps + 1) * n];
+    let before = model.config().frames() - 1;
+    let frames: Vec<u8> = (0..before + steps + 1)
+        .flat_map(|i| &all[(start + i).saturating_sub(before) * n..][..n])
+        .copied()
+        .collect();
     let actions = &ep.actions[start..start + steps];
 
     // One pass from o_0 per frame, and the same with every re-anchoring period asked for.
-    let truth = |t: usize| &frames[t * n..(t + 1) * n];
-    // The model's input at t = 0: o_0 and the frames before it (o_0 repeated before step 0).
-    let input: Vec<u8> = (0..model.config().frames())
-        .rev()
-        .flat_map(|back| &all[start.saturating_sub(back) * n..][..n])
-        .copied()
-        .collect();
-    let one_pass = predict_slice(model, &input, actions, steps)?;
+    let truth = |t: usize| &frames[(before + t) * n..][..n];
+    // The model's input at t = 0: o_0 and the frames before it.
+    let input = &frames[..(before + 1) * n];
+    let one_pass = predict_slice(model, input, actions, steps)?;
     let (native_mse, objects) = scores(&one_pass, truth, height, width)?;
     if let Some(path) = pictures {
         let ts: Vec<usize> = [1, 16, 100].into_iter().filter(|&t| t <= steps).collect();
@@ -241,7 +244,7 @@ pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Resul
     let reanchored = reanchor
         .iter()
         .map(|&every| {
-            let pred = predict_slice(model, &input, actions, every)?;
+            let pred = predict_slice(model, input, actions, every)?;
             let (native_mse, objects) = scores(&pred, truth, height, width)?;
             Ok(Reanchored {
                 every,
@@ -253,13 +256,14 @@ pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Resul
 
     std::fs::create_dir_all(out)?;
     let mut gz = GzEncoder::new(Vec::new(), Compression::best());
-    gz.write_all(frames)?;
+    gz.write_all(&frames)?;
     write_atomic(&out.join("frames.rgb.gz"), &gz.finish()?)?;
     let slice = EpisodeSlice {
         env: data.meta.env.clone(),
         source: ep.file.clone(),
         start,
         actions: actions.iter().map(|&a| a as u8).collect(),
+        before,
         height,
         width,
         native_mse,

@@ -6,10 +6,17 @@ use dpwm::{ModelConfig, Numerics};
 use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::windows::{Window, batch, model_input, observation};
-use dpwm_trainer::{eval, train};
+use dpwm_trainer::episode::Slice;
+use dpwm_trainer::object_scores::rgb;
+use dpwm_trainer::{episode, eval, train};
 
 mod common;
 use common::{collect_pong, tmp};
+
+/// A `C×H×W` frame in `[0, 1]` as the `H×W×3` bytes it was read from.
+fn rgb_bytes(chw: &[f32]) -> Vec<u8> {
+    rgb(chw, 3, 160, 160)
+}
 
 fn flex() -> burn::tensor::Device {
     burn::tensor::Device::flex()
@@ -122,6 +129,25 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
             .iter()
             .all(|h| h.windows > 0 && h.mse_raw.is_finite())
     );
+
+    // The page's export puts the frame before o_0 first, and re-anchors on the model's own
+    // last two frames.
+    let slice = Slice {
+        episode: 0,
+        start: 3,
+        steps: 6,
+        reanchor: &[1, 4],
+        pictures: None,
+    };
+    let ep = episode::export(&moved.model, &data, &slice, &dir.join("page")).unwrap();
+    assert_eq!((ep.before, ep.native_mse.len(), ep.reanchored.len()), (1, 6, 2));
+    let gz = std::fs::read(dir.join("page/frames.rgb.gz")).unwrap();
+    let mut frames = vec![];
+    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(&gz[..]), &mut frames).unwrap();
+    let n = space.numel();
+    assert_eq!(frames.len(), (1 + 6 + 1) * n);
+    let eval_obs = |t| rgb_bytes(&observation(&data.eval[0], t, space));
+    assert!(frames[..n] == eval_obs(2)[..] && frames[n..2 * n] == eval_obs(3)[..]);
     std::fs::remove_dir_all(dir).unwrap();
 }
 
