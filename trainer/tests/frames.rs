@@ -5,9 +5,9 @@
 use dpwm::{ModelConfig, Numerics};
 use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
 use dpwm_trainer::data::Dataset;
-use dpwm_trainer::windows::{Window, batch, model_input, observation};
 use dpwm_trainer::episode::Slice;
 use dpwm_trainer::object_scores::rgb;
+use dpwm_trainer::windows::{Window, batch, model_input, observation};
 use dpwm_trainer::{episode, eval, train};
 
 mod common;
@@ -140,7 +140,10 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
         pictures: None,
     };
     let ep = episode::export(&moved.model, &data, &slice, &dir.join("page")).unwrap();
-    assert_eq!((ep.before, ep.native_mse.len(), ep.reanchored.len()), (1, 6, 2));
+    assert_eq!(
+        (ep.before, ep.native_mse.len(), ep.reanchored.len()),
+        (1, 6, 2)
+    );
     let gz = std::fs::read(dir.join("page/frames.rgb.gz")).unwrap();
     let mut frames = vec![];
     std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(&gz[..]), &mut frames).unwrap();
