@@ -92,6 +92,7 @@ async function main() {
   const input0 = frames.subarray((before + 1 - reads) * n, (before + 1) * n);
   // Every prediction starts from o_0: its encoding E(o_0) is computed once.
   const s0 = model.encode(input0);
+  if (reads > 1) $("reads").textContent = reads === 2 ? " (and the frame before it: this model reads two)" : ` (and the ${reads - 1} frames before it: this model reads ${reads})`;
   showMeta(model.info, episode);
 
   // Replay: frame t is predict(o_0, a_{0:t}).
@@ -223,6 +224,7 @@ function showMeta(info, episode) {
     kind: info.kind,
     environment: info.env,
     parameters: `${(info.parameters / 1e6).toFixed(2)} M`,
+    "frames it reads": info.frames,
     "K_max (training)": info.kMax,
     "training steps": info.provenance.steps,
     "longest query": `${info.maxHorizon} actions`,
