@@ -28,7 +28,7 @@ const { obsSpace, actionSpace } = A.info;
 const cases = {};
 let [sA, sB] = [];
 if (obsSpace.type === "pixels") {
-  const frame = new Uint8Array(obsSpace.height * obsSpace.width * 3).fill(40);
+  const frame = new Uint8Array(A.info.frames * obsSpace.height * obsSpace.width * 3).fill(40); // the frames it reads
   const actions = (k) => Uint8Array.from({ length: k }, (_, i) => i % 4);
   const [a16, a150, a70] = [actions(16), actions(150), actions(70)];
   [sA, sB] = [A.encode(frame), B.encode(frame)];

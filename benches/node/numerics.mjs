@@ -25,7 +25,7 @@ for (const file of args) {
   const exact = WorldModel.fromBytes(bytes);
   exact.setNumerics("exact");
   const { obsSpace, actionSpace, kind } = fast.info;
-  const obs = obsSpace.type === "state" ? new Float32Array(obsSpace.dim).fill(0.15) : new Uint8Array(obsSpace.height * obsSpace.width * 3).fill(40);
+  const obs = obsSpace.type === "state" ? new Float32Array(obsSpace.dim).fill(0.15) : new Uint8Array(fast.info.frames * obsSpace.height * obsSpace.width * 3).fill(40);
   const name = `${file.split("/").pop()} (${kind})`;
   for (const k of [1, 16, 100]) {
     const a =

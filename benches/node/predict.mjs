@@ -49,7 +49,7 @@ for (const file of args) {
       rows.push([name, `predict K=${k}`, median(() => model.predict(obs, a))]);
     }
   } else {
-    const frame = new Uint8Array(obsSpace.height * obsSpace.width * 3).fill(40);
+    const frame = new Uint8Array(model.info.frames * obsSpace.height * obsSpace.width * 3).fill(40); // the frames it reads
     const a16 = actions(16), a70 = actions(70), a150 = actions(150);
     rows.push([name, "predict 1 frame, K=16", median(() => model.predict(frame, a16))]);
     rows.push([name, "predict 1 frame, K=150", median(() => model.predict(frame, a150))]);
