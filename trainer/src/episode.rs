@@ -119,8 +119,9 @@ fn predict_slice(model: &Model, start: &[u8], actions: &[f32], every: usize) -> 
             let seqs: Vec<&[f32]> = chunk.iter().map(|&t| &actions[a..t]).collect();
             pred.extend(model.frames_rgba(&model.predict_encoded(&s, &seqs)?)?);
         }
-        let rgb = pred[seen.len() / 3 * 4 - start.len() / 3 * 4..].chunks_exact(4);
-        seen.extend(rgb.flat_map(|p| [p[0], p[1], p[2]]));
+        // `seen`: the input frames, then every predicted frame so far, as RGB.
+        let new = &pred[(seen.len() - start.len()) / 3 * 4..];
+        seen.extend(new.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]));
     }
     Ok(pred)
 }

@@ -273,6 +273,7 @@ pub fn train(
     )?);
     bar.set_prefix(config.name.clone());
     let clock = Instant::now();
+    let frames = meta.config.frames();
     for step in start..end {
         let seed = step_seed(t.seed, step);
         let mut rng = Rng::new(seed);
@@ -285,7 +286,6 @@ pub fn train(
                 Ok(Sample { window, extra })
             })
             .collect::<Result<_>>()?;
-        let frames = meta.config.frames();
         let shards = shards(data, samples, t, frames, normalizer.as_ref(), &device);
         let lr = cosine_lr(step, t.steps, t.warmup, t.lr, t.lr_min);
         let Step {

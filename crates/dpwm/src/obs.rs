@@ -129,9 +129,7 @@ impl ObsEncoder {
             }
         }
     }
-}
 
-impl ObsEncoder {
     /// This one-frame encoder as one that reads `frames` frames ([`DpwmConfig::frames`]) and,
     /// until trained further, looks at the last alone: the first convolution's weights on the
     /// earlier frames are zero, so the model predicts exactly as before (a warm start).
