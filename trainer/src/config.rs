@@ -35,7 +35,7 @@ pub struct ModelSpec {
     pub config: Option<ModelConfig>,
     /// DPWM options beyond the paper, over the preset (docs/results.md, "CPU recipe"): the
     /// residual state output (and its gate), the horizon code's width, the last-token readout,
-    /// the causal window, φ's dropout, and the frames a pixel model reads.
+    /// the causal window, φ's dropout, the frames a pixel model reads and its skip path.
     pub residual: Option<bool>,
     pub residual_gate: Option<bool>,
     pub horizon_code: Option<usize>,
@@ -43,6 +43,7 @@ pub struct ModelSpec {
     pub causal: Option<bool>,
     pub dropout: Option<f64>,
     pub frames: Option<usize>,
+    pub skip: Option<usize>,
 }
 
 fn paper() -> String {
@@ -224,6 +225,7 @@ impl RunConfig {
                 d.residual = m.residual.unwrap_or(d.residual);
                 d.residual_gate = m.residual_gate.unwrap_or(d.residual_gate);
                 d.frames = m.frames.unwrap_or(d.frames);
+                d.skip = m.skip.unwrap_or(d.skip);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
                 a.last_token = m.last_token.unwrap_or(a.last_token);
@@ -236,10 +238,11 @@ impl RunConfig {
                 || m.last_token.is_some()
                 || m.causal.is_some()
                 || m.dropout.is_some()
-                || m.frames.is_some() =>
+                || m.frames.is_some()
+                || m.skip.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout and model.frames are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames and model.skip are DPWM options"
                 )
             }
             _ => {}

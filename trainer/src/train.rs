@@ -334,15 +334,20 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Netw
     };
     let model =
         Model::load(path, device).with_context(|| format!("train.init {}", path.display()))?;
-    // A one-frame DPWM may start a run that reads more frames (`ObsEncoder::reading_frames`).
+    // A one-frame DPWM may start a run that reads more frames (`ObsEncoder::reading_frames`),
+    // one without a skip path a run with one (`Dpwm::with_skip`).
     let mut read_as = model.meta.config.clone();
-    let widen = match (&mut read_as, &meta.config) {
-        (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) if a.frames == 1 && b.frames > 1 => {
+    let (mut widen, mut skip) = (None, None);
+    if let (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) = (&mut read_as, &meta.config) {
+        if a.frames == 1 && b.frames > 1 {
             a.frames = b.frames;
-            Some(b.frames)
+            widen = Some(b.frames);
         }
-        _ => None,
-    };
+        if a.skip == 0 && b.skip > 0 {
+            a.skip = b.skip;
+            skip = Some(b.clone());
+        }
+    }
     if read_as != meta.config {
         anyhow::bail!(
             "train.init {} holds a different model ({} {:?}) than this run's config ({} {:?})",
@@ -360,12 +365,17 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Netw
         );
     }
     let steps = model.meta.provenance.steps;
-    Ok(match (model.network, widen) {
-        (Network::Dpwm(mut d), Some(frames)) => {
-            d.obs_encoder = d.obs_encoder.reading_frames(frames);
+    Ok(match model.network {
+        Network::Dpwm(mut d) => {
+            if let Some(frames) = widen {
+                d.obs_encoder = d.obs_encoder.reading_frames(frames);
+            }
+            if let Some(c) = skip {
+                d = d.with_skip(&c, config.train.seed);
+            }
             (Network::Dpwm(d), steps)
         }
-        (network, _) => (network, steps),
+        network => (network, steps),
     })
 }
 

@@ -1,6 +1,7 @@
 //! `model.frames` (pixels, beyond the paper): a DPWM that reads `o_{t−1}, o_t`. Its inputs are
 //! the frames before each window's start (the first repeated before the episode's), a one-frame
-//! model warm-starts it exactly, and it trains and evaluates like any other.
+//! model warm-starts it exactly, and it trains and evaluates like any other. A run with a skip
+//! path (`model.skip`) starts the same way from a model without one.
 
 use dpwm::{ModelConfig, Numerics};
 use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
@@ -176,4 +177,60 @@ fn frames_are_for_pixels_at_most_four_and_unnamed_when_one() {
         ModelConfig::from_json(&json(&with("pong", 2))).unwrap(),
         with("pong", 2)
     );
+}
+
+/// `train.init` from a one-frame model without a skip path into a two-frame run with one
+/// (`model.skip = 1`, as the demo's fine-tune from its predecessor): step 0 predicts as the
+/// init, and training opens the path.
+#[test]
+fn a_run_with_a_skip_path_starts_from_a_model_without_one() {
+    let dir = tmp("skip");
+    collect_pong(1, 1, 30, &dir.join("data"));
+    let data = Dataset::load(&dir.join("data")).unwrap();
+    let base_dir = dir.join("base");
+    let base = train::train(&run(&data, 1, 2), &data, &base_dir, &flex(), false, None).unwrap();
+    let with_skip = |steps, lr| {
+        let mut c = run(&data, 2, steps);
+        if let Some(ModelConfig::Dpwm(d)) = &mut c.model.config {
+            d.skip = 1;
+        }
+        c.train.init = Some(base_dir.join("model.safetensors"));
+        (c.train.lr, c.train.lr_min) = (lr, lr);
+        c
+    };
+    let still = train::train(
+        &with_skip(1, 1e-30),
+        &data,
+        &dir.join("still"),
+        &flex(),
+        false,
+        None,
+    );
+    let moved = train::train(
+        &with_skip(3, 1e-3),
+        &data,
+        &dir.join("moved"),
+        &flex(),
+        false,
+        None,
+    );
+    let (still, moved) = (still.unwrap().model, moved.unwrap().model);
+    let skip = still
+        .tensor_shapes()
+        .into_iter()
+        .find(|(n, _)| n == "skip.conv.weight");
+    assert_eq!(skip.unwrap().1, [8, 8, 3, 3]);
+    let obs = |t| observation(&data.train[0], t, data.obs_space);
+    let actions = [1.0f32, 2.0, 3.0];
+    let one = base.model.predict(&obs(9), &[&actions]).unwrap();
+    let input = [obs(8), obs(9)].concat();
+    assert_eq!(still.predict(&input, &[&actions]).unwrap(), one);
+    let gap = |p: Vec<f32>| {
+        one.iter()
+            .zip(p)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0f32, f32::max)
+    };
+    assert!(gap(moved.predict(&input, &[&actions]).unwrap()) > 1e-6);
+    std::fs::remove_dir_all(dir).unwrap();
 }

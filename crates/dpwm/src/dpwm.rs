@@ -2,7 +2,9 @@
 //!
 //! Beyond the paper (off by default): with `residual`, a state model predicts the change,
 //! `x̂_{t+K} = x_t + g(E(x_t), φ(a))`; its encoding then carries `x_t` beside `E(x_t)`. With
-//! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`.
+//! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`. With `skip`, a
+//! pixel model's encoding carries the skip path's `u` beside `E(o_t)` and `D` reads it
+//! (`crate::skip`).
 
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
@@ -13,6 +15,7 @@ use crate::dynamics::Dynamics;
 use crate::fused;
 use crate::input::{ActionBatch, repeat_rows};
 use crate::obs::{Decoder, ObsEncoder};
+use crate::skip::Skip;
 use crate::world_model::{Target, WorldModel, per_prefix_loss};
 
 /// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
@@ -26,6 +29,9 @@ pub struct Dpwm {
     pub dynamics: Dynamics,
     /// `D`: present for pixels; for states the dynamics head already outputs the state.
     pub decoder: Option<Decoder>,
+    /// The path from `E`'s block `skip_block` to `D` (pixels, `model.skip`).
+    pub skip: Option<Skip>,
+    skip_block: usize,
     /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
     obs_channels: usize,
     obs_height: usize,
@@ -59,12 +65,26 @@ impl Dpwm {
                 device,
             ),
             decoder: Decoder::new(c, device),
+            skip: (c.skip > 0)
+                .then(|| Skip::new(c.pixel_codec.channels[c.skip - 1], c.latent, device)),
+            skip_block: c.skip,
             obs_channels,
             obs_height,
             obs_width,
             residual: c.residual,
             residual_gate: c.residual_gate,
         }
+    }
+
+    /// This model with a closed skip path from `E`'s `block`-th block ([`Skip::closed`]): it
+    /// predicts as before until trained further (a warm start for `model.skip`).
+    pub fn with_skip(mut self, c: &DpwmConfig, seed: u64) -> Self {
+        let device = self.obs_encoder.proj.as_ref().map(|p| p.weight.device());
+        let device = device.expect("a skip path is for pixel models");
+        let path = Skip::new(c.pixel_codec.channels[c.skip - 1], c.latent, &device);
+        self.skip = Some(crate::init::reinit(path, seed).closed());
+        self.skip_block = c.skip;
+        self
     }
 
     fn obs_space(&self) -> ObsSpace {
@@ -92,12 +112,16 @@ impl WorldModel for Dpwm {
         self.forward(obs, actions)
     }
 
-    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`.
+    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`; with `skip`, `[E(o_t), u]`.
     fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
-        let s = self.obs_encoder.forward(obs.clone(), &self.obs_space());
-        match self.residual {
-            true => Tensor::cat(vec![s, obs], 1),
-            false => s,
+        let space = self.obs_space();
+        let (s, kept) = self
+            .obs_encoder
+            .forward_keeping(obs.clone(), &space, self.skip_block);
+        match (&self.skip, kept) {
+            (Some(path), Some(e)) => Tensor::cat(vec![s, path.features(e)], 1),
+            _ if self.residual => Tensor::cat(vec![s, obs], 1),
+            _ => s,
         }
     }
 
@@ -170,10 +194,19 @@ impl Dpwm {
                 }
             };
         }
-        let s_next = self.dynamics.forward(s, z);
-        match &self.decoder {
-            Some(decoder) => decoder.forward(s_next, &self.obs_space()),
-            None => s_next,
+        let Some(decoder) = &self.decoder else {
+            return self.dynamics.forward(s, z);
+        };
+        match &self.skip {
+            Some(path) => {
+                let l = self.skip_block;
+                let u_width = path.channels() * (self.obs_height >> l) * (self.obs_width >> l);
+                let latent = s.dims()[1] - u_width;
+                let u = s.clone().narrow(1, latent, u_width);
+                let s_next = self.dynamics.forward(s.narrow(1, 0, latent), z);
+                decoder.forward(s_next, &self.obs_space(), Some((path, self.skip_block, u)))
+            }
+            None => decoder.forward(self.dynamics.forward(s, z), &self.obs_space(), None),
         }
     }
 }

@@ -9,6 +9,7 @@ use burn::tensor::{Device, Tensor};
 
 use crate::config::{DpwmConfig, ObsSpace};
 use crate::fused;
+use crate::skip::Skip;
 
 /// One stride-2 block: Conv(k=4, s=2, p=1) → GroupNorm → SiLU, halving the frame.
 #[derive(Module, Debug)]
@@ -108,14 +109,29 @@ impl ObsEncoder {
     /// `[B, D_obs]` (a state, or `frames` flattened `C×H×W` frames back to back, stacked here
     /// as `frames·C` channels) → `[B, latent]`.
     pub fn forward(&self, obs: Tensor<2>, space: &ObsSpace) -> Tensor<2> {
+        self.forward_keeping(obs, space, 0).0
+    }
+
+    /// [`Self::forward`], and for pixels with `block ≥ 1` the output of the `block`-th
+    /// convolution block too (`crate::skip`).
+    pub fn forward_keeping(
+        &self,
+        obs: Tensor<2>,
+        space: &ObsSpace,
+        block: usize,
+    ) -> (Tensor<2>, Option<Tensor<4>>) {
         match (*space, &self.proj) {
             (ObsSpace::Pixels { height, width, .. }, Some(proj)) => {
                 let [b, n] = obs.dims();
                 let mut x = obs.reshape([b, n / (height * width), height, width]);
-                for block in &self.convs {
-                    x = block.forward(x);
+                let mut kept = None;
+                for (i, conv) in self.convs.iter().enumerate() {
+                    x = conv.forward(x);
+                    if i + 1 == block {
+                        kept = Some(x.clone());
+                    }
                 }
-                fused::linear(proj, x.flatten(1, 3))
+                (fused::linear(proj, x.flatten(1, 3)), kept)
             }
             _ => {
                 let mut x = obs;
@@ -125,7 +141,7 @@ impl ObsEncoder {
                         x = relu(x);
                     }
                 }
-                x
+                (x, None)
             }
         }
     }
@@ -194,17 +210,29 @@ impl Decoder {
         Some(Self { proj, deconvs, out })
     }
 
-    /// `[B, latent]` → `[B, C·H·W]` in `[0, 1]`.
-    pub fn forward(&self, latent: Tensor<2>, space: &ObsSpace) -> Tensor<2> {
+    /// `[B, latent]` → `[B, C·H·W]` in `[0, 1]`; with `skip = (path, l, u)`, the path's `u`
+    /// (from `E`'s `l`-th block) joins the block of the same size (`crate::skip`).
+    pub fn forward(
+        &self,
+        latent: Tensor<2>,
+        space: &ObsSpace,
+        skip: Option<(&Skip, usize, Tensor<2>)>,
+    ) -> Tensor<2> {
         let ObsSpace::Pixels { height, width, .. } = *space else {
             return latent;
         };
         let [b, _] = latent.dims();
-        let (h, w) = bottleneck(height, width, self.deconvs.len() + 1);
+        let n = self.deconvs.len() + 1;
+        let (h, w) = bottleneck(height, width, n);
         let c0 = self.proj.weight.dims()[1] / (h * w);
-        let mut x = fused::linear(&self.proj, latent).reshape([b, c0, h, w]);
-        for block in &self.deconvs {
+        let mut x = fused::linear(&self.proj, latent.clone()).reshape([b, c0, h, w]);
+        let mut skip = skip;
+        for (i, block) in self.deconvs.iter().enumerate() {
             x = fused::group_norm_silu(&block.norm, transposed(&block.deconv, x));
+            // Block `i` doubles the frame to `E`'s size after its block `n − 1 − i`.
+            if let Some((path, _, u)) = skip.take_if(|(_, l, _)| *l == n - 1 - i) {
+                x = path.inject(x, latent.clone(), u);
+            }
         }
         fused::sigmoid(transposed(&self.out, x)).flatten(1, 3)
     }

@@ -149,6 +149,11 @@ pub struct DpwmConfig {
     /// Pong's ball is going). `D` still draws one frame.
     #[serde(default = "one_frame", skip_serializing_if = "is_one")]
     pub frames: usize,
+    /// Beyond the paper (0: off): a pixel model's `D` also reads `E`'s features after its
+    /// `skip`-th block, through a 3×3 convolution scaled per channel by `ŝ_{t+K}`
+    /// (`crate::skip`), so small objects need not pass the latent.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub skip: usize,
 }
 
 fn paper_latent() -> usize {
@@ -173,6 +178,7 @@ impl DpwmConfig {
             residual: false,
             residual_gate: false,
             frames: one_frame(),
+            skip: 0,
         }
     }
 
@@ -249,10 +255,14 @@ impl DpwmConfig {
         if c.frames > 1 && !matches!(c.obs, ObsSpace::Pixels { .. }) {
             return bad("frames > 1 is for pixel observations".into());
         }
+        if c.skip > 0 && !matches!(c.obs, ObsSpace::Pixels { .. }) {
+            return bad("skip is for pixel observations".into());
+        }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
             let p = &c.pixel_codec;
             let n = p.channels.len();
             within("pixel_codec.channels (blocks)", n, 1, 8)?;
+            within("skip (an inner block of E)", c.skip, 0, n - 1)?;
             let f = 1usize << n;
             if height % f != 0 || width % f != 0 {
                 return bad(format!("a {height}×{width} frame does not halve {n} times"));
