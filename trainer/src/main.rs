@@ -35,7 +35,7 @@ enum Command {
     Train {
         #[arg(long)]
         config: PathBuf,
-        /// Run directory (default: runs/<name>).
+        /// Run directory (default: runs/NAME, NAME from the config).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Continue from the run directory's last checkpoint.
