@@ -22,14 +22,16 @@ use dpwm::{ActionSpace, Model, ObsSpace, Observation};
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 
 /// The fixtures, by file stem.
-/// `two-frame-dpwm` is the pixel DPWM reading two frames (`frames = 2`).
-pub const NAMES: [&str; 6] = [
+/// `two-frame-dpwm` is the pixel DPWM reading two frames (`frames = 2`); `skip-dpwm` reads two
+/// and has a skip path from `E`'s third block to `D` (`skip = 3`), as the demo's model.
+pub const NAMES: [&str; 7] = [
     "state-dpwm",
     "pixel-dpwm",
     "adm",
     "one-step",
     "mosim",
     "two-frame-dpwm",
+    "skip-dpwm",
 ];
 /// Endpoint horizons of every fixture: below, at and well above the attention window.
 pub const HORIZONS: [usize; 4] = [1, 7, 20, 100];

@@ -34,13 +34,14 @@ macro_rules! fixture {
 /// A fixture's name and its three files: weights, inputs and fast outputs, exact outputs.
 type Fixture = (&'static str, &'static [u8], &'static [u8], &'static [u8]);
 
-const FIXTURES: [Fixture; 6] = [
+const FIXTURES: [Fixture; 7] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),
     fixture!("one-step"),
     fixture!("mosim"),
     fixture!("two-frame-dpwm"),
+    fixture!("skip-dpwm"),
 ];
 
 /// The fixture's inputs as the JS API takes them.

@@ -23,7 +23,7 @@ fn dir() -> PathBuf {
 fn build(name: &str) -> Model {
     let (kind, env) = match name {
         "state-dpwm" => ("dpwm", "cheetah-run"),
-        "pixel-dpwm" | "two-frame-dpwm" => ("dpwm", "pong"),
+        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" => ("dpwm", "pong"),
         "adm" => ("adm", "cheetah-run"),
         "one-step" => ("one_step", "cheetah-run"),
         "mosim" => ("mosim", "humanoid-walk"),
@@ -39,7 +39,12 @@ fn build(name: &str) -> Model {
             c.action_encoder.d_model = 32;
             c.dynamics.hidden = 64;
             c.dynamics.blocks = 2;
-            c.frames = if name == "two-frame-dpwm" { 2 } else { 1 };
+            c.frames = if matches!(name, "two-frame-dpwm" | "skip-dpwm") {
+                2
+            } else {
+                1
+            };
+            c.skip = if name == "skip-dpwm" { 3 } else { 0 };
         }
         ModelConfig::Adm(c) => c.hidden = 32,
         ModelConfig::OneStep(c) => c.width = 32,
