@@ -238,7 +238,11 @@ pub fn export(model: &Model, data: &Dataset, slice: &Slice, out: &Path) -> Resul
     let (native_mse, objects) = scores(&one_pass, truth, height, width)?;
     if let Some(path) = pictures {
         let ts: Vec<usize> = [1, 16, 100].into_iter().filter(|&t| t <= steps).collect();
-        write_pictures(path, &ts, truth, &one_pass, height, width)?;
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        write_pictures(path, &ts, truth, &one_pass, height, width)
+            .with_context(|| format!("writing the pictures to {}", path.display()))?;
     }
     let first = model.frames_rgba(&model.observation(dpwm::Observation::U8(truth(0)))?)?;
     let copy_mse = (1..=steps).map(|t| mse(truth(t), &first)).collect();

@@ -132,13 +132,14 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
     );
 
     // The page's export puts the frame before o_0 first, and re-anchors on the model's own
-    // last two frames.
+    // last two frames; its pictures go where asked, into a folder made for them.
+    let pictures = dir.join("pictures/new/frames.png");
     let slice = Slice {
         episode: 0,
         start: 3,
         steps: 6,
         reanchor: &[1, 4],
-        pictures: None,
+        pictures: Some(&pictures),
     };
     let ep = episode::export(&moved.model, &data, &slice, &dir.join("page")).unwrap();
     assert_eq!(
@@ -152,6 +153,7 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
     assert_eq!(frames.len(), (1 + 6 + 1) * n);
     let eval_obs = |t| rgb_bytes(&observation(&data.eval[0], t, space));
     assert!(frames[..n] == eval_obs(2)[..] && frames[n..2 * n] == eval_obs(3)[..]);
+    assert!(std::fs::read(&pictures).unwrap().starts_with(b"\x89PNG"));
     std::fs::remove_dir_all(dir).unwrap();
 }
 
