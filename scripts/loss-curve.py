@@ -2,6 +2,9 @@
 the median of each block of steps, on a log scale.
 
     python3 scripts/loss-curve.py OUT.svg BLOCK LABEL=PATH/metrics.csv [LABEL=PATH ...]
+
+A run continued by another (`train.init`) is `LABEL=FIRST.csv+SECOND.csv`: the second's steps
+count on from the first's last.
 """
 import csv
 import math
@@ -9,8 +12,12 @@ import statistics
 import sys
 
 
-def blocks(path, size):
-    rows = list(csv.DictReader(open(path)))
+def blocks(paths, size):
+    rows, offset = [], 0
+    for path in paths.split("+"):
+        part = list(csv.DictReader(open(path)))
+        rows += [{**r, "step": int(r["step"]) + offset} for r in part]
+        offset = rows[-1]["step"]
     out = []
     for a in range(0, len(rows), size):
         chunk = rows[a:a + size]
