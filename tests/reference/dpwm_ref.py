@@ -176,20 +176,32 @@ class ObsEncoder(nn.Module):
             self.mlp = nn.ModuleList(nn.Linear(a, b) for a, b in zip(dims, dims[1:]))
         else:
             ch, groups = c["pixel_codec"]["channels"], c["pixel_codec"]["groups"]
-            ins = [obs["channels"]] + ch[:-1]
+            ins = [obs["channels"] * c.get("frames", 1)] + ch[:-1]
             self.convs = nn.ModuleList(ConvBlock(a, b, groups) for a, b in zip(ins, ch))
             side = (obs["height"] >> len(ch)) * (obs["width"] >> len(ch))
             self.proj = nn.Linear(ch[-1] * side, c["latent"])
 
-    def forward(self, x):
+    def forward(self, x, keep=0):
+        """s_t, and with keep = l the output of the l-th conv block (the skip path's e_l)."""
         if hasattr(self, "mlp"):
             for i, layer in enumerate(self.mlp):
                 x = layer(x)
                 x = F.relu(x) if i + 1 < len(self.mlp) else x
-            return x
-        for block in self.convs:
+            return x, None
+        kept = None
+        for i, block in enumerate(self.convs):
             x = block(x)
-        return self.proj(x.flatten(1))
+            kept = x if i + 1 == keep else kept
+        return self.proj(x.flatten(1)), kept
+
+
+class Skip(nn.Module):
+    """model.skip: d <- d + film(s_hat) * conv3x3(e_l), one scale per channel."""
+
+    def __init__(self, channels, latent):
+        super().__init__()
+        self.conv = nn.Conv2d(channels, channels, 3, padding=1)
+        self.film = nn.Linear(latent, channels)
 
 
 class Decoder(nn.Module):
@@ -202,10 +214,12 @@ class Decoder(nn.Module):
         self.deconvs = nn.ModuleList(DeconvBlock(a, b, groups) for a, b in zip(ch, ch[1:]))
         self.out = nn.ConvTranspose2d(ch[-1], obs["channels"], 4, stride=2, padding=1)
 
-    def forward(self, s):
+    def forward(self, s, skip=None, level=0, u=None):
         x = self.proj(s).view(s.shape[0], -1, *self.hw)
-        for block in self.deconvs:
+        for i, block in enumerate(self.deconvs):
             x = block(x)
+            if skip is not None and len(self.deconvs) - i == level:
+                x = x + skip.film(s)[:, :, None, None] * u
         return torch.sigmoid(self.out(x))
 
 
@@ -223,10 +237,18 @@ class Dpwm(nn.Module):
         self.dynamics = Dynamics(c["dynamics"], c["latent"] + z_width, d_out)
         if pixels:
             self.decoder = Decoder(c)
+        self.level = c.get("skip", 0)
+        if self.level:
+            self.skip = Skip(c["pixel_codec"]["channels"][self.level - 1], c["latent"])
 
     def forward(self, obs, actions, lengths=None):
-        s = self.dynamics(self.obs_encoder(obs), self.action_encoder(actions, lengths))
-        return self.decoder(s) if hasattr(self, "decoder") else s
+        s, e = self.obs_encoder(obs, self.level)
+        s = self.dynamics(s, self.action_encoder(actions, lengths))
+        if not hasattr(self, "decoder"):
+            return s
+        if self.level:
+            return self.decoder(s, self.skip, self.level, self.skip.conv(e))
+        return self.decoder(s)
 
 
 class ResBlock(nn.Module):

@@ -18,7 +18,7 @@ from dpwm_ref import load  # noqa: E402
 GOLDEN = Path(__file__).parents[1] / "golden"
 TOLERANCE = 1e-4
 # ADM's reference covers its direct prediction only (K <= m, no backtracking rollout).
-CASES = {"state-dpwm": None, "pixel-dpwm": None, "adm": {"K1"}}
+CASES = {"state-dpwm": None, "pixel-dpwm": None, "two-frame-dpwm": None, "skip-dpwm": None, "adm": {"K1"}}
 
 
 def predict(model, meta, obs, actions):
@@ -30,7 +30,8 @@ def predict(model, meta, obs, actions):
         a = actions.round().long().view(1, -1)
     if space["type"] == "pixels":
         h, w, c = space["height"], space["width"], space["channels"]
-        x = obs.view(h, w, c).permute(2, 0, 1).float().div(255.0)[None]
+        # `frames` RGB frames back to back, oldest first, stacked as channels.
+        x = obs.view(-1, h, w, c).permute(0, 3, 1, 2).reshape(1, -1, h, w).float().div(255.0)
         return model(x, a).flatten()
     mean, std = (torch.tensor(meta["normalizer"][k]) for k in ("mean", "std"))
     return (model(((obs - mean) / std)[None], a)[0]) * std + mean
