@@ -180,7 +180,8 @@ impl Dpwm {
         self.action_encoder.reach.1 == 0
     }
 
-    /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms.
+    /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms; with
+    /// the skip path `s` is `[E(o_t), u]` and `D` reads `u` too.
     fn predict_from(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
         if self.residual {
             let (width, dim) = (s.dims()[1], self.obs_channels);
