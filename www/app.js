@@ -219,12 +219,19 @@ function showObjects(o) {
   document.body.dataset.objects = JSON.stringify(o);
 }
 
+// `model.skip` (docs/results.md): D also reads E's features after block `skip`, at that size.
+function skipPath(config) {
+  const l = config.skip ?? 0, obs = config.obs;
+  return l ? `from E's block ${l} (${obs.height >> l}×${obs.width >> l})` : "none";
+}
+
 function showMeta(info, episode) {
   const rows = {
     kind: info.kind,
     environment: info.env,
     parameters: `${(info.parameters / 1e6).toFixed(2)} M`,
     "frames it reads": info.frames,
+    "skip path E → D": skipPath(info.config),
     "K_max (training)": info.kMax,
     "training steps": info.provenance.steps,
     "longest query": `${info.maxHorizon} actions`,
