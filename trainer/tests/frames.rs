@@ -191,32 +191,18 @@ fn a_run_with_a_skip_path_starts_from_a_model_without_one() {
     let data = Dataset::load(&dir.join("data")).unwrap();
     let base_dir = dir.join("base");
     let base = train::train(&run(&data, 1, 2), &data, &base_dir, &flex(), false, None).unwrap();
-    let with_skip = |steps, lr| {
+    // A skip run from the base model, `steps` at learning rate `lr`, into `dir/out`.
+    let with_skip = |steps, lr, out: &str| {
         let mut c = run(&data, 2, steps);
         if let Some(ModelConfig::Dpwm(d)) = &mut c.model.config {
             d.skip = 1;
         }
         c.train.init = Some(base_dir.join("model.safetensors"));
         (c.train.lr, c.train.lr_min) = (lr, lr);
-        c
+        let trained = train::train(&c, &data, &dir.join(out), &flex(), false, None);
+        trained.unwrap().model
     };
-    let still = train::train(
-        &with_skip(1, 1e-30),
-        &data,
-        &dir.join("still"),
-        &flex(),
-        false,
-        None,
-    );
-    let moved = train::train(
-        &with_skip(3, 1e-3),
-        &data,
-        &dir.join("moved"),
-        &flex(),
-        false,
-        None,
-    );
-    let (still, moved) = (still.unwrap().model, moved.unwrap().model);
+    let (still, moved) = (with_skip(1, 1e-30, "still"), with_skip(3, 1e-3, "moved"));
     let skip = still
         .tensor_shapes()
         .into_iter()

@@ -65,8 +65,7 @@ impl Dpwm {
                 device,
             ),
             decoder: Decoder::new(c, device),
-            skip: (c.skip > 0)
-                .then(|| Skip::new(c.pixel_codec.channels[c.skip - 1], c.latent, device)),
+            skip: (c.skip > 0).then(|| Skip::new(c, device)),
             skip_block: c.skip,
             obs_channels,
             obs_height,
@@ -81,7 +80,7 @@ impl Dpwm {
     pub fn with_skip(mut self, c: &DpwmConfig, seed: u64) -> Self {
         let device = self.obs_encoder.proj.as_ref().map(|p| p.weight.device());
         let device = device.expect("a skip path is for pixel models");
-        let path = Skip::new(c.pixel_codec.channels[c.skip - 1], c.latent, &device);
+        let path = Skip::new(c, &device);
         self.skip = Some(crate::init::reinit(path, seed).closed());
         self.skip_block = c.skip;
         self

@@ -216,7 +216,7 @@ impl Decoder {
         &self,
         latent: Tensor<2>,
         space: &ObsSpace,
-        skip: Option<(&Skip, usize, Tensor<2>)>,
+        mut skip: Option<(&Skip, usize, Tensor<2>)>,
     ) -> Tensor<2> {
         let ObsSpace::Pixels { height, width, .. } = *space else {
             return latent;
@@ -226,7 +226,6 @@ impl Decoder {
         let (h, w) = bottleneck(height, width, n);
         let c0 = self.proj.weight.dims()[1] / (h * w);
         let mut x = fused::linear(&self.proj, latent.clone()).reshape([b, c0, h, w]);
-        let mut skip = skip;
         for (i, block) in self.deconvs.iter().enumerate() {
             x = fused::group_norm_silu(&block.norm, transposed(&block.deconv, x));
             // Block `i` doubles the frame to `E`'s size after its block `n − 1 − i`.

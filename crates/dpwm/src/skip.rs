@@ -13,6 +13,7 @@ use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Linear, LinearConfig, PaddingConfig2d};
 use burn::tensor::{Device, Tensor};
 
+use crate::config::DpwmConfig;
 use crate::fused;
 
 #[derive(Module, Debug)]
@@ -24,7 +25,9 @@ pub struct Skip {
 }
 
 impl Skip {
-    pub fn new(channels: usize, latent: usize, device: &Device) -> Self {
+    /// The path of `c.skip` (≥ 1): from `E`'s block `c.skip`, whose channels it keeps.
+    pub fn new(c: &DpwmConfig, device: &Device) -> Self {
+        let (channels, latent) = (c.pixel_codec.channels[c.skip - 1], c.latent);
         let conv = Conv2dConfig::new([channels, channels], [3, 3])
             .with_padding(PaddingConfig2d::Explicit(1, 1, 1, 1))
             .init(device);
