@@ -2,17 +2,12 @@
 //! own op, so the gradients reach its input (the fused CPU path leaves the graph), except GELU,
 //! LayerNorm, GroupNorm + SiLU and the convolutions, whose flex kernels have their own backward
 //! (`fused::GeluOps`, …): they must give burn's gradients.
-//! `φ`'s attention at inference (`fused::local_attention`) is held to the tensor path that
-//! training runs.
+//! `φ`'s attention: `tests/attention.rs`.
 
 use burn::nn::GroupNormConfig;
 use burn::tensor::activation::{gelu, sigmoid, silu};
 use burn::tensor::{Device, Distribution, Tensor, TensorData};
-use dpwm::action::ActionEncoder;
-use dpwm::config::ActionEncoderConfig;
-use dpwm::init::reinit;
-use dpwm::rng::Rng;
-use dpwm::{ActionBatch, ActionSpace, fused};
+use dpwm::fused;
 
 type Op<'a> = &'a dyn Fn(Tensor<4>) -> Tensor<4>;
 
@@ -266,80 +261,5 @@ fn conv_backward_matches_burn() {
             }
             assert_eq!(ours[1].is_some(), input_grad, "{case:?} dx");
         }
-    }
-}
-
-/// The encoder's tokens from the fused kernel (flex inference) against the tensor path (the same
-/// weights on an autodiff device, dropout off): a batch padded to 300 steps (banded path, chunk
-/// edges, sequences ending mid-chunk) and one of 30 (dense path, shorter than a query block);
-/// the paper's window and the causal one.
-#[test]
-fn local_attention_matches_the_tensor_path() {
-    for causal in [false, true] {
-        local_attention_matches(ActionEncoderConfig {
-            dropout: 0.0,
-            causal,
-            ..Default::default()
-        });
-    }
-}
-
-fn local_attention_matches(config: ActionEncoderConfig) {
-    let space = ActionSpace::Continuous { dim: 3 };
-    let mut rng = Rng::new(21);
-    let mut draw =
-        |n: usize| -> Vec<f32> { (0..n).map(|_| 2.0 * rng.uniform() as f32 - 1.0).collect() };
-    let (a, b, c, d) = (draw(300 * 3), draw(150 * 3), draw(47 * 3), draw(30 * 3));
-    let tokens = |device: &Device, seqs: &[&[f32]]| -> Vec<f32> {
-        let encoder = reinit(ActionEncoder::new(&config, space, device), 22);
-        let batch = ActionBatch::new(space, seqs, device).unwrap();
-        let lengths = batch.lengths.clone();
-        let x: Vec<f32> = encoder.tokens(&batch).into_data().try_to_vec().unwrap();
-        let (t, width) = (batch.steps(), config.d_model);
-        // The real steps only: padded ones are unspecified.
-        let real = |(n, len): (usize, &usize)| x[n * t * width..][..len * width].to_vec();
-        lengths.iter().enumerate().flat_map(real).collect()
-    };
-    for seqs in [vec![&a[..], &b, &c], vec![&d[..]]] {
-        let fused = tokens(&Device::flex(), &seqs);
-        let tensors = tokens(&Device::flex().autodiff(), &seqs);
-        let diff = scaled_diff(&fused, &tensors);
-        assert!(
-            diff < 1e-5,
-            "{} sequences, causal {}: fused vs tensor path {diff:e}",
-            seqs.len(),
-            config.causal
-        );
-    }
-}
-
-/// The tensor path's banded attention (a batch padded to 150 steps: chunks of 32 queries) gives
-/// what its dense path (the sequence alone, 50 steps: one score matrix) gives, for the paper's
-/// window and the causal one: the same keys are scored, only the summation layout differs.
-#[test]
-fn banded_attention_matches_dense() {
-    for causal in [false, true] {
-        let config = ActionEncoderConfig {
-            dropout: 0.0,
-            causal,
-            ..Default::default()
-        };
-        let (space, device) = (
-            ActionSpace::Continuous { dim: 3 },
-            Device::flex().autodiff(),
-        );
-        let encoder = reinit(ActionEncoder::new(&config, space, &device), 11);
-        let mut rng = Rng::new(12);
-        let mut draw =
-            |n: usize| -> Vec<f32> { (0..n).map(|_| 2.0 * rng.uniform() as f32 - 1.0).collect() };
-        let (short, long) = (draw(50 * 3), draw(150 * 3));
-        let pooled = |seqs: &[&[f32]]| -> Vec<f32> {
-            let batch = ActionBatch::new(space, seqs, &device).unwrap();
-            encoder.forward(&batch).into_data().try_to_vec().unwrap()
-        };
-        let alone = pooled(&[&short]);
-        let banded = pooled(&[&short, &long]);
-        let diff = scaled_diff(&alone, &banded[..config.d_model]);
-        assert!(diff < 1e-5, "causal {causal}: banded vs dense {diff:e}");
     }
 }

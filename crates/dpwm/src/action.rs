@@ -52,7 +52,8 @@ pub struct LocalAttention {
 pub struct Span {
     lengths: Vec<usize>,
     reach: (usize, usize),
-    /// `None` on burn-flex inference, where [`fused::local_attention`] does all of it.
+    /// `None` on burn-flex, where [`fused::local_attention`] does all of it at inference and
+    /// [`fused::local_attention_train`] in training.
     tensors: Option<(Band, Rope)>,
 }
 
@@ -67,7 +68,8 @@ impl Span {
         device: &Device,
     ) -> Self {
         let dh = attn.q_proj.weight.dims()[1] / attn.heads;
-        let tensors = (!fused::on_cpu_inference(device)).then(|| {
+        let fused = fused::on_cpu_inference(device) || fused::on_cpu_training(device);
+        let tensors = (!fused).then(|| {
             let band = Band::new(lengths, steps, reach, device);
             (band, Rope::new(steps, dh, 0, attn.rope_theta, device))
         });
@@ -85,18 +87,22 @@ impl LocalAttention {
         let q = fused::linear(&self.q_proj, x.clone());
         let k = fused::linear(&self.k_proj, x.clone());
         let v = fused::linear(&self.v_proj, x);
+        let (lengths, reach) = (&span.lengths, span.reach);
+        let (heads, theta) = (self.heads, self.rope_theta);
         let y = match &span.tensors {
-            None => {
-                let (heads, theta) = (self.heads, self.rope_theta);
-                fused::local_attention(q, k, v, &span.lengths, heads, span.reach, theta)
+            None if q.device().is_autodiff() => {
+                let drop = self.dropout.prob;
+                fused::local_attention_train(q, k, v, lengths, heads, reach, theta, drop)
             }
+            None => fused::local_attention(q, k, v, lengths, heads, reach, theta),
             Some((band, rope)) => self.attend_band(q, k, v, band, rope),
         };
         fused::linear(&self.out_proj, y)
     }
 
-    /// The tensor path of [`Self::forward`], from the projections `q, k, v: [B, T, D]`.
-    fn attend_band(
+    /// The tensor path of [`Self::forward`], from the projections `q, k, v: [B, T, D]` (every
+    /// device but burn-flex; `tests/fused.rs` holds the flex kernels to it).
+    pub fn attend_band(
         &self,
         q: Tensor<3>,
         k: Tensor<3>,

@@ -34,81 +34,195 @@ pub fn local_attention(
 ) -> Tensor<3> {
     let device = q.device();
     let [b, t, d] = q.dims();
-    let dh = d / heads;
-    let (cos, sin) = rope_tables(t, dh, 0, theta);
-    let (cos, sin) = (&cos[..], &sin[..]);
+    let heads = Heads {
+        t,
+        d,
+        heads,
+        back,
+        ahead,
+    };
     let host =
         |x: Tensor<3>| -> Vec<f32> { x.into_data().try_into_vec().expect("float tensors are f32") };
     let (mut q, mut k, v) = (host(q), host(k), host(v));
+    let (cos, sin) = rope_tables(t, heads.dh(), 0, theta);
     let mut y = vec![0.0f32; b * t * d];
-    let temperature = (dh as f32).sqrt();
     wide(
         #[inline(always)]
         || {
-            rotate(&mut q, d, dh, t, cos, sin);
-            rotate(&mut k, d, dh, t, cos, sin);
-            // One head's queries, dims major; one block's scores, `[keys, BLOCK]`; one query's row.
-            let mut qt = vec![0.0f32; dh * t.div_ceil(BLOCK) * BLOCK];
-            let mut scores = vec![0.0f32; (BLOCK + back + ahead).next_multiple_of(KEYS) * BLOCK];
-            let mut row = vec![0.0f32; back + ahead + 1];
-            for (batch, &len) in lengths.iter().enumerate() {
-                let len = len.min(t);
-                let at = |i: usize, h: usize| (batch * t + i) * d + h * dh;
-                let stride = len.div_ceil(BLOCK) * BLOCK;
-                for h in 0..heads {
-                    for i in 0..len {
-                        for (l, &x) in q[at(i, h)..][..dh].iter().enumerate() {
-                            qt[l * stride + i] = x;
-                        }
-                    }
-                    for first in (0..len).step_by(BLOCK) {
-                        // The block's queries see keys `lo..lo + keys`; the last group of `KEYS`
-                        // may run past the sequence and repeats its last key (scores unused).
-                        let n = BLOCK.min(len - first);
-                        let lo = first.saturating_sub(back);
-                        let keys = (first + n + ahead).min(len) - lo;
-                        let groups = keys.div_ceil(KEYS);
-                        for (g, lanes) in scores
-                            .chunks_exact_mut(KEYS * BLOCK)
-                            .take(groups)
-                            .enumerate()
-                        {
-                            let key =
-                                |m: usize| &k[at((lo + g * KEYS + m).min(len - 1), h)..][..dh];
-                            score(lanes, std::array::from_fn(key), &qt[first..], stride);
-                        }
-                        for c in 0..n {
-                            let i = first + c;
-                            let (from, to) = (i.saturating_sub(back), (i + ahead).min(len - 1));
-                            let row = &mut row[..=to - from];
-                            for (s, j) in row.iter_mut().zip(from..) {
-                                *s = scores[(j - lo) * BLOCK + c] / temperature;
-                            }
-                            let max = row.iter().fold(f32::NEG_INFINITY, |m, &s| m.max(s));
-                            row.iter_mut().for_each(|s| *s = exp(*s - max));
-                            let sum: f32 = row.iter().sum();
-                            let out = &mut y[at(i, h)..][..dh];
-                            for (&s, j) in row.iter().zip(from..) {
-                                let p = s / sum;
-                                for (o, &x) in out.iter_mut().zip(&v[at(j, h)..][..dh]) {
-                                    *o += p * x;
-                                }
-                            }
-                        }
-                    }
-                }
-            }
+            rotate(&mut q, &heads, &cos, &sin);
+            rotate(&mut k, &heads, &cos, &sin);
+            attend(&q, &k, &v, &mut y, lengths, &heads, None);
         },
     );
     Tensor::from_data(TensorData::new(y, [b, t, d]), &device)
 }
 
-/// RoPE in place on every head of `x: [B, T, D]` (rotate-half: dim `i < dh / 2` pairs with
-/// `i + dh / 2`), as `Rope::apply` does on `[B, H, T, dh]`.
+/// How `[B, T, D]` holds `heads` heads side by side, and the window each query sees.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Heads {
+    pub t: usize,
+    pub d: usize,
+    pub heads: usize,
+    pub back: usize,
+    pub ahead: usize,
+}
+
+impl Heads {
+    pub fn dh(&self) -> usize {
+        self.d / self.heads
+    }
+
+    /// Key slots per query: `back + 1 + ahead`.
+    pub fn slots(&self) -> usize {
+        self.back + 1 + self.ahead
+    }
+
+    /// Where head `h` of step `i` of sample `batch` starts in `[B, T, D]`.
+    #[inline(always)]
+    pub fn at(&self, batch: usize, i: usize, h: usize) -> usize {
+        (batch * self.t + i) * self.d + h * self.dh()
+    }
+
+    /// Where query `i`'s slots start in `[B, H, T, slots]` (slot `r` holds key `i + r − back`).
+    #[inline(always)]
+    pub fn row(&self, batch: usize, h: usize, i: usize) -> usize {
+        ((batch * self.heads + h) * self.t + i) * self.slots()
+    }
+
+    /// The keys query `i` of a sequence of `len` real steps sees.
+    #[inline(always)]
+    pub fn keys(&self, i: usize, len: usize) -> std::ops::RangeInclusive<usize> {
+        i.saturating_sub(self.back)..=(i + self.ahead).min(len - 1)
+    }
+}
+
+/// Scores every query of one head against the keys of its window, a block of [`BLOCK`] queries
+/// at a time: the queries as vector lanes, so no horizontal sums, and every target adds in the
+/// same order (dim by dim): the same bits. The forward scores `q̃·k̃`, the backward `dy·v`.
+pub(super) struct Blocks {
+    /// One head's queries, dims major (dim `l` of query `i` at `l · stride + i`).
+    xt: Vec<f32>,
+    /// One block's scores, `[keys, BLOCK]`.
+    scores: Vec<f32>,
+}
+
+impl Blocks {
+    pub fn new(heads: &Heads) -> Self {
+        let keys = (BLOCK + heads.back + heads.ahead).next_multiple_of(KEYS);
+        Self {
+            xt: vec![0.0; heads.dh() * heads.t.div_ceil(BLOCK) * BLOCK],
+            scores: vec![0.0; keys * BLOCK],
+        }
+    }
+
+    /// For head `h` of sample `batch` (`len` real steps), `f(i, s)` for every query `i < len`,
+    /// with `s.of(j)` = `x_i · y_j` for the keys `j` of [`Heads::keys`]`(i, len)`.
+    #[inline(always)]
+    pub fn each_query(
+        &mut self,
+        (x, y): (&[f32], &[f32]),
+        heads: &Heads,
+        (batch, h, len): (usize, usize, usize),
+        mut f: impl FnMut(usize, Scores),
+    ) {
+        let dh = heads.dh();
+        let at = |i: usize| heads.at(batch, i, h);
+        let stride = len.div_ceil(BLOCK) * BLOCK;
+        for i in 0..len {
+            for (l, &v) in x[at(i)..][..dh].iter().enumerate() {
+                self.xt[l * stride + i] = v;
+            }
+        }
+        for first in (0..len).step_by(BLOCK) {
+            // The block's queries see keys `lo..lo + keys`; the last group of `KEYS` may run
+            // past the sequence and repeats its last key (scores unused).
+            let n = BLOCK.min(len - first);
+            let lo = first.saturating_sub(heads.back);
+            let keys = (first + n + heads.ahead).min(len) - lo;
+            let groups = self.scores.chunks_exact_mut(KEYS * BLOCK);
+            for (g, lanes) in groups.take(keys.div_ceil(KEYS)).enumerate() {
+                let key = |m: usize| &y[at((lo + g * KEYS + m).min(len - 1))..][..dh];
+                score(lanes, std::array::from_fn(key), &self.xt[first..], stride);
+            }
+            for c in 0..n {
+                let (scores, lo) = (&self.scores[c..], lo);
+                f(first + c, Scores { scores, lo });
+            }
+        }
+    }
+}
+
+/// One query's scores in a block of [`Blocks`].
+pub(super) struct Scores<'a> {
+    scores: &'a [f32],
+    lo: usize,
+}
+
+impl Scores<'_> {
+    /// The score of key `j`.
+    #[inline(always)]
+    pub fn of(&self, j: usize) -> f32 {
+        self.scores[(j - self.lo) * BLOCK]
+    }
+}
+
+/// `y += softmax(q·kᵀ/√dh) v` over each query's window, `q` and `k` already rotated. With
+/// `saved`, also the probabilities into `[B, H, T, slots]` ([`Heads::row`]) and, where a keep
+/// mask of that shape is given (dropout: 0 or `1 / (1 − p)`), `y` weighs each value by
+/// probability × mask.
 #[inline(always)]
-fn rotate(x: &mut [f32], d: usize, dh: usize, t: usize, cos: &[f32], sin: &[f32]) {
+pub(super) fn attend(
+    q: &[f32],
+    k: &[f32],
+    v: &[f32],
+    y: &mut [f32],
+    lengths: &[usize],
+    heads: &Heads,
+    mut saved: Option<(&mut [f32], Option<&[f32]>)>,
+) {
+    let (dh, back) = (heads.dh(), heads.back);
+    let temperature = (dh as f32).sqrt();
+    let mut blocks = Blocks::new(heads);
+    let mut row = vec![0.0f32; heads.slots()];
+    for (batch, &len) in lengths.iter().enumerate() {
+        let len = len.min(heads.t);
+        for h in 0..heads.heads {
+            let at = |i: usize| heads.at(batch, i, h);
+            blocks.each_query((q, k), heads, (batch, h, len), |i, scores| {
+                let keys = heads.keys(i, len);
+                let row = &mut row[..keys.clone().count()];
+                for (s, j) in row.iter_mut().zip(keys.clone()) {
+                    *s = scores.of(j) / temperature;
+                }
+                let max = row.iter().fold(f32::NEG_INFINITY, |m, &s| m.max(s));
+                row.iter_mut().for_each(|s| *s = exp(*s - max));
+                let sum: f32 = row.iter().sum();
+                let out = &mut y[at(i)..][..dh];
+                // Slot of key `j`: `j + back − i`.
+                let slots = heads.row(batch, h, i) + keys.start() + back - i;
+                for (r, (&s, j)) in row.iter().zip(keys).enumerate() {
+                    let mut p = s / sum;
+                    if let Some((probs, keep)) = saved.as_mut() {
+                        probs[slots + r] = p;
+                        p *= keep.map_or(1.0, |m| m[slots + r]);
+                    }
+                    for (o, &x) in out.iter_mut().zip(&v[at(j)..][..dh]) {
+                        *o += p * x;
+                    }
+                }
+            });
+        }
+    }
+}
+
+/// RoPE in place on every head of `x: [B, T, D]` (rotate-half: dim `i < dh / 2` pairs with
+/// `i + dh / 2`), as `Rope::apply` does on `[B, H, T, dh]`; with `sin` negated, its inverse
+/// (and transpose: the backward of the rotation).
+#[inline(always)]
+pub(super) fn rotate(x: &mut [f32], heads: &Heads, cos: &[f32], sin: &[f32]) {
+    let (t, dh) = (heads.t, heads.dh());
     let half = dh / 2;
-    for (n, tokens) in x.chunks_exact_mut(d).enumerate() {
+    for (n, tokens) in x.chunks_exact_mut(heads.d).enumerate() {
         let (c, s) = (&cos[(n % t) * dh..][..dh], &sin[(n % t) * dh..][..dh]);
         for head in tokens.chunks_exact_mut(dh) {
             let (x1, x2) = head.split_at_mut(half);

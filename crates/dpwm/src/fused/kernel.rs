@@ -117,7 +117,7 @@ pub(super) fn contiguous(t: FlexTensor) -> FlexTensor {
 /// instead of x86-64's baseline 4 (SSE2): the same IEEE operations (no FMA), so the same bits.
 /// Elsewhere (wasm: simd128 is on at compile time) `f` as it is.
 #[inline(always)]
-pub(super) fn wide<R>(f: impl FnOnce() -> R) -> R {
+pub(crate) fn wide<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     {
         #[target_feature(enable = "avx512f")]

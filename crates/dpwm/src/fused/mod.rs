@@ -15,6 +15,7 @@
 
 mod activation;
 mod attention;
+mod attention_train;
 mod columns;
 mod conv;
 mod conv_train;
@@ -25,11 +26,12 @@ mod layer_norm;
 mod linear;
 pub use activation::{sigmoid, silu, tanh};
 pub use attention::local_attention;
+pub use attention_train::{AttentionKernels, AttentionOps, Window, local_attention_train};
 pub use conv::{conv_transpose2d, conv2d};
 pub use conv_train::{ConvKernels, ConvOps};
 pub use gelu::{GeluOps, gelu};
 pub use group_norm::{GroupNormKernels, GroupNormOps, group_norm_silu};
-pub(crate) use kernel::on_cpu_inference;
 pub use kernel::{Numerics, with_numerics};
+pub(crate) use kernel::{on_cpu_inference, on_cpu_training, wide};
 pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
 pub use linear::{LinearOps, linear, matmul};

@@ -1,0 +1,305 @@
+//! `φ`'s local attention for training on burn-flex: [`attend`]'s one pass per head forward,
+//! dropout on the probabilities drawn inside it, and its own backward.
+//!
+//! burn's autodiff runs the tensor path (`action.rs`): with `K_max ≤ 128` a dense `T × T` score
+//! matrix per head of which at most `back + 1 + ahead` entries are real, the rest filled with
+//! −1e9 (whose `exp` takes libm's slow underflow path), the mask, softmax, dropout and two
+//! batched products, each a node with its own passes backward. Here the forward keeps the
+//! rotated `q̃`, `k̃`, `v`, the probabilities `P` of each query's window and the dropout mask
+//! `M`, and the backward is one pass per head over the same windows: with `P' = P ⊙ M` and
+//! `g = dy`, `dv_j = Σ_i P'_ij g_i`, `dP_ij = M_ij (g_i · v_j)`,
+//! `dS_ij = P_ij (dP_ij − Σ_l P_il dP_il) / √dh`, `dq̃_i = Σ_j dS_ij k̃_j`, `dk̃_j = Σ_i dS_ij q̃_i`,
+//! then RoPE's transpose (the rotation with `sin` negated) takes `dq̃`, `dk̃` to `dq`, `dk`.
+
+use burn::backend::flex::{Flex, FlexTensor};
+use burn::backend::tensor::FloatTensor;
+use burn::backend::{Backend, Dispatch, backend_extension};
+use burn::tensor::Tensor;
+
+use super::attention::{Blocks, Heads, attend, rotate};
+use super::kernel::{contiguous, tensor, values, wide};
+use crate::dropout::keep_mask;
+use crate::rope::rope_tables;
+
+/// The training attention as a backend operation (flex, and autodiff with feature `autodiff`).
+#[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
+pub trait AttentionOps: Backend {
+    /// [`super::local_attention`] with dropout `drop` on the probabilities: `q, k, v: [B, T, D]`.
+    #[allow(clippy::too_many_arguments)]
+    fn windowed_attention(
+        q: FloatTensor<Self>,
+        k: FloatTensor<Self>,
+        v: FloatTensor<Self>,
+        lengths: Vec<usize>,
+        heads: usize,
+        back: usize,
+        ahead: usize,
+        theta: f32,
+        drop: f64,
+    ) -> FloatTensor<Self>;
+}
+
+/// The attention of one training pass of `φ` (the caller checks for a flex autodiff device).
+#[allow(clippy::too_many_arguments)]
+pub fn local_attention_train(
+    q: Tensor<3>,
+    k: Tensor<3>,
+    v: Tensor<3>,
+    lengths: &[usize],
+    heads: usize,
+    (back, ahead): (usize, usize),
+    theta: f32,
+    drop: f64,
+) -> Tensor<3> {
+    Tensor::from_dispatch(<Dispatch as AttentionOps>::windowed_attention(
+        q.into_dispatch(),
+        k.into_dispatch(),
+        v.into_dispatch(),
+        lengths.to_vec(),
+        heads,
+        back,
+        ahead,
+        theta,
+        drop,
+    ))
+}
+
+/// What the backward needs besides the tensors.
+#[derive(Clone, Debug)]
+pub struct Window {
+    pub lengths: Vec<usize>,
+    pub heads: usize,
+    pub back: usize,
+    pub ahead: usize,
+    pub theta: f32,
+}
+
+impl Window {
+    fn layout(&self, x: &FlexTensor) -> (usize, Heads) {
+        let [b, t, d] = x.layout().shape().dims::<3>();
+        let (heads, back, ahead) = (self.heads, self.back, self.ahead);
+        (
+            b,
+            Heads {
+                t,
+                d,
+                heads,
+                back,
+                ahead,
+            },
+        )
+    }
+}
+
+/// The kernels behind the autodiff op.
+pub trait AttentionKernels: AttentionOps {
+    /// `y` and what the backward keeps: `[q̃, k̃, v, P, M]` (`M` empty without dropout).
+    fn attention_forward(
+        q: FloatTensor<Self>,
+        k: FloatTensor<Self>,
+        v: FloatTensor<Self>,
+        window: &Window,
+        drop: f64,
+    ) -> (FloatTensor<Self>, [FloatTensor<Self>; 5]);
+
+    /// `[dq, dk, dv]` from the kept tensors and the output's gradient.
+    fn attention_backward(
+        saved: [FloatTensor<Self>; 5],
+        grad: FloatTensor<Self>,
+        window: &Window,
+    ) -> [FloatTensor<Self>; 3];
+}
+
+impl AttentionOps for Flex {
+    fn windowed_attention(
+        q: FlexTensor,
+        k: FlexTensor,
+        v: FlexTensor,
+        lengths: Vec<usize>,
+        heads: usize,
+        back: usize,
+        ahead: usize,
+        theta: f32,
+        drop: f64,
+    ) -> FlexTensor {
+        let window = Window {
+            lengths,
+            heads,
+            back,
+            ahead,
+            theta,
+        };
+        Flex::attention_forward(q, k, v, &window, drop).0
+    }
+}
+
+impl AttentionKernels for Flex {
+    fn attention_forward(
+        q: FlexTensor,
+        k: FlexTensor,
+        v: FlexTensor,
+        window: &Window,
+        drop: f64,
+    ) -> (FlexTensor, [FlexTensor; 5]) {
+        let shape = q.layout().shape().clone();
+        let (b, heads) = window.layout(&q);
+        let owned = |x: FlexTensor| values(&contiguous(x)).to_vec();
+        let (mut q, mut k, v) = (owned(q), owned(k), contiguous(v));
+        let (cos, sin) = rope_tables(heads.t, heads.dh(), 0, window.theta);
+        let n = b * heads.heads * heads.t * heads.slots();
+        let mut probs = vec![0.0f32; n];
+        let keep = if drop > 0.0 {
+            keep_mask(n, drop)
+        } else {
+            Vec::new()
+        };
+        let mut y = vec![0.0f32; q.len()];
+        wide(
+            #[inline(always)]
+            || {
+                rotate(&mut q, &heads, &cos, &sin);
+                rotate(&mut k, &heads, &cos, &sin);
+                let mask = (!keep.is_empty()).then_some(&keep[..]);
+                let saved = Some((&mut probs[..], mask));
+                attend(&q, &k, values(&v), &mut y, &window.lengths, &heads, saved);
+            },
+        );
+        let kept = keep.len();
+        let y = tensor(y, shape.clone());
+        let (q, k) = (tensor(q, shape.clone()), tensor(k, shape));
+        (y, [q, k, v, tensor(probs, [n]), tensor(keep, [kept])])
+    }
+
+    fn attention_backward(
+        saved: [FlexTensor; 5],
+        grad: FlexTensor,
+        window: &Window,
+    ) -> [FlexTensor; 3] {
+        let [q, k, v, probs, keep] = saved.map(contiguous);
+        let grad = contiguous(grad);
+        let shape = q.layout().shape().clone();
+        let (_, heads) = window.layout(&q);
+        let (t, dh, back) = (heads.t, heads.dh(), heads.back);
+        let (q, k, v, p, keep, g) = (
+            values(&q),
+            values(&k),
+            values(&v),
+            values(&probs),
+            values(&keep),
+            values(&grad),
+        );
+        let (cos, sin) = rope_tables(t, dh, 0, window.theta);
+        let sin: Vec<f32> = sin.iter().map(|s| -s).collect();
+        let temperature = (dh as f32).sqrt();
+        let zeros = || vec![0.0f32; q.len()];
+        let (mut dq, mut dk, mut dv) = (zeros(), zeros(), zeros());
+        wide(
+            #[inline(always)]
+            || {
+                let mut blocks = Blocks::new(&heads);
+                let mut dp = vec![0.0f32; heads.slots()];
+                for (batch, &len) in window.lengths.iter().enumerate() {
+                    let len = len.min(t);
+                    for h in 0..heads.heads {
+                        let at = |i: usize| heads.at(batch, i, h);
+                        // `dots.of(j)` = `g_i · v_j`.
+                        blocks.each_query((g, v), &heads, (batch, h, len), |i, dots| {
+                            let keys = heads.keys(i, len);
+                            let slots = heads.row(batch, h, i) + keys.start() + back - i;
+                            let (p, gi) = (&p[slots..], &g[at(i)..][..dh]);
+                            let mut sum = 0.0f32;
+                            for (r, j) in keys.clone().enumerate() {
+                                let m = keep.get(slots + r).copied().unwrap_or(1.0);
+                                axpy(&mut dv[at(j)..][..dh], p[r] * m, gi);
+                                dp[r] = dots.of(j) * m;
+                                sum += p[r] * dp[r];
+                            }
+                            let qi = &q[at(i)..][..dh];
+                            for (r, j) in keys.enumerate() {
+                                let ds = p[r] * (dp[r] - sum) / temperature;
+                                axpy(&mut dq[at(i)..][..dh], ds, &k[at(j)..][..dh]);
+                                axpy(&mut dk[at(j)..][..dh], ds, qi);
+                            }
+                        });
+                    }
+                }
+                rotate(&mut dq, &heads, &cos, &sin);
+                rotate(&mut dk, &heads, &cos, &sin);
+            },
+        );
+        [dq, dk, dv].map(|x| tensor(x, shape.clone()))
+    }
+}
+
+/// `y += a·x`.
+#[inline(always)]
+fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
+    for (y, &x) in y.iter_mut().zip(x) {
+        *y += a * x;
+    }
+}
+
+#[cfg(feature = "autodiff")]
+mod autodiff {
+    use burn::backend::Autodiff;
+    use burn::backend::autodiff::checkpoint::base::Checkpointer;
+    use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
+    use burn::backend::autodiff::grads::Gradients;
+    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
+    use burn::backend::tensor::FloatTensor;
+
+    use super::{AttentionKernels, AttentionOps, Window};
+
+    /// The backward node: keeps `[q̃, k̃, v, P, M]`; gives `q`, `k` and `v` their gradients.
+    #[derive(Debug)]
+    struct AttentionBackward(Window);
+
+    impl<B: AttentionKernels> Backward<B, 3> for AttentionBackward {
+        type State = [FloatTensor<B>; 5];
+
+        fn backward(self, ops: Ops<Self::State, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
+            let grad = grads.consume::<B>(&ops.node);
+            let inputs = B::attention_backward(ops.state, grad, &self.0);
+            for (parent, grad) in ops.parents.into_iter().zip(inputs) {
+                if let Some(node) = parent {
+                    grads.register::<B>(node.id, grad);
+                }
+            }
+        }
+    }
+
+    impl<B: AttentionKernels, C: CheckpointStrategy> AttentionOps for Autodiff<B, C> {
+        fn windowed_attention(
+            q: FloatTensor<Self>,
+            k: FloatTensor<Self>,
+            v: FloatTensor<Self>,
+            lengths: Vec<usize>,
+            heads: usize,
+            back: usize,
+            ahead: usize,
+            theta: f32,
+            drop: f64,
+        ) -> FloatTensor<Self> {
+            let (q, q_node) = q.into_parts();
+            let (k, k_node) = k.into_parts();
+            let (v, v_node) = v.into_parts();
+            let window = Window {
+                lengths,
+                heads,
+                back,
+                ahead,
+                theta,
+            };
+            let (y, saved) = B::attention_forward(q, k, v, &window, drop);
+            let backward = AttentionBackward(window);
+            match backward
+                .prepare::<C>([q_node, k_node, v_node])
+                .compute_bound()
+                .stateful()
+            {
+                OpsKind::Tracked(prep) => prep.finish(saved, y),
+                OpsKind::UnTracked(prep) => prep.finish(y),
+            }
+        }
+    }
+}
