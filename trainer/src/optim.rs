@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
-use burn::tensor::{Gradients, Tensor};
+use burn::tensor::{Device, Gradients, Tensor, TensorData};
 
 /// `lr_min + ½ (lr − lr_min)(1 + cos(π · step / total))`; with `warmup > 0` (beyond the
 /// paper), first `lr · (step + 1) / warmup`, then the cosine over the remaining steps.
@@ -129,25 +129,106 @@ impl ModuleMapper for Update<'_> {
             return Param::from_mapped_value(id, tensor, mapper);
         };
         let dims = tensor.dims();
-        let g = grad.clone() * self.scale;
         let a = &mut *self.adam;
-        let (m, v) = match a.moments.remove(&key) {
-            Some((m, v)) => (
-                m * a.beta1 + g.clone() * (1.0 - a.beta1),
-                v * a.beta2 + g.powi_scalar(2) * (1.0 - a.beta2),
-            ),
-            None => (
-                g.clone() * (1.0 - a.beta1),
-                g.powi_scalar(2) * (1.0 - a.beta2),
-            ),
+        let moments = a.moments.remove(&key);
+        let hyper = Hyper::new(a, self.lr, self.scale);
+        let flat = tensor.inner().reshape([dims.iter().product::<usize>()]);
+        let [p, m, v] = match flat.device() == Device::flex() {
+            true => hyper.update_host(flat, grad.clone(), moments),
+            false => hyper.update(flat, grad.clone(), moments),
         };
-        let t = a.t as i32;
-        let m_hat = m.clone() / (1.0 - a.beta1.powi(t));
-        let v_hat = v.clone() / (1.0 - a.beta2.powi(t));
-        let step = m_hat / (v_hat.sqrt() + a.eps);
         a.moments.insert(key, (m, v));
-        let updated = tensor.inner() - step.reshape(dims) * self.lr;
-        Param::from_mapped_value(id, Tensor::from_inner(updated).require_grad(), mapper)
+        Param::from_mapped_value(
+            id,
+            Tensor::from_inner(p.reshape(dims)).require_grad(),
+            mapper,
+        )
+    }
+}
+
+/// One update's constants: `β₁`, `β₂`, `ε`, the bias corrections `1 − βᵗ`, the learning rate
+/// and the clipping scale of the gradients.
+struct Hyper {
+    beta1: f64,
+    beta2: f64,
+    eps: f64,
+    c1: f64,
+    c2: f64,
+    lr: f64,
+    scale: f64,
+}
+
+impl Hyper {
+    fn new(a: &Adam, lr: f64, scale: f64) -> Self {
+        let t = a.t as i32;
+        let (c1, c2) = (1.0 - a.beta1.powi(t), 1.0 - a.beta2.powi(t));
+        let (beta1, beta2, eps) = (a.beta1, a.beta2, a.eps);
+        Self {
+            beta1,
+            beta2,
+            eps,
+            c1,
+            c2,
+            lr,
+            scale,
+        }
+    }
+
+    /// `(p', m', v')` of a flattened parameter `p` with gradient `grad` and moments (none on the
+    /// first step): `g = s·grad`, `m' = β₁m + (1 − β₁)g`, `v' = β₂v + (1 − β₂)g²`,
+    /// `p' = p − lr · (m'/c₁) / (√(v'/c₂) + ε)`.
+    fn update(
+        &self,
+        p: Tensor<1>,
+        grad: Tensor<1>,
+        moments: Option<(Tensor<1>, Tensor<1>)>,
+    ) -> [Tensor<1>; 3] {
+        let g = grad * self.scale;
+        let (m, v) = match moments {
+            Some((m, v)) => (m * self.beta1, v * self.beta2),
+            None => (g.zeros_like(), g.zeros_like()),
+        };
+        let m = m + g.clone() * (1.0 - self.beta1);
+        let v = v + g.clone() * g * (1.0 - self.beta2);
+        let step = (m.clone() / self.c1) / ((v.clone() / self.c2).sqrt() + self.eps);
+        [p - step * self.lr, m, v]
+    }
+
+    /// [`Self::update`] in one pass over the values (burn-flex; the same f32 operations in the
+    /// same order, so the same bits: `tests/optim.rs`), where the tensor ops take eleven passes,
+    /// each with its own buffer.
+    fn update_host(
+        &self,
+        p: Tensor<1>,
+        grad: Tensor<1>,
+        moments: Option<(Tensor<1>, Tensor<1>)>,
+    ) -> [Tensor<1>; 3] {
+        let device = p.device();
+        let host =
+            |x: Tensor<1>| -> Vec<f32> { x.into_data().try_into_vec().expect("f32 parameters") };
+        let (mut p, g) = (host(p), host(grad));
+        let n = p.len();
+        let (mut m, mut v) = match moments {
+            Some((m, v)) => (host(m), host(v)),
+            None => (vec![0.0; n], vec![0.0; n]),
+        };
+        let f = |x: f64| x as f32;
+        let (s, b1, b2, e) = (f(self.scale), f(self.beta1), f(self.beta2), f(self.eps));
+        let (d1, d2, c1, c2, lr) = (
+            f(1.0 - self.beta1),
+            f(1.0 - self.beta2),
+            f(self.c1),
+            f(self.c2),
+            f(self.lr),
+        );
+        for (((p, &g), m), v) in p.iter_mut().zip(&g).zip(&mut m).zip(&mut v) {
+            let g = g * s;
+            *m = *m * b1 + g * d1;
+            *v = *v * b2 + g * g * d2;
+            *p -= (*m / c1) / ((*v / c2).sqrt() + e) * lr;
+        }
+        let tensor = |x: Vec<f32>| Tensor::from_data(TensorData::new(x, [n]), &device);
+        [tensor(p), tensor(m), tensor(v)]
     }
 }
 
@@ -167,5 +248,38 @@ impl Adam {
             path: vec![],
         });
         (module, norm)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use burn::tensor::{Device, Distribution, Tensor};
+
+    use super::{Adam, Hyper};
+
+    /// The one-pass update gives the tensor ops' bits: the first step (no moments) and a later
+    /// one, with and without clipping.
+    #[test]
+    fn host_update_matches_the_tensor_ops() {
+        let device = Device::flex();
+        device.seed(3);
+        let draw = |sd| Tensor::<1>::random([1000], Distribution::Normal(0.0, sd), &device);
+        let (p, g) = (draw(1.0), draw(0.1));
+        let moments = || (draw(0.01), draw(1e-4).abs());
+        let bits = |[p, m, v]: [Tensor<1>; 3]| {
+            [p, m, v].map(|x| x.into_data().try_into_vec::<f32>().unwrap())
+        };
+        for (t, scale, with_moments) in [(1, 1.0, false), (7, 0.3, true)] {
+            let adam = Adam {
+                t,
+                ..Adam::default()
+            };
+            let hyper = Hyper::new(&adam, 3e-4, scale);
+            let m = with_moments.then(moments);
+            let want = bits(hyper.update(p.clone(), g.clone(), m.clone()));
+            let got = bits(hyper.update_host(p.clone(), g.clone(), m));
+            assert_eq!(got, want, "step {t}");
+            assert_ne!(want[0], bits([p.clone(), p.clone(), p.clone()])[0], "no update");
+        }
     }
 }
