@@ -44,7 +44,11 @@ pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
     let rows = dims[..D - 1].iter().product::<usize>();
     let f32s = x.dtype() == DType::F32 && weight.dtype() == DType::F32;
     if !on_cpu_inference(&x.device()) || (rows > MAX_ROWS && !exact()) || !f32s {
-        return linear.forward(x);
+        // One `[rows, in]·[in, out]` product: burn keeps `[B, T, in]` as `B` products (its
+        // tiling rule is a GPU's), whose weight gradient is `B` products and a sum over them.
+        let mut out = dims;
+        out[D - 1] = n_out;
+        return linear.forward(x.reshape([rows, n_in])).reshape(out);
     }
     let x = x.reshape([rows, n_in]).into_dispatch();
     let y = <Dispatch as LinearOps>::rows_matmul(x, weight.into_dispatch());
