@@ -279,7 +279,11 @@ mod tests {
             let want = bits(hyper.update(p.clone(), g.clone(), m.clone()));
             let got = bits(hyper.update_host(p.clone(), g.clone(), m));
             assert_eq!(got, want, "step {t}");
-            assert_ne!(want[0], bits([p.clone(), p.clone(), p.clone()])[0], "no update");
+            assert_ne!(
+                want[0],
+                bits([p.clone(), p.clone(), p.clone()])[0],
+                "no update"
+            );
         }
     }
 }

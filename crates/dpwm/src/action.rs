@@ -203,14 +203,13 @@ impl EncoderLayer {
     }
 
     fn forward(&self, x: Tensor<3>, span: &Span) -> Tensor<3> {
-        let x = x.clone()
-            + self
-                .dropout
-                .forward(self.attn.forward(fused::layer_norm(&self.norm1, x), span));
+        let h = self
+            .attn
+            .forward(fused::layer_norm(&self.norm1, x.clone()), span);
+        let x = fused::add_dropout(x, h, &self.dropout);
         let h = fused::layer_norm(&self.norm2, x.clone());
-        let h = fused::gelu(fused::linear(&self.ffn.fc1, h));
-        let h = fused::linear(&self.ffn.fc2, self.ffn.dropout.forward(h));
-        x + self.dropout.forward(h)
+        let h = fused::gelu_dropout(fused::linear(&self.ffn.fc1, h), &self.ffn.dropout);
+        fused::add_dropout(x, fused::linear(&self.ffn.fc2, h), &self.dropout)
     }
 }
 

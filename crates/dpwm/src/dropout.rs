@@ -51,29 +51,47 @@ impl Dropout {
     }
 }
 
-/// `n` draws of this thread's stream as dropout's factors: 0 with probability `prob`, else
-/// `1 / (1 − prob)`; two per 64-bit draw (low half first). `φ`'s training attention drops its
-/// probabilities with it too. The draws are independent of each other ([`Rng::draws`]), so the
-/// loop vectorizes (AVX-512 where the CPU has it: 6× the scalar loop here).
-pub(crate) fn keep_mask(n: usize, prob: f64) -> Vec<f32> {
+/// A mask's draws for `n` values, taken from this thread's stream (two values per 64-bit draw,
+/// low half first): the stream where the mask starts, for [`factors`].
+pub(crate) fn reserve(n: usize) -> Rng {
+    STREAM.with(|s| {
+        let mut stream = s.borrow_mut();
+        let start = stream.clone();
+        stream.skip(n.div_ceil(2));
+        start
+    })
+}
+
+/// Dropout's factors of values `from..from + out.len()` of the mask that starts at `mask`
+/// ([`reserve`]; `from` even): 0 with probability `prob`, else `1 / (1 − prob)`. The draws are
+/// independent of each other ([`Rng::draws`]), so the loop vectorizes (AVX-512 where the caller
+/// runs in [`crate::fused::wide`]: 6× the scalar loop here).
+#[inline(always)]
+pub(crate) fn factors(mask: &Rng, from: usize, prob: f64, out: &mut [f32]) {
+    debug_assert!(from.is_multiple_of(2), "a mask's chunks start on a draw");
     let threshold = (prob * 4_294_967_296.0) as u64; // drop when a u32 draw is below
     let keep = (1.0 / (1.0 - prob)) as f32;
     let factor = move |half: u64| if half < threshold { 0.0 } else { keep };
-    let mut mask = vec![0.0f32; n];
-    let draws = STREAM.with(|s| s.borrow_mut().draws(n.div_ceil(2)));
+    let mut stream = mask.clone();
+    stream.skip(from / 2);
+    let mut draws = stream.draws(out.len().div_ceil(2));
+    let mut pairs = out.chunks_exact_mut(2);
+    for (pair, r) in (&mut pairs).zip(&mut draws) {
+        pair[0] = factor(r & 0xFFFF_FFFF);
+        pair[1] = factor(r >> 32);
+    }
+    if let ([last], Some(r)) = (pairs.into_remainder(), draws.next()) {
+        *last = factor(r & 0xFFFF_FFFF);
+    }
+}
+
+/// A mask of `n` factors ([`factors`]) from this thread's stream.
+pub(crate) fn keep_mask(n: usize, prob: f64) -> Vec<f32> {
+    let mask = reserve(n);
+    let mut out = vec![0.0f32; n];
     crate::fused::wide(
         #[inline(always)]
-        || {
-            let mut pairs = mask.chunks_exact_mut(2);
-            let mut draws = draws;
-            for (pair, r) in (&mut pairs).zip(&mut draws) {
-                pair[0] = factor(r & 0xFFFF_FFFF);
-                pair[1] = factor(r >> 32);
-            }
-            if let ([last], Some(r)) = (pairs.into_remainder(), draws.next()) {
-                *last = factor(r & 0xFFFF_FFFF);
-            }
-        },
+        || factors(&mask, 0, prob, &mut out),
     );
-    mask
+    out
 }

@@ -34,6 +34,11 @@ impl Rng {
         (1..n as u64 + 1).map(move |i| mix(start.wrapping_add(GAMMA.wrapping_mul(i))))
     }
 
+    /// Moves past the next `n` draws.
+    pub fn skip(&mut self, n: usize) {
+        self.0 = self.0.wrapping_add(GAMMA.wrapping_mul(n as u64));
+    }
+
     /// Uniform in `[0, 1)`.
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64

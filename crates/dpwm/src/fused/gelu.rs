@@ -41,13 +41,13 @@ pub fn gelu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
 
 /// `Φ(x) = ½·erfc(−x/√2)`.
 #[inline(always)]
-fn cdf(x: f32) -> f32 {
+pub(super) fn cdf(x: f32) -> f32 {
     0.5 * erfc(-x * std::f32::consts::FRAC_1_SQRT_2)
 }
 
 /// `dGELU/dx = Φ(x) + x·φ(x)`, `φ(x) = e^{−x²/2} / √(2π)`.
 #[inline(always)]
-fn slope(x: f32) -> f32 {
+pub(super) fn slope(x: f32) -> f32 {
     const INV_SQRT_2PI: f32 = 0.398_942_3;
     cdf(x) + x * INV_SQRT_2PI * exp(-0.5 * x * x)
 }

@@ -1,0 +1,224 @@
+//! Dropout fused into the op before it, for training on burn-flex: `φ`'s FFN
+//! (`dropout(GELU(x))`) and residual branches (`x + dropout(h)`), Sec. 2.3.
+//!
+//! As separate ops, dropout writes its mask as a tensor, multiplies by it (a pass and a buffer),
+//! and its backward multiplies again. Here the mask never exists as a whole: the forward takes the
+//! mask's place in this thread's dropout stream ([`reserve`]) and draws its factors a chunk at a
+//! time inside the op's own pass, and the backward draws the same factors again from that place.
+//! The same stream, the same factors and the same f32 operations in the same order as the
+//! separate ops: the same bits (`tests/dropped.rs`).
+
+use burn::backend::flex::{Flex, FlexTensor};
+use burn::backend::tensor::FloatTensor;
+use burn::backend::{Backend, Dispatch, backend_extension};
+use burn::tensor::Tensor;
+
+use super::gelu::{cdf, gelu, slope};
+use super::kernel::{contiguous, on_cpu_training, tensor, values, wide};
+use crate::dropout::{Dropout, factors, reserve};
+use crate::rng::Rng;
+
+/// Values whose factors are drawn at once (even: a chunk starts on a draw).
+const CHUNK: usize = 2048;
+
+/// The two ops (flex, and autodiff with feature `autodiff`); `mask` is where the mask starts in
+/// the dropout stream ([`reserve`]).
+#[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
+pub trait DroppedOps: Backend {
+    /// `GELU(x) ⊙ m`.
+    fn dropped_gelu(x: FloatTensor<Self>, prob: f64, mask: Rng) -> FloatTensor<Self>;
+    /// `x + h ⊙ m`.
+    fn dropped_add(
+        x: FloatTensor<Self>,
+        h: FloatTensor<Self>,
+        prob: f64,
+        mask: Rng,
+    ) -> FloatTensor<Self>;
+}
+
+/// `dropout(GELU(x))`: one op on burn-flex training, the two ops elsewhere.
+pub fn gelu_dropout<const D: usize>(x: Tensor<D>, dropout: &Dropout) -> Tensor<D> {
+    if dropout.prob == 0.0 || !x.device().is_autodiff() {
+        return gelu(x);
+    }
+    if !on_cpu_training(&x.device()) {
+        return dropout.forward(gelu(x));
+    }
+    let mask = reserve(x.shape().num_elements());
+    Tensor::from_dispatch(<Dispatch as DroppedOps>::dropped_gelu(
+        x.into_dispatch(),
+        dropout.prob,
+        mask,
+    ))
+}
+
+/// `x + dropout(h)`: one op on burn-flex training, the two ops elsewhere.
+pub fn add_dropout<const D: usize>(x: Tensor<D>, h: Tensor<D>, dropout: &Dropout) -> Tensor<D> {
+    if dropout.prob == 0.0 || !on_cpu_training(&x.device()) {
+        return x + dropout.forward(h);
+    }
+    let mask = reserve(h.shape().num_elements());
+    let (x, h) = (x.into_dispatch(), h.into_dispatch());
+    Tensor::from_dispatch(<Dispatch as DroppedOps>::dropped_add(
+        x,
+        h,
+        dropout.prob,
+        mask,
+    ))
+}
+
+/// `out[i] = f(i, m_i)` over the values of a mask, a chunk of factors at a time.
+#[inline(always)]
+fn each(out: &mut [f32], mask: &Rng, prob: f64, mut f: impl FnMut(usize, f32) -> f32) {
+    let mut m = [0.0f32; CHUNK];
+    for (c, out) in out.chunks_mut(CHUNK).enumerate() {
+        let m = &mut m[..out.len()];
+        factors(mask, c * CHUNK, prob, m);
+        for (i, (o, &m)) in out.iter_mut().zip(&*m).enumerate() {
+            *o = f(c * CHUNK + i, m);
+        }
+    }
+}
+
+/// The backward kernels.
+pub trait DroppedKernels: DroppedOps {
+    /// `dy ⊙ m ⊙ GELU'(x)`.
+    fn dropped_gelu_backward(
+        x: FloatTensor<Self>,
+        grad: FloatTensor<Self>,
+        prob: f64,
+        mask: &Rng,
+    ) -> FloatTensor<Self>;
+    /// `dy ⊙ m`.
+    fn dropped_backward(grad: FloatTensor<Self>, prob: f64, mask: &Rng) -> FloatTensor<Self>;
+}
+
+impl DroppedOps for Flex {
+    fn dropped_gelu(x: FlexTensor, prob: f64, mask: Rng) -> FlexTensor {
+        let x = contiguous(x);
+        let xs = values(&x);
+        let mut y = vec![0.0f32; xs.len()];
+        wide(
+            #[inline(always)]
+            || each(&mut y, &mask, prob, |i, m| xs[i] * cdf(xs[i]) * m),
+        );
+        tensor(y, x.layout().shape().clone())
+    }
+
+    fn dropped_add(x: FlexTensor, h: FlexTensor, prob: f64, mask: Rng) -> FlexTensor {
+        let (x, h) = (contiguous(x), contiguous(h));
+        let (xs, hs) = (values(&x), values(&h));
+        let mut y = vec![0.0f32; xs.len()];
+        wide(
+            #[inline(always)]
+            || each(&mut y, &mask, prob, |i, m| xs[i] + hs[i] * m),
+        );
+        tensor(y, x.layout().shape().clone())
+    }
+}
+
+impl DroppedKernels for Flex {
+    fn dropped_gelu_backward(x: FlexTensor, grad: FlexTensor, prob: f64, mask: &Rng) -> FlexTensor {
+        let (x, grad) = (contiguous(x), contiguous(grad));
+        let (xs, gs) = (values(&x), values(&grad));
+        let mut dx = vec![0.0f32; xs.len()];
+        wide(
+            #[inline(always)]
+            || each(&mut dx, mask, prob, |i, m| gs[i] * m * slope(xs[i])),
+        );
+        tensor(dx, x.layout().shape().clone())
+    }
+
+    fn dropped_backward(grad: FlexTensor, prob: f64, mask: &Rng) -> FlexTensor {
+        let grad = contiguous(grad);
+        let gs = values(&grad);
+        let mut dh = vec![0.0f32; gs.len()];
+        wide(
+            #[inline(always)]
+            || each(&mut dh, mask, prob, |i, m| gs[i] * m),
+        );
+        tensor(dh, grad.layout().shape().clone())
+    }
+}
+
+#[cfg(feature = "autodiff")]
+mod autodiff {
+    use burn::backend::Autodiff;
+    use burn::backend::autodiff::checkpoint::base::Checkpointer;
+    use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
+    use burn::backend::autodiff::grads::Gradients;
+    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
+    use burn::backend::tensor::FloatTensor;
+
+    use super::{DroppedKernels, DroppedOps};
+    use crate::rng::Rng;
+
+    /// The mask of a node: its probability and where it starts in the stream.
+    #[derive(Debug)]
+    struct Mask(f64, Rng);
+
+    #[derive(Debug)]
+    struct GeluBackward(Mask);
+
+    impl<B: DroppedKernels> Backward<B, 1> for GeluBackward {
+        type State = FloatTensor<B>;
+
+        fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
+            let grad = grads.consume::<B>(&ops.node);
+            let Mask(prob, mask) = self.0;
+            if let [Some(node)] = ops.parents {
+                let dx = B::dropped_gelu_backward(ops.state, grad, prob, &mask);
+                grads.register::<B>(node.id, dx);
+            }
+        }
+    }
+
+    #[derive(Debug)]
+    struct AddBackward(Mask);
+
+    impl<B: DroppedKernels> Backward<B, 2> for AddBackward {
+        type State = ();
+
+        fn backward(self, ops: Ops<Self::State, 2>, grads: &mut Gradients, _: &mut Checkpointer) {
+            let grad = grads.consume::<B>(&ops.node);
+            let Mask(prob, mask) = self.0;
+            let [x, h] = ops.parents;
+            if let Some(node) = h {
+                grads.register::<B>(node.id, B::dropped_backward(grad.clone(), prob, &mask));
+            }
+            if let Some(node) = x {
+                grads.register::<B>(node.id, grad);
+            }
+        }
+    }
+
+    impl<B: DroppedKernels, C: CheckpointStrategy> DroppedOps for Autodiff<B, C> {
+        fn dropped_gelu(x: FloatTensor<Self>, prob: f64, mask: Rng) -> FloatTensor<Self> {
+            let (x, node) = x.into_parts();
+            let backward = GeluBackward(Mask(prob, mask.clone()));
+            match backward.prepare::<C>([node]).compute_bound().stateful() {
+                OpsKind::Tracked(prep) => prep.finish(x.clone(), B::dropped_gelu(x, prob, mask)),
+                OpsKind::UnTracked(prep) => prep.finish(B::dropped_gelu(x, prob, mask)),
+            }
+        }
+
+        fn dropped_add(
+            x: FloatTensor<Self>,
+            h: FloatTensor<Self>,
+            prob: f64,
+            mask: Rng,
+        ) -> FloatTensor<Self> {
+            let (x, x_node) = x.into_parts();
+            let (h, h_node) = h.into_parts();
+            let backward = AddBackward(Mask(prob, mask.clone()));
+            match backward
+                .prepare::<C>([x_node, h_node])
+                .compute_bound()
+                .stateful()
+            {
+                OpsKind::Tracked(prep) => prep.finish((), B::dropped_add(x, h, prob, mask)),
+                OpsKind::UnTracked(prep) => prep.finish(B::dropped_add(x, h, prob, mask)),
+            }
+        }
+    }
+}
