@@ -16,17 +16,15 @@ fn draw(shape: [usize; 3], seed: u64, device: &Device) -> Tensor<3> {
     Tensor::from_data(TensorData::new(v, shape), device)
 }
 
+type Op<'a> = &'a dyn Fn(Tensor<3>, Tensor<3>) -> Tensor<3>;
+
 fn values(x: Tensor<3>) -> Vec<f32> {
     x.into_data().try_to_vec::<f32>().unwrap()
 }
 
 /// `f(x, h)` followed by one more dropout (so the stream's position after `f` counts), and the
 /// gradients of `Σ w ⊙ ·` with respect to `x` and `h`.
-fn run(
-    f: &dyn Fn(Tensor<3>, Tensor<3>) -> Tensor<3>,
-    x: &Tensor<3>,
-    h: &Tensor<3>,
-) -> [Vec<f32>; 3] {
+fn run(f: Op, x: &Tensor<3>, h: &Tensor<3>) -> [Vec<f32>; 3] {
     let (x, h) = (x.clone().require_grad(), h.clone().require_grad());
     let w = draw(x.dims(), 9, &x.device());
     let y = with_seed(5, || Dropout::new(0.3).forward(f(x.clone(), h.clone())));
@@ -46,11 +44,7 @@ fn fused_dropout_matches_the_separate_ops() {
     let (x, h) = (draw(shape, 1, &device), draw(shape, 2, &device));
     for prob in [0.1, 0.5] {
         let d = Dropout::new(prob);
-        let cases: [(
-            &str,
-            &dyn Fn(Tensor<3>, Tensor<3>) -> Tensor<3>,
-            &dyn Fn(Tensor<3>, Tensor<3>) -> Tensor<3>,
-        ); 2] = [
+        let cases: [(&str, Op, Op); 2] = [
             ("gelu", &|x, h| fused::gelu_dropout(x * h, &d), &|x, h| {
                 d.forward(fused::gelu(x * h))
             }),
