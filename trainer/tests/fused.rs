@@ -24,18 +24,21 @@ fn gradient(f: impl Fn(Tensor<4>) -> Tensor<4>, x: &Tensor<4>) -> Vec<f32> {
     values(Tensor::from_inner(grad).reshape(x.dims()))
 }
 
+/// The sigmoid's own backward (burn-flex training: one pass with the vectorized `exp`, the
+/// gradient from the saved output) against burn's `sigmoid`: values and gradients within 1e-6.
 #[test]
-fn fused_functions_keep_the_graph() {
+fn sigmoid_backward_matches_burn() {
     let device = Device::flex().autodiff();
     device.seed(11);
-    let x = Tensor::<4>::random([2, 8, 6, 6], Distribution::Normal(0.0, 2.0), &device);
-    let pairs: [(Op, Op); 1] = [(&fused::sigmoid, &sigmoid)];
-    for (i, (ours, burn)) in pairs.iter().enumerate() {
-        device.seed(12);
-        let want = gradient(burn, &x);
-        device.seed(12);
-        assert_eq!(gradient(ours, &x), want, "function {i}");
-    }
+    let x = Tensor::<4>::random([2, 8, 6, 6], Distribution::Normal(0.0, 4.0), &device);
+    let forward = scaled_diff(&values(fused::sigmoid(x.clone())), &values(sigmoid(x.clone())));
+    assert!(forward <= 1e-6, "values {forward:e}");
+    device.seed(12);
+    let want = gradient(sigmoid, &x);
+    device.seed(12);
+    let backward = scaled_diff(&gradient(fused::sigmoid, &x), &want);
+    assert!(backward <= 1e-6, "gradients {backward:e}");
+    assert!(want.iter().any(|g| g.abs() > 1e-2), "all gradients near 0");
 }
 
 /// Largest `|a − b| / max(1, |b|)`.

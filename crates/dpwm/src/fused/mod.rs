@@ -25,7 +25,7 @@ mod group_norm;
 mod kernel;
 mod layer_norm;
 mod linear;
-pub use activation::{sigmoid, silu, tanh};
+pub use activation::{SigmoidKernels, SigmoidOps, sigmoid, silu, tanh};
 pub use attention::local_attention;
 pub use attention_train::{AttentionKernels, AttentionOps, Window, local_attention_train};
 pub use conv::{conv_transpose2d, conv2d};
