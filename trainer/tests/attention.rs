@@ -88,8 +88,15 @@ fn attention_kernels_match_the_tensor_path() {
             let rope = Rope::new(t, d / heads, 0, theta, &device);
             let tensors = |q, k, v| attn.attend_band(q, k, v, &band, &rope);
             let reach = config.reach();
-            let fused =
-                |q, k, v| fused::local_attention_train(q, k, v, &lengths, heads, reach, theta, 0.0);
+            // The kernels take the padded rows as they are: sample `b`'s steps from row `b · T`.
+            let starts: Vec<usize> = (0..lengths.len()).map(|b| b * t).collect();
+            let samples = (&lengths[..], &starts[..]);
+            let rows = |x: Tensor<3>| x.reshape([shape[0] * t, d]);
+            let fused = |q, k, v| {
+                let (q, k, v) = (rows(q), rows(k), rows(v));
+                fused::local_attention_train(q, k, v, samples, heads, reach, theta, 0.0)
+                    .reshape(shape)
+            };
             let want = with_grads(tensors, qkv.each_ref(), &w);
             let got = with_grads(fused, qkv.each_ref(), &w);
             for (what, (a, b)) in ["y", "dq", "dk", "dv"].iter().zip(got.iter().zip(&want)) {
@@ -100,8 +107,8 @@ fn attention_kernels_match_the_tensor_path() {
             let inference = Device::flex();
             let [q, k, v] = qkv
                 .each_ref()
-                .map(|x| Tensor::<3>::from_data(x.to_data(), &inference));
-            let y = fused::local_attention(q, k, v, &lengths, heads, reach, theta);
+                .map(|x| rows(Tensor::<3>::from_data(x.to_data(), &inference)));
+            let y = fused::local_attention(q, k, v, samples, heads, reach, theta).reshape(shape);
             let y = values(y * Tensor::from_data(w.to_data(), &inference));
             let diff = scaled_diff(&y, &want[0]);
             assert!(
@@ -119,15 +126,19 @@ fn attention_kernels_match_the_tensor_path() {
 #[test]
 fn attention_dropout_gradient_matches_finite_differences() {
     let device = Device::flex().autodiff();
-    let (lengths, heads, reach, theta) = (vec![40, 25], 4, (10, 10), 10_000.0);
-    let shape = [2, 40, 32];
+    // Packed rows: sample 1's 25 steps right after sample 0's 40.
+    let (lengths, starts, heads, reach, theta) = (vec![40, 25], vec![0, 40], 4, (10, 10), 10_000.0);
+    let shape = [1, 65, 32];
     let qkv = [1, 2, 3].map(|seed| draw(shape, seed, &device));
     let u = [4, 5, 6].map(|seed| draw(shape, seed, &device));
-    let w = real_weights(&lengths, shape, &device);
-    let f = |[q, k, v]: [Tensor<3>; 3], drop| {
+    let w = real_weights(&[65], shape, &device);
+    let f = |qkv: [Tensor<3>; 3], drop| {
+        let [q, k, v] = qkv.map(|x| x.reshape([65, 32]));
+        let samples = (&lengths[..], &starts[..]);
         with_seed(7, || {
-            fused::local_attention_train(q, k, v, &lengths, heads, reach, theta, drop)
+            fused::local_attention_train(q, k, v, samples, heads, reach, theta, drop)
         })
+        .reshape(shape)
     };
     let total = |y: Tensor<3>| (y * w.clone()).sum().into_scalar::<f32>() as f64;
     let [q, k, v] = qkv.clone().map(|x| x.require_grad());

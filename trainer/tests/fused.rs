@@ -31,7 +31,10 @@ fn sigmoid_backward_matches_burn() {
     let device = Device::flex().autodiff();
     device.seed(11);
     let x = Tensor::<4>::random([2, 8, 6, 6], Distribution::Normal(0.0, 4.0), &device);
-    let forward = scaled_diff(&values(fused::sigmoid(x.clone())), &values(sigmoid(x.clone())));
+    let forward = scaled_diff(
+        &values(fused::sigmoid(x.clone())),
+        &values(sigmoid(x.clone())),
+    );
     assert!(forward <= 1e-6, "values {forward:e}");
     device.seed(12);
     let want = gradient(sigmoid, &x);

@@ -7,8 +7,9 @@
 //!   Beyond the paper, `causal` makes it `i − window ≤ j ≤ i` (as many keys, none ahead), so the
 //!   tokens of a prefix do not depend on the steps after it ([`ActionEncoder::prefix_codes`]).
 //!   Long sequences score only the keys near each query chunk ([`crate::band::Band`]): cost
-//!   linear in `K`; at inference on burn-flex one kernel does all of it
-//!   ([`fused::local_attention`]).
+//!   linear in `K`; on burn-flex one kernel does all of it ([`fused::local_attention`] at
+//!   inference, [`fused::local_attention_train`] with its own backward in training), on the
+//!   real steps packed without padding ([`crate::rows`]).
 //! - **Pre-norm** layers (`x + Attn(LN(x))`, `x + FFN(LN(x))`) and a final LayerNorm before pooling.
 //! - **RoPE** in the "rotate-half" form (GPT-NeoX / Hugging Face LLaMA): dims `[0, d/2)` pair with
 //!   `[d/2, d)`, frequencies `θ^(−2i/d)` with `θ = 10000`, on queries and keys of every head.
@@ -33,6 +34,7 @@ use crate::dropout::Dropout;
 use crate::fused;
 use crate::input::{ActionBatch, ActionValues};
 use crate::rope::Rope;
+use crate::rows::{Rows, pool};
 
 /// Multi-head self-attention restricted to the local window (see the module docs).
 #[derive(Module, Debug)]
@@ -46,35 +48,35 @@ pub struct LocalAttention {
     pub rope_theta: f32,
 }
 
-/// What every layer's attention shares in one forward pass: the real lengths and the reach
-/// (every layer has the config's heads, window and `θ`), and on the tensor path the band mask and
-/// RoPE's tables, built once.
+/// What every layer's attention shares in one forward pass: the samples' lengths, where their
+/// steps start among the rows of `x`, and the reach (every layer has the config's heads, window and
+/// `θ`); on the tensor path the padded length `T`, the band mask and RoPE's tables, built once.
 pub struct Span {
     lengths: Vec<usize>,
+    starts: Vec<usize>,
     reach: (usize, usize),
     /// `None` on burn-flex, where [`fused::local_attention`] does all of it at inference and
-    /// [`fused::local_attention_train`] in training.
-    tensors: Option<(Band, Rope)>,
+    /// [`fused::local_attention_train`] in training, on the packed rows.
+    tensors: Option<(usize, Band, Rope)>,
 }
 
 impl Span {
-    /// For a batch of `steps` padded steps with the real `lengths`, attended by `attn` with
-    /// `reach` keys before and after each query.
-    pub fn new(
-        lengths: &[usize],
-        steps: usize,
-        reach: (usize, usize),
-        attn: &LocalAttention,
-        device: &Device,
-    ) -> Self {
+    /// For the samples `rows` lays out (see [`Rows`]), attended by `attn` with `reach` keys
+    /// before and after each query.
+    pub fn new(rows: &Rows, reach: (usize, usize), attn: &LocalAttention, device: &Device) -> Self {
         let dh = attn.q_proj.weight.dims()[1] / attn.heads;
-        let fused = fused::on_cpu_inference(device) || fused::on_cpu_training(device);
-        let tensors = (!fused).then(|| {
+        let (lengths, steps) = (&rows.lengths, rows.steps);
+        let tensors = (!rows.packed).then(|| {
             let band = Band::new(lengths, steps, reach, device);
-            (band, Rope::new(steps, dh, 0, attn.rope_theta, device))
+            (
+                steps,
+                band,
+                Rope::new(steps, dh, 0, attn.rope_theta, device),
+            )
         });
         Self {
-            lengths: lengths.to_vec(),
+            lengths: lengths.clone(),
+            starts: rows.starts.clone(),
             reach,
             tensors,
         }
@@ -82,20 +84,25 @@ impl Span {
 }
 
 impl LocalAttention {
-    /// `x: [B, T, D]` → `[B, T, D]`.
-    pub fn forward(&self, x: Tensor<3>, span: &Span) -> Tensor<3> {
+    /// `x: [R, D]` → `[R, D]`, the rows laid out as `span` says.
+    pub fn forward(&self, x: Tensor<2>, span: &Span) -> Tensor<2> {
         let q = fused::linear(&self.q_proj, x.clone());
         let k = fused::linear(&self.k_proj, x.clone());
         let v = fused::linear(&self.v_proj, x);
-        let (lengths, reach) = (&span.lengths, span.reach);
-        let (heads, theta) = (self.heads, self.rope_theta);
+        let samples = (&span.lengths[..], &span.starts[..]);
+        let (heads, theta, reach) = (self.heads, self.rope_theta, span.reach);
         let y = match &span.tensors {
             None if q.device().is_autodiff() => {
                 let drop = self.dropout.prob;
-                fused::local_attention_train(q, k, v, lengths, heads, reach, theta, drop)
+                fused::local_attention_train(q, k, v, samples, heads, reach, theta, drop)
             }
-            None => fused::local_attention(q, k, v, lengths, heads, reach, theta),
-            Some((band, rope)) => self.attend_band(q, k, v, band, rope),
+            None => fused::local_attention(q, k, v, samples, heads, reach, theta),
+            Some((steps, band, rope)) => {
+                let [rows, d] = q.dims();
+                let padded = |x: Tensor<2>| x.reshape([rows / steps, *steps, d]);
+                let y = self.attend_band(padded(q), padded(k), padded(v), band, rope);
+                y.reshape([rows, d])
+            }
         };
         fused::linear(&self.out_proj, y)
     }
@@ -202,7 +209,7 @@ impl EncoderLayer {
         }
     }
 
-    fn forward(&self, x: Tensor<3>, span: &Span) -> Tensor<3> {
+    fn forward(&self, x: Tensor<2>, span: &Span) -> Tensor<2> {
         let h = self
             .attn
             .forward(fused::layer_norm(&self.norm1, x.clone()), span);
@@ -268,29 +275,54 @@ impl ActionEncoder {
         }
     }
 
-    /// `[B, T, D]` final-layer tokens (after the final LayerNorm), before pooling.
+    /// `[B, T, D]` final-layer tokens (after the final LayerNorm), before pooling (padded
+    /// steps: unspecified).
     pub fn tokens(&self, actions: &ActionBatch) -> Tensor<3> {
+        let (x, rows) = self.token_rows(actions);
+        let d = x.dims()[1];
+        let x = match rows.packed {
+            true => x.select(0, rows.padded(&actions.device())),
+            false => x,
+        };
+        x.reshape([rows.lengths.len(), rows.steps, d])
+    }
+
+    /// The final tokens, `[R, D]`, as [`Rows`] lays them out.
+    fn token_rows(&self, actions: &ActionBatch) -> (Tensor<2>, Rows) {
+        let (rows, device) = (Rows::new(actions), actions.device());
+        let n = rows.lengths.len() * rows.steps;
+        let real = || rows.packed.then(|| rows.padded_real(&device));
         let mut x = match (&actions.values, &self.proj, &self.embed) {
-            (ActionValues::Continuous(a), Some(proj), _) => fused::linear(proj, a.clone()),
-            (ActionValues::Discrete(a), _, Some(embed)) => embed.forward(a.clone()),
+            (ActionValues::Continuous(a), Some(proj), _) => {
+                let a = a.clone().reshape([n, a.dims()[2]]);
+                let a = real().map_or(a.clone(), |i| a.select(0, i));
+                fused::linear(proj, a)
+            }
+            (ActionValues::Discrete(a), _, Some(embed)) => {
+                let a = a.clone().reshape([n]);
+                let a = real().map_or(a.clone(), |i| a.select(0, i));
+                let r = a.dims()[0];
+                embed
+                    .forward(a.reshape([1, r]))
+                    .reshape([r, self.norm.gamma.dims()[0]])
+            }
             _ => panic!("action kind does not match the encoder; ActionBatch::check guards this"),
         };
-        let (steps, device) = (actions.steps(), actions.device());
         if let Some(first) = self.layers.first() {
-            let span = Span::new(&actions.lengths, steps, self.reach, &first.attn, &device);
+            let span = Span::new(&rows, self.reach, &first.attn, &device);
             for layer in &self.layers {
                 x = layer.forward(x, &span);
             }
         }
-        fused::layer_norm(&self.norm, x)
+        (fused::layer_norm(&self.norm, x), rows)
     }
 
     /// `[B, D]`: the mean of the tokens of the real steps (then, if on, the last real step's
     /// token and the horizon code: `[B, z_width]`, [`ActionEncoderConfig::z_width`]).
     pub fn forward(&self, actions: &ActionBatch) -> Tensor<2> {
-        let tokens = self.tokens(actions);
-        let mean = pool(tokens.clone(), &actions.lengths, mean_weight);
-        let last = (self.last_token).then(|| pool(tokens, &actions.lengths, last_weight));
+        let (tokens, rows) = self.token_rows(actions);
+        let mean = pool(tokens.clone(), &rows, &actions.lengths, mean_weight);
+        let last = (self.last_token).then(|| pool(tokens, &rows, &actions.lengths, last_weight));
         self.code(mean, last, &actions.lengths)
     }
 
@@ -298,9 +330,9 @@ impl ActionEncoder {
     /// sequences, `[B · P, z_width]` in [`ActionBatch::prefixes_of`]'s order. Only a `causal` φ
     /// gives what [`Self::forward`] gives on those prefixes (its tokens do not see ahead).
     pub fn prefix_codes(&self, actions: &ActionBatch, horizons: &[usize]) -> Tensor<2> {
-        let tokens = self.tokens(actions);
-        let mean = pool(tokens.clone(), horizons, mean_weight);
-        let last = (self.last_token).then(|| pool(tokens, horizons, last_weight));
+        let (tokens, rows) = self.token_rows(actions);
+        let mean = pool(tokens.clone(), &rows, horizons, mean_weight);
+        let last = (self.last_token).then(|| pool(tokens, &rows, horizons, last_weight));
         self.code(mean, last, horizons)
     }
 
@@ -314,18 +346,6 @@ impl ActionEncoder {
         }
         Tensor::cat(z, 1)
     }
-}
-
-/// `Σ_i w(k, i) · token_i` for each of the `P = horizons.len() / B` prefix lengths `k` of each
-/// sample of `tokens: [B, T, D]`: `[B · P, D]`.
-fn pool(tokens: Tensor<3>, horizons: &[usize], w: fn(usize, usize) -> f32) -> Tensor<2> {
-    let [b, t, d] = tokens.dims();
-    let p = horizons.len() / b;
-    let w: Vec<f32> = (horizons.iter())
-        .flat_map(|&k| (0..t).map(move |i| w(k, i)))
-        .collect();
-    let w = Tensor::<3>::from_data(TensorData::new(w, [b, p, t]), &tokens.device());
-    fused::matmul(w, tokens).reshape([b * p, d])
 }
 
 /// The mean over the first `k` steps.

@@ -32,6 +32,7 @@ pub mod obs;
 pub mod observation;
 pub mod rng;
 pub mod rope;
+pub mod rows;
 pub mod skip;
 pub mod weights;
 pub mod world_model;

@@ -20,20 +20,22 @@ const KEYS: usize = 4;
 
 /// Softmax attention of query `i` over the keys `j` with `i − back ≤ j ≤ i + ahead` and
 /// `j < lengths[b]`, queries and keys rotated by RoPE with base `theta` (the tables of
-/// [`rope_tables`]), scores divided by `√dh`. `q, k, v: [B, T, D]` with the `heads` side by side in `D` → `[B, T, D]`.
-/// Padded queries (`i ≥ lengths[b]`), which no real token sees and the pooling drops, come out 0.
+/// [`rope_tables`]), scores divided by `√dh`. `q, k, v: [R, D]` rows, with the `heads` side by
+/// side in `D`; sample `b`'s steps are rows `starts[b]..starts[b] + lengths[b]` → `[R, D]`.
+/// Other rows (padding), which no real token sees and the pooling drops, come out 0.
 /// Takes the values out of the tensors: for burn-flex inference (the caller checks).
 pub fn local_attention(
-    q: Tensor<3>,
-    k: Tensor<3>,
-    v: Tensor<3>,
-    lengths: &[usize],
+    q: Tensor<2>,
+    k: Tensor<2>,
+    v: Tensor<2>,
+    (lengths, starts): (&[usize], &[usize]),
     heads: usize,
     (back, ahead): (usize, usize),
     theta: f32,
-) -> Tensor<3> {
+) -> Tensor<2> {
     let device = q.device();
-    let [b, t, d] = q.dims();
+    let [rows, d] = q.dims();
+    let t = lengths.iter().copied().max().unwrap_or(0);
     let heads = Heads {
         t,
         d,
@@ -42,22 +44,39 @@ pub fn local_attention(
         ahead,
     };
     let host =
-        |x: Tensor<3>| -> Vec<f32> { x.into_data().try_into_vec().expect("float tensors are f32") };
+        |x: Tensor<2>| -> Vec<f32> { x.into_data().try_into_vec().expect("float tensors are f32") };
     let (mut q, mut k, v) = (host(q), host(k), host(v));
     let (cos, sin) = rope_tables(t, heads.dh(), 0, theta);
-    let mut y = vec![0.0f32; b * t * d];
+    let mut y = vec![0.0f32; rows * d];
+    let samples = Samples { lengths, starts };
     wide(
         #[inline(always)]
         || {
-            rotate(&mut q, &heads, &cos, &sin);
-            rotate(&mut k, &heads, &cos, &sin);
-            attend(&q, &k, &v, &mut y, lengths, &heads, None);
+            rotate(&mut q, &heads, samples, &cos, &sin);
+            rotate(&mut k, &heads, samples, &cos, &sin);
+            attend(&q, &k, &v, &mut y, samples, &heads, None);
         },
     );
-    Tensor::from_data(TensorData::new(y, [b, t, d]), &device)
+    Tensor::from_data(TensorData::new(y, [rows, d]), &device)
 }
 
-/// How `[B, T, D]` holds `heads` heads side by side, and the window each query sees.
+/// Where each sample's steps lie among the rows: `starts[b]..starts[b] + lengths[b]`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Samples<'a> {
+    pub lengths: &'a [usize],
+    pub starts: &'a [usize],
+}
+
+impl Samples<'_> {
+    /// `(b, first row, length)` of every sample.
+    pub fn each(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        let pairs = self.starts.iter().zip(self.lengths);
+        pairs.enumerate().map(|(b, (&s, &l))| (b, s, l))
+    }
+}
+
+/// How a row of `D` holds `heads` heads side by side, the longest sample `t`, and the window each
+/// query sees.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Heads {
     pub t: usize,
@@ -77,10 +96,10 @@ impl Heads {
         self.back + 1 + self.ahead
     }
 
-    /// Where head `h` of step `i` of sample `batch` starts in `[B, T, D]`.
+    /// Where head `h` of step `i` of the sample whose steps start at row `start` begins.
     #[inline(always)]
-    pub fn at(&self, batch: usize, i: usize, h: usize) -> usize {
-        (batch * self.t + i) * self.d + h * self.dh()
+    pub fn at(&self, start: usize, i: usize, h: usize) -> usize {
+        (start + i) * self.d + h * self.dh()
     }
 
     /// Where query `i`'s slots start in `[B, H, T, slots]` (slot `r` holds key `i + r − back`).
@@ -115,18 +134,18 @@ impl Blocks {
         }
     }
 
-    /// For head `h` of sample `batch` (`len` real steps), `f(i, s)` for every query `i < len`,
+    /// For head `h` of the sample whose `len` steps start at row `start`, `f(i, s)` for every query `i < len`,
     /// with `s.of(j)` = `x_i · y_j` for the keys `j` of [`Heads::keys`]`(i, len)`.
     #[inline(always)]
     pub fn each_query(
         &mut self,
         (x, y): (&[f32], &[f32]),
         heads: &Heads,
-        (batch, h, len): (usize, usize, usize),
+        (start, h, len): (usize, usize, usize),
         mut f: impl FnMut(usize, Scores),
     ) {
         let dh = heads.dh();
-        let at = |i: usize| heads.at(batch, i, h);
+        let at = |i: usize| heads.at(start, i, h);
         let stride = len.div_ceil(BLOCK) * BLOCK;
         for i in 0..len {
             for (l, &v) in x[at(i)..][..dh].iter().enumerate() {
@@ -176,7 +195,7 @@ pub(super) fn attend(
     k: &[f32],
     v: &[f32],
     y: &mut [f32],
-    lengths: &[usize],
+    samples: Samples,
     heads: &Heads,
     mut saved: Option<(&mut [f32], Option<&[f32]>)>,
 ) {
@@ -184,11 +203,10 @@ pub(super) fn attend(
     let temperature = (dh as f32).sqrt();
     let mut blocks = Blocks::new(heads);
     let mut row = vec![0.0f32; heads.slots()];
-    for (batch, &len) in lengths.iter().enumerate() {
-        let len = len.min(heads.t);
+    for (batch, start, len) in samples.each() {
         for h in 0..heads.heads {
-            let at = |i: usize| heads.at(batch, i, h);
-            blocks.each_query((q, k), heads, (batch, h, len), |i, scores| {
+            let at = |i: usize| heads.at(start, i, h);
+            blocks.each_query((q, k), heads, (start, h, len), |i, scores| {
                 let keys = heads.keys(i, len);
                 let row = &mut row[..keys.clone().count()];
                 for (s, j) in row.iter_mut().zip(keys.clone()) {
@@ -215,21 +233,23 @@ pub(super) fn attend(
     }
 }
 
-/// RoPE in place on every head of `x: [B, T, D]` (rotate-half: dim `i < dh / 2` pairs with
-/// `i + dh / 2`), as `Rope::apply` does on `[B, H, T, dh]`; with `sin` negated, its inverse
-/// (and transpose: the backward of the rotation).
+/// RoPE in place on every head of the samples' rows of `x` (rotate-half: dim `i < dh / 2` pairs
+/// with `i + dh / 2`; step `i` of a sample at position `i`), as `Rope::apply` does on
+/// `[B, H, T, dh]`; with `sin` negated, its inverse (and transpose: the backward of the rotation).
 #[inline(always)]
-pub(super) fn rotate(x: &mut [f32], heads: &Heads, cos: &[f32], sin: &[f32]) {
-    let (t, dh) = (heads.t, heads.dh());
+pub(super) fn rotate(x: &mut [f32], heads: &Heads, samples: Samples, cos: &[f32], sin: &[f32]) {
+    let (d, dh) = (heads.d, heads.dh());
     let half = dh / 2;
-    for (n, tokens) in x.chunks_exact_mut(heads.d).enumerate() {
-        let (c, s) = (&cos[(n % t) * dh..][..dh], &sin[(n % t) * dh..][..dh]);
-        for head in tokens.chunks_exact_mut(dh) {
-            let (x1, x2) = head.split_at_mut(half);
-            for i in 0..half {
-                let (a, b) = (x1[i], x2[i]);
-                x1[i] = a * c[i] - b * s[i];
-                x2[i] = b * c[half + i] + a * s[half + i];
+    for (_, start, len) in samples.each() {
+        for (i, tokens) in x[start * d..][..len * d].chunks_exact_mut(d).enumerate() {
+            let (c, s) = (&cos[i * dh..][..dh], &sin[i * dh..][..dh]);
+            for head in tokens.chunks_exact_mut(dh) {
+                let (x1, x2) = head.split_at_mut(half);
+                for i in 0..half {
+                    let (a, b) = (x1[i], x2[i]);
+                    x1[i] = a * c[i] - b * s[i];
+                    x2[i] = b * c[half + i] + a * s[half + i];
+                }
             }
         }
     }

@@ -16,7 +16,7 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, backend_extension};
 use burn::tensor::Tensor;
 
-use super::attention::{Blocks, Heads, attend, rotate};
+use super::attention::{Blocks, Heads, Samples, attend, rotate};
 use super::kernel::{contiguous, tensor, values, wide};
 use crate::dropout::keep_mask;
 use crate::rope::rope_tables;
@@ -24,13 +24,14 @@ use crate::rope::rope_tables;
 /// The training attention as a backend operation (flex, and autodiff with feature `autodiff`).
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
 pub trait AttentionOps: Backend {
-    /// [`super::local_attention`] with dropout `drop` on the probabilities: `q, k, v: [B, T, D]`.
+    /// [`super::local_attention`] with dropout `drop` on the probabilities: `q, k, v: [R, D]`.
     #[allow(clippy::too_many_arguments)]
     fn windowed_attention(
         q: FloatTensor<Self>,
         k: FloatTensor<Self>,
         v: FloatTensor<Self>,
         lengths: Vec<usize>,
+        starts: Vec<usize>,
         heads: usize,
         back: usize,
         ahead: usize,
@@ -42,20 +43,21 @@ pub trait AttentionOps: Backend {
 /// The attention of one training pass of `φ` (the caller checks for a flex autodiff device).
 #[allow(clippy::too_many_arguments)]
 pub fn local_attention_train(
-    q: Tensor<3>,
-    k: Tensor<3>,
-    v: Tensor<3>,
-    lengths: &[usize],
+    q: Tensor<2>,
+    k: Tensor<2>,
+    v: Tensor<2>,
+    (lengths, starts): (&[usize], &[usize]),
     heads: usize,
     (back, ahead): (usize, usize),
     theta: f32,
     drop: f64,
-) -> Tensor<3> {
+) -> Tensor<2> {
     Tensor::from_dispatch(<Dispatch as AttentionOps>::windowed_attention(
         q.into_dispatch(),
         k.into_dispatch(),
         v.into_dispatch(),
         lengths.to_vec(),
+        starts.to_vec(),
         heads,
         back,
         ahead,
@@ -68,6 +70,7 @@ pub fn local_attention_train(
 #[derive(Clone, Debug)]
 pub struct Window {
     pub lengths: Vec<usize>,
+    pub starts: Vec<usize>,
     pub heads: usize,
     pub back: usize,
     pub ahead: usize,
@@ -75,19 +78,23 @@ pub struct Window {
 }
 
 impl Window {
-    fn layout(&self, x: &FlexTensor) -> (usize, Heads) {
-        let [b, t, d] = x.layout().shape().dims::<3>();
+    /// The layout of `x: [R, D]`.
+    fn layout(&self, x: &FlexTensor) -> Heads {
+        let [_, d] = x.layout().shape().dims::<2>();
+        let t = self.lengths.iter().copied().max().unwrap_or(0);
         let (heads, back, ahead) = (self.heads, self.back, self.ahead);
-        (
-            b,
-            Heads {
-                t,
-                d,
-                heads,
-                back,
-                ahead,
-            },
-        )
+        Heads {
+            t,
+            d,
+            heads,
+            back,
+            ahead,
+        }
+    }
+
+    fn samples(&self) -> Samples<'_> {
+        let (lengths, starts) = (&self.lengths[..], &self.starts[..]);
+        Samples { lengths, starts }
     }
 }
 
@@ -116,6 +123,7 @@ impl AttentionOps for Flex {
         k: FlexTensor,
         v: FlexTensor,
         lengths: Vec<usize>,
+        starts: Vec<usize>,
         heads: usize,
         back: usize,
         ahead: usize,
@@ -124,6 +132,7 @@ impl AttentionOps for Flex {
     ) -> FlexTensor {
         let window = Window {
             lengths,
+            starts,
             heads,
             back,
             ahead,
@@ -142,7 +151,8 @@ impl AttentionKernels for Flex {
         drop: f64,
     ) -> (FlexTensor, [FlexTensor; 5]) {
         let shape = q.layout().shape().clone();
-        let (b, heads) = window.layout(&q);
+        let (heads, samples) = (window.layout(&q), window.samples());
+        let b = window.lengths.len();
         let owned = |x: FlexTensor| values(&contiguous(x)).to_vec();
         let (mut q, mut k, v) = (owned(q), owned(k), contiguous(v));
         let (cos, sin) = rope_tables(heads.t, heads.dh(), 0, window.theta);
@@ -157,11 +167,11 @@ impl AttentionKernels for Flex {
         wide(
             #[inline(always)]
             || {
-                rotate(&mut q, &heads, &cos, &sin);
-                rotate(&mut k, &heads, &cos, &sin);
+                rotate(&mut q, &heads, samples, &cos, &sin);
+                rotate(&mut k, &heads, samples, &cos, &sin);
                 let mask = (!keep.is_empty()).then_some(&keep[..]);
                 let saved = Some((&mut probs[..], mask));
-                attend(&q, &k, values(&v), &mut y, &window.lengths, &heads, saved);
+                attend(&q, &k, values(&v), &mut y, samples, &heads, saved);
             },
         );
         let kept = keep.len();
@@ -178,7 +188,7 @@ impl AttentionKernels for Flex {
         let [q, k, v, probs, keep] = saved.map(contiguous);
         let grad = contiguous(grad);
         let shape = q.layout().shape().clone();
-        let (_, heads) = window.layout(&q);
+        let (heads, samples) = (window.layout(&q), window.samples());
         let (t, dh, back) = (heads.t, heads.dh(), heads.back);
         let (q, k, v, p, keep, g) = (
             values(&q),
@@ -198,12 +208,11 @@ impl AttentionKernels for Flex {
             || {
                 let mut blocks = Blocks::new(&heads);
                 let mut dp = vec![0.0f32; heads.slots()];
-                for (batch, &len) in window.lengths.iter().enumerate() {
-                    let len = len.min(t);
+                for (batch, start, len) in samples.each() {
                     for h in 0..heads.heads {
-                        let at = |i: usize| heads.at(batch, i, h);
+                        let at = |i: usize| heads.at(start, i, h);
                         // `dots.of(j)` = `g_i · v_j`.
-                        blocks.each_query((g, v), &heads, (batch, h, len), |i, dots| {
+                        blocks.each_query((g, v), &heads, (start, h, len), |i, dots| {
                             let keys = heads.keys(i, len);
                             let slots = heads.row(batch, h, i) + keys.start() + back - i;
                             let (p, gi) = (&p[slots..], &g[at(i)..][..dh]);
@@ -223,8 +232,8 @@ impl AttentionKernels for Flex {
                         });
                     }
                 }
-                rotate(&mut dq, &heads, &cos, &sin);
-                rotate(&mut dk, &heads, &cos, &sin);
+                rotate(&mut dq, &heads, samples, &cos, &sin);
+                rotate(&mut dk, &heads, samples, &cos, &sin);
             },
         );
         [dq, dk, dv].map(|x| tensor(x, shape.clone()))
@@ -274,6 +283,7 @@ mod autodiff {
             k: FloatTensor<Self>,
             v: FloatTensor<Self>,
             lengths: Vec<usize>,
+            starts: Vec<usize>,
             heads: usize,
             back: usize,
             ahead: usize,
@@ -285,6 +295,7 @@ mod autodiff {
             let (v, v_node) = v.into_parts();
             let window = Window {
                 lengths,
+                starts,
                 heads,
                 back,
                 ahead,
