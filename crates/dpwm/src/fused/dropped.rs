@@ -22,7 +22,7 @@ use crate::rng::Rng;
 const CHUNK: usize = 2048;
 
 /// The two ops (flex, and autodiff with feature `autodiff`); `mask` is where the mask starts in
-/// the dropout stream ([`reserve`]).
+/// the dropout stream (`dropout::reserve`).
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
 pub trait DroppedOps: Backend {
     /// `GELU(x) ⊙ m`.
