@@ -1,7 +1,7 @@
 //! Dropout fused into `φ`'s GELU and residual adds (`fused::gelu_dropout`, `fused::add_dropout`,
-//! burn-flex training) against the separate ops (`Dropout::forward` after `fused::gelu`, and a
-//! plain add): the same values and gradients, bit for bit, from the same seed, and the stream left
-//! where the separate ops leave it.
+//! burn-flex training) against the separate ops (`Dropout::forward` after the same GELU without
+//! dropout, and before a plain add): the same values and gradients, bit for bit, from the same
+//! seed, and the stream left where the separate ops leave it.
 
 use burn::tensor::{Device, Tensor, TensorData};
 use dpwm::dropout::{Dropout, with_seed};
@@ -43,10 +43,10 @@ fn fused_dropout_matches_the_separate_ops() {
     let shape = [2, 37, 65];
     let (x, h) = (draw(shape, 1, &device), draw(shape, 2, &device));
     for prob in [0.1, 0.5] {
-        let d = Dropout::new(prob);
+        let (d, none) = (Dropout::new(prob), Dropout::new(0.0));
         let cases: [(&str, Op, Op); 2] = [
             ("gelu", &|x, h| fused::gelu_dropout(x * h, &d), &|x, h| {
-                d.forward(fused::gelu(x * h))
+                d.forward(fused::gelu_dropout(x * h, &none))
             }),
             ("add", &|x, h| fused::add_dropout(x, h, &d), &|x, h| {
                 x + d.forward(h)
@@ -59,7 +59,11 @@ fn fused_dropout_matches_the_separate_ops() {
                     !b.is_empty() && b.iter().any(|v| *v != 0.0),
                     "{name} {what}: empty"
                 );
-                assert_eq!(a, b, "{name}, p {prob}: {what}");
+                let first = a
+                    .iter()
+                    .zip(b)
+                    .position(|(x, y)| x.to_bits() != y.to_bits());
+                assert_eq!(first, None, "{name}, p {prob}: {what} differs first there");
             }
             // `dh` is 0 where either mask drops: with probability 1 − (1 − p)(1 − 0.3).
             let zeros = want[2].iter().filter(|v| **v == 0.0).count() as f64;

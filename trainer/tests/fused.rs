@@ -7,6 +7,7 @@
 use burn::nn::GroupNormConfig;
 use burn::tensor::activation::{gelu, sigmoid, silu};
 use burn::tensor::{Device, Distribution, Tensor, TensorData};
+use dpwm::dropout::Dropout;
 use dpwm::fused;
 
 type Op<'a> = &'a dyn Fn(Tensor<4>) -> Tensor<4>;
@@ -15,10 +16,15 @@ fn values(x: Tensor<4>) -> Vec<f32> {
     x.into_data().try_to_vec::<f32>().unwrap()
 }
 
-/// `d Σ(f(x)·w) / dx` for a fixed random `w`.
+/// `d Σ(f(x)·w) / dx` for a fixed random `w` (from its own stream: the device's is shared by the
+/// tests running beside this one).
 fn gradient(f: impl Fn(Tensor<4>) -> Tensor<4>, x: &Tensor<4>) -> Vec<f32> {
     let x = x.clone().require_grad();
-    let w = Tensor::<4>::random(x.dims(), Distribution::Default, &x.device());
+    let mut rng = dpwm::rng::Rng::new(13);
+    let w: Vec<f32> = (0..x.shape().num_elements())
+        .map(|_| rng.uniform() as f32)
+        .collect();
+    let w = Tensor::<4>::from_data(TensorData::new(w, x.dims()), &x.device());
     let grads = (f(x.clone()) * w).sum().backward();
     let grad = x.grad(&grads).expect("x takes part in the graph");
     values(Tensor::from_inner(grad).reshape(x.dims()))
@@ -54,11 +60,13 @@ fn scaled_diff(a: &[f32], b: &[f32]) -> f32 {
     d.fold(0.0, f32::max)
 }
 
-/// GELU's own backward against burn's `gelu` (erf from libm): the same values and gradients
+/// GELU's own backward (`fused::gelu_dropout` without dropout, as `φ`'s FFN runs it in training)
+/// against burn's `gelu` (erf from libm): the same values and gradients
 /// within 1e-6, on a contiguous input, a transposed view (the kernel copies it first) and an
 /// input that is also used elsewhere in the graph (its buffer is shared).
 #[test]
 fn gelu_backward_matches_burn() {
+    let none = Dropout::new(0.0);
     let device = Device::flex().autodiff();
     let n = 2 * 8 * 30 * 31;
     let v = (0..n)
@@ -66,11 +74,14 @@ fn gelu_backward_matches_burn() {
         .collect();
     let x = Tensor::<4>::from_data(TensorData::new(v, [2, 8, 30, 31]), &device);
     let cases: [(Op, Op); 3] = [
-        (&fused::gelu, &gelu),
-        (&|x| fused::gelu(x.swap_dims(2, 3)).swap_dims(2, 3), &|x| {
-            gelu(x.swap_dims(2, 3)).swap_dims(2, 3)
+        (&|x| fused::gelu_dropout(x, &none), &gelu),
+        (
+            &|x| fused::gelu_dropout(x.swap_dims(2, 3), &none).swap_dims(2, 3),
+            &|x| gelu(x.swap_dims(2, 3)).swap_dims(2, 3),
+        ),
+        (&|x| fused::gelu_dropout(x.clone(), &none) + x, &|x| {
+            gelu(x.clone()) + x
         }),
-        (&|x| fused::gelu(x.clone()) + x, &|x| gelu(x.clone()) + x),
     ];
     for (i, (ours, burn)) in cases.iter().enumerate() {
         let forward = scaled_diff(&values(ours(x.clone())), &values(burn(x.clone())));

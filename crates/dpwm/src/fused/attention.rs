@@ -36,13 +36,7 @@ pub fn local_attention(
     let device = q.device();
     let [rows, d] = q.dims();
     let t = lengths.iter().copied().max().unwrap_or(0);
-    let heads = Heads {
-        t,
-        d,
-        heads,
-        back,
-        ahead,
-    };
+    let heads = Heads::new(t, d, heads, (back, ahead));
     let host =
         |x: Tensor<2>| -> Vec<f32> { x.into_data().try_into_vec().expect("float tensors are f32") };
     let (mut q, mut k, v) = (host(q), host(k), host(v));
@@ -84,11 +78,26 @@ pub(super) struct Heads {
     pub heads: usize,
     pub back: usize,
     pub ahead: usize,
+    /// `d / heads`, kept (a division in the inner loops otherwise).
+    dh: usize,
 }
 
 impl Heads {
+    pub fn new(t: usize, d: usize, heads: usize, (back, ahead): (usize, usize)) -> Self {
+        let dh = d / heads;
+        Self {
+            t,
+            d,
+            heads,
+            back,
+            ahead,
+            dh,
+        }
+    }
+
+    #[inline(always)]
     pub fn dh(&self) -> usize {
-        self.d / self.heads
+        self.dh
     }
 
     /// Key slots per query: `back + 1 + ahead`.

@@ -82,14 +82,7 @@ impl Window {
     fn layout(&self, x: &FlexTensor) -> Heads {
         let [_, d] = x.layout().shape().dims::<2>();
         let t = self.lengths.iter().copied().max().unwrap_or(0);
-        let (heads, back, ahead) = (self.heads, self.back, self.ahead);
-        Heads {
-            t,
-            d,
-            heads,
-            back,
-            ahead,
-        }
+        Heads::new(t, d, self.heads, (self.back, self.ahead))
     }
 
     fn samples(&self) -> Samples<'_> {

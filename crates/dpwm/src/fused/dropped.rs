@@ -11,9 +11,11 @@
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, backend_extension};
+use std::ops::Range;
+
 use burn::tensor::Tensor;
 
-use super::gelu::{cdf, gelu, slope};
+use super::gelu::{cdf, gelu, slope_at};
 use super::kernel::{contiguous, on_cpu_training, tensor, values, wide};
 use crate::dropout::{Dropout, factors, reserve};
 use crate::rng::Rng;
@@ -36,15 +38,16 @@ pub trait DroppedOps: Backend {
     ) -> FloatTensor<Self>;
 }
 
-/// `dropout(GELU(x))`: one op on burn-flex training, the two ops elsewhere.
+/// `dropout(GELU(x))`: one op on burn-flex training (also without dropout: GELU's own backward),
+/// the two ops elsewhere.
 pub fn gelu_dropout<const D: usize>(x: Tensor<D>, dropout: &Dropout) -> Tensor<D> {
-    if dropout.prob == 0.0 || !x.device().is_autodiff() {
-        return gelu(x);
-    }
     if !on_cpu_training(&x.device()) {
         return dropout.forward(gelu(x));
     }
-    let mask = reserve(x.shape().num_elements());
+    let mask = match dropout.prob > 0.0 {
+        true => reserve(x.shape().num_elements()),
+        false => Rng::new(0), // never drawn
+    };
     Tensor::from_dispatch(<Dispatch as DroppedOps>::dropped_gelu(
         x.into_dispatch(),
         dropout.prob,
@@ -67,24 +70,30 @@ pub fn add_dropout<const D: usize>(x: Tensor<D>, h: Tensor<D>, dropout: &Dropout
     ))
 }
 
-/// `out[i] = f(i, m_i)` over the values of a mask, a chunk of factors at a time.
+/// `f(range, m)` for the values `0..n` a chunk at a time, `m` the mask's factors of `range` (all 1
+/// without dropout, none drawn); the callers' loops over the chunk are zips, so they vectorize.
 #[inline(always)]
-fn each(out: &mut [f32], mask: &Rng, prob: f64, mut f: impl FnMut(usize, f32) -> f32) {
-    let mut m = [0.0f32; CHUNK];
-    for (c, out) in out.chunks_mut(CHUNK).enumerate() {
-        let m = &mut m[..out.len()];
-        factors(mask, c * CHUNK, prob, m);
-        for (i, (o, &m)) in out.iter_mut().zip(&*m).enumerate() {
-            *o = f(c * CHUNK + i, m);
+fn chunks(n: usize, mask: &Rng, prob: f64, mut f: impl FnMut(Range<usize>, &[f32])) {
+    let mut m = [1.0f32; CHUNK];
+    for from in (0..n).step_by(CHUNK) {
+        let range = from..(from + CHUNK).min(n);
+        let m = &mut m[..range.len()];
+        if prob > 0.0 {
+            factors(mask, from, prob, m);
         }
+        f(range, m);
     }
 }
 
-/// The backward kernels.
+/// The kernels behind the autodiff ops.
 pub trait DroppedKernels: DroppedOps {
-    /// `dy ⊙ m ⊙ GELU'(x)`.
+    /// `[GELU(x) ⊙ m, Φ(x)]`: the output and what the backward keeps besides `x`.
+    fn dropped_gelu_forward(x: FloatTensor<Self>, prob: f64, mask: &Rng) -> [FloatTensor<Self>; 2];
+
+    /// `dy ⊙ m ⊙ GELU'(x)`, `GELU'` from `x` and the kept `Φ(x)`.
     fn dropped_gelu_backward(
         x: FloatTensor<Self>,
+        cdf: FloatTensor<Self>,
         grad: FloatTensor<Self>,
         prob: f64,
         mask: &Rng,
@@ -95,14 +104,8 @@ pub trait DroppedKernels: DroppedOps {
 
 impl DroppedOps for Flex {
     fn dropped_gelu(x: FlexTensor, prob: f64, mask: Rng) -> FlexTensor {
-        let x = contiguous(x);
-        let xs = values(&x);
-        let mut y = vec![0.0f32; xs.len()];
-        wide(
-            #[inline(always)]
-            || each(&mut y, &mask, prob, |i, m| xs[i] * cdf(xs[i]) * m),
-        );
-        tensor(y, x.layout().shape().clone())
+        let [y, _] = Flex::dropped_gelu_forward(x, prob, &mask);
+        y
     }
 
     fn dropped_add(x: FlexTensor, h: FlexTensor, prob: f64, mask: Rng) -> FlexTensor {
@@ -111,20 +114,61 @@ impl DroppedOps for Flex {
         let mut y = vec![0.0f32; xs.len()];
         wide(
             #[inline(always)]
-            || each(&mut y, &mask, prob, |i, m| xs[i] + hs[i] * m),
+            || {
+                chunks(xs.len(), &mask, prob, |r, m| {
+                    let (y, x, h) = (&mut y[r.clone()], &xs[r.clone()], &hs[r]);
+                    for (((y, &x), &h), &m) in y.iter_mut().zip(x).zip(h).zip(m) {
+                        *y = x + h * m;
+                    }
+                })
+            },
         );
         tensor(y, x.layout().shape().clone())
     }
 }
 
 impl DroppedKernels for Flex {
-    fn dropped_gelu_backward(x: FlexTensor, grad: FlexTensor, prob: f64, mask: &Rng) -> FlexTensor {
-        let (x, grad) = (contiguous(x), contiguous(grad));
-        let (xs, gs) = (values(&x), values(&grad));
+    fn dropped_gelu_forward(x: FlexTensor, prob: f64, mask: &Rng) -> [FlexTensor; 2] {
+        let x = contiguous(x);
+        let xs = values(&x);
+        let (mut y, mut phi) = (vec![0.0f32; xs.len()], vec![0.0f32; xs.len()]);
+        wide(
+            #[inline(always)]
+            || {
+                chunks(xs.len(), mask, prob, |r, m| {
+                    let (y, p, x) = (&mut y[r.clone()], &mut phi[r.clone()], &xs[r]);
+                    for (((y, p), &x), &m) in y.iter_mut().zip(p).zip(x).zip(m) {
+                        *p = cdf(x);
+                        *y = x * *p * m;
+                    }
+                })
+            },
+        );
+        let shape = x.layout().shape().clone();
+        [tensor(y, shape.clone()), tensor(phi, shape)]
+    }
+
+    fn dropped_gelu_backward(
+        x: FlexTensor,
+        cdf: FlexTensor,
+        grad: FlexTensor,
+        prob: f64,
+        mask: &Rng,
+    ) -> FlexTensor {
+        let (x, cdf, grad) = (contiguous(x), contiguous(cdf), contiguous(grad));
+        let (xs, phi, gs) = (values(&x), values(&cdf), values(&grad));
         let mut dx = vec![0.0f32; xs.len()];
         wide(
             #[inline(always)]
-            || each(&mut dx, mask, prob, |i, m| gs[i] * m * slope(xs[i])),
+            || {
+                chunks(xs.len(), mask, prob, |r, m| {
+                    let (dx, g) = (&mut dx[r.clone()], &gs[r.clone()]);
+                    let (x, p) = (&xs[r.clone()], &phi[r]);
+                    for ((((dx, &g), &x), &p), &m) in dx.iter_mut().zip(g).zip(x).zip(p).zip(m) {
+                        *dx = g * m * slope_at(x, p);
+                    }
+                })
+            },
         );
         tensor(dx, x.layout().shape().clone())
     }
@@ -135,7 +179,14 @@ impl DroppedKernels for Flex {
         let mut dh = vec![0.0f32; gs.len()];
         wide(
             #[inline(always)]
-            || each(&mut dh, mask, prob, |i, m| gs[i] * m),
+            || {
+                chunks(gs.len(), mask, prob, |r, m| {
+                    let (dh, g) = (&mut dh[r.clone()], &gs[r]);
+                    for ((dh, &g), &m) in dh.iter_mut().zip(g).zip(m) {
+                        *dh = g * m;
+                    }
+                })
+            },
         );
         tensor(dh, grad.layout().shape().clone())
     }
@@ -161,13 +212,14 @@ mod autodiff {
     struct GeluBackward(Mask);
 
     impl<B: DroppedKernels> Backward<B, 1> for GeluBackward {
-        type State = FloatTensor<B>;
+        /// `x` and `Φ(x)`.
+        type State = [FloatTensor<B>; 2];
 
         fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
             let grad = grads.consume::<B>(&ops.node);
-            let Mask(prob, mask) = self.0;
+            let (Mask(prob, mask), [x, cdf]) = (self.0, ops.state);
             if let [Some(node)] = ops.parents {
-                let dx = B::dropped_gelu_backward(ops.state, grad, prob, &mask);
+                let dx = B::dropped_gelu_backward(x, cdf, grad, prob, &mask);
                 grads.register::<B>(node.id, dx);
             }
         }
@@ -197,7 +249,10 @@ mod autodiff {
             let (x, node) = x.into_parts();
             let backward = GeluBackward(Mask(prob, mask.clone()));
             match backward.prepare::<C>([node]).compute_bound().stateful() {
-                OpsKind::Tracked(prep) => prep.finish(x.clone(), B::dropped_gelu(x, prob, mask)),
+                OpsKind::Tracked(prep) => {
+                    let [y, cdf] = B::dropped_gelu_forward(x.clone(), prob, &mask);
+                    prep.finish([x, cdf], y)
+                }
                 OpsKind::UnTracked(prep) => prep.finish(B::dropped_gelu(x, prob, mask)),
             }
         }

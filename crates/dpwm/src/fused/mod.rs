@@ -6,9 +6,11 @@
 //! `exp` is a branch-free polynomial that the compiler vectorizes (AVX-512 natively where the CPU
 //! has it, simd128 in wasm); `conv.rs` does the same for the convolutions of `E` and `D`,
 //! `attention.rs` for `φ`'s windowed attention and `linear.rs` for products of a few rows.
-//! GELU (`gelu.rs`), LayerNorm (`layer_norm.rs`), GroupNorm + SiLU (`group_norm.rs`) and the
-//! convolutions (`conv_train.rs`) are backend extensions with their own backward, so training on
-//! burn-flex runs them too; the rest is inference only, and other devices run burn's ops
+//! LayerNorm (`layer_norm.rs`), GroupNorm + SiLU (`group_norm.rs`), the convolutions
+//! (`conv_train.rs`), `φ`'s attention (`attention_train.rs`), GELU with the FFN's dropout and the
+//! residual adds with theirs (`dropped.rs`) and the sigmoid (`activation.rs`) are backend
+//! extensions with their own backward, so training on burn-flex runs them too; the rest is
+//! inference only, and other devices run burn's ops
 //! (`tests/fused.rs` holds the two to the same numbers). [`Numerics::Exact`] sends every
 //! product through `linear.rs`'s kernel: with it, these kernels give the same bits on every
 //! target (docs/numerics.md).
