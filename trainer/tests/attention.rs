@@ -67,14 +67,18 @@ fn with_grads(
 /// The training op's output and gradients, and the inference kernel's output, within 1e-5 of the
 /// tensor path: a batch padded to 300 steps (banded: chunk edges, sequences ending mid-chunk), one
 /// of 100 (dense, the DMC study's `K_max`) and one of 30 (shorter than a query block); the paper's
-/// window and the causal one.
+/// window and the causal one; heads of 64 dims and of 40.
 #[test]
 fn attention_kernels_match_the_tensor_path() {
     let device = Device::flex().autodiff();
-    for causal in [false, true] {
+    let d_model = ActionEncoderConfig::default().d_model;
+    // Heads of 64 dims (16 at a time in the kernels) and one of 40 (then pairs).
+    for (causal, d_model, heads) in [(false, d_model, 4), (true, d_model, 4), (false, 40, 1)] {
         let config = ActionEncoderConfig {
             dropout: 0.0,
             causal,
+            d_model,
+            heads,
             ..Default::default()
         };
         let attn = reinit(attention(&config, &device), 3);
@@ -176,10 +180,14 @@ fn attention_dropout_gradient_matches_finite_differences() {
 /// off), the same weights: a batch padded to 300 steps and one of 30; both windows.
 #[test]
 fn encoder_tokens_agree_in_inference_and_training() {
-    for causal in [false, true] {
+    let d_model = ActionEncoderConfig::default().d_model;
+    // Heads of 64 dims (16 at a time in the kernels) and one of 40 (then pairs).
+    for (causal, d_model, heads) in [(false, d_model, 4), (true, d_model, 4), (false, 40, 1)] {
         let config = ActionEncoderConfig {
             dropout: 0.0,
             causal,
+            d_model,
+            heads,
             ..Default::default()
         };
         let space = ActionSpace::Continuous { dim: 3 };

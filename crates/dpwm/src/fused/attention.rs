@@ -130,8 +130,38 @@ impl Heads {
 pub(super) struct Blocks {
     /// One head's queries, dims major (dim `l` of query `i` at `l · stride + i`).
     xt: Vec<f32>,
-    /// One block's scores, `[keys, BLOCK]`.
+    stride: usize,
+    /// One block's scores, `[keys, BLOCK]` ([`Block::at`]).
     scores: Vec<f32>,
+}
+
+/// The queries `first..first + n` scored together and the keys `lo..lo + keys` their windows
+/// cover.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Block {
+    pub first: usize,
+    pub n: usize,
+    pub lo: usize,
+    pub keys: usize,
+}
+
+impl Block {
+    /// The blocks of a sequence of `len` steps.
+    pub fn each(heads: &Heads, len: usize) -> impl Iterator<Item = Block> + use<> {
+        let (back, ahead) = (heads.back, heads.ahead);
+        (0..len).step_by(BLOCK).map(move |first| {
+            let n = BLOCK.min(len - first);
+            let lo = first.saturating_sub(back);
+            let keys = (first + n + ahead).min(len) - lo;
+            Block { first, n, lo, keys }
+        })
+    }
+
+    /// Where (key `j`, query `first + c`) lies in a block's `[keys, BLOCK]` scores and weights.
+    #[inline(always)]
+    pub fn at(&self, j: usize, c: usize) -> usize {
+        (j - self.lo) * BLOCK + c
+    }
 }
 
 impl Blocks {
@@ -139,58 +169,56 @@ impl Blocks {
         let keys = (BLOCK + heads.back + heads.ahead).next_multiple_of(KEYS);
         Self {
             xt: vec![0.0; heads.dh() * heads.t.div_ceil(BLOCK) * BLOCK],
+            stride: 0,
             scores: vec![0.0; keys * BLOCK],
         }
     }
 
-    /// For head `h` of the sample whose `len` steps start at row `start`, `f(i, s)` for every query `i < len`,
-    /// with `s.of(j)` = `x_i · y_j` for the keys `j` of [`Heads::keys`]`(i, len)`.
+    /// A zeroed buffer of a block's size: the weights [`weigh`] reads, at [`Block::at`].
+    pub fn weights(&self) -> Vec<f32> {
+        vec![0.0; self.scores.len()]
+    }
+
+    /// Takes the queries `x` of head `h` of the sample whose `len` steps start at row `start`.
     #[inline(always)]
-    pub fn each_query(
-        &mut self,
-        (x, y): (&[f32], &[f32]),
-        heads: &Heads,
-        (start, h, len): (usize, usize, usize),
-        mut f: impl FnMut(usize, Scores),
-    ) {
-        let dh = heads.dh();
-        let at = |i: usize| heads.at(start, i, h);
-        let stride = len.div_ceil(BLOCK) * BLOCK;
+    pub fn queries(&mut self, x: &[f32], heads: &Heads, (start, h, len): (usize, usize, usize)) {
+        self.stride = len.div_ceil(BLOCK) * BLOCK;
         for i in 0..len {
-            for (l, &v) in x[at(i)..][..dh].iter().enumerate() {
-                self.xt[l * stride + i] = v;
-            }
-        }
-        for first in (0..len).step_by(BLOCK) {
-            // The block's queries see keys `lo..lo + keys`; the last group of `KEYS` may run
-            // past the sequence and repeats its last key (scores unused).
-            let n = BLOCK.min(len - first);
-            let lo = first.saturating_sub(heads.back);
-            let keys = (first + n + heads.ahead).min(len) - lo;
-            let groups = self.scores.chunks_exact_mut(KEYS * BLOCK);
-            for (g, lanes) in groups.take(keys.div_ceil(KEYS)).enumerate() {
-                let key = |m: usize| &y[at((lo + g * KEYS + m).min(len - 1))..][..dh];
-                score(lanes, std::array::from_fn(key), &self.xt[first..], stride);
-            }
-            for c in 0..n {
-                let (scores, lo) = (&self.scores[c..], lo);
-                f(first + c, Scores { scores, lo });
+            for (l, &v) in x[heads.at(start, i, h)..][..heads.dh()].iter().enumerate() {
+                self.xt[l * self.stride + i] = v;
             }
         }
     }
-}
 
-/// One query's scores in a block of [`Blocks`].
-pub(super) struct Scores<'a> {
-    scores: &'a [f32],
-    lo: usize,
-}
-
-impl Scores<'_> {
-    /// The score of key `j`.
+    /// The scores `s[block.at(j, c)] = x_i · y_j` of the block's queries `i = first + c` (taken
+    /// by [`Self::queries`]) and the keys `j` of [`Heads::keys`]`(i, len)`.
     #[inline(always)]
-    pub fn of(&self, j: usize) -> f32 {
-        self.scores[(j - self.lo) * BLOCK]
+    pub fn score(
+        &mut self,
+        block: Block,
+        y: &[f32],
+        heads: &Heads,
+        (start, h, len): (usize, usize, usize),
+    ) -> &[f32] {
+        let (
+            Block {
+                first, lo, keys, ..
+            },
+            dh,
+        ) = (block, heads.dh());
+        // The last group of `KEYS` may run past the sequence and repeats its last key (scores
+        // unused).
+        let groups = self.scores.chunks_exact_mut(KEYS * BLOCK);
+        for (g, lanes) in groups.take(keys.div_ceil(KEYS)).enumerate() {
+            let key = |m: usize| &y[heads.at(start, (lo + g * KEYS + m).min(len - 1), h)..][..dh];
+            score(
+                lanes,
+                std::array::from_fn(key),
+                &self.xt[first..],
+                self.stride,
+            );
+        }
+        &self.scores
     }
 }
 
@@ -211,33 +239,40 @@ pub(super) fn attend(
     let (dh, back) = (heads.dh(), heads.back);
     let temperature = (dh as f32).sqrt();
     let mut blocks = Blocks::new(heads);
+    let mut weights = blocks.weights();
     let mut row = vec![0.0f32; heads.slots()];
     for (batch, start, len) in samples.each() {
         for h in 0..heads.heads {
             let at = |i: usize| heads.at(start, i, h);
-            blocks.each_query((q, k), heads, (start, h, len), |i, scores| {
-                let keys = heads.keys(i, len);
-                let row = &mut row[..keys.clone().count()];
-                for (s, j) in row.iter_mut().zip(keys.clone()) {
-                    *s = scores.of(j) / temperature;
-                }
-                let max = row.iter().fold(f32::NEG_INFINITY, |m, &s| m.max(s));
-                row.iter_mut().for_each(|s| *s = exp(*s - max));
-                let sum: f32 = row.iter().sum();
-                let out = &mut y[at(i)..][..dh];
-                // Slot of key `j`: `j + back − i`.
-                let slots = heads.row(batch, h, i) + keys.start() + back - i;
-                for (r, (&s, j)) in row.iter().zip(keys).enumerate() {
-                    let mut p = s / sum;
-                    if let Some((probs, keep)) = saved.as_mut() {
-                        probs[slots + r] = p;
-                        p *= keep.map_or(1.0, |m| m[slots + r]);
+            let sample = (start, h, len);
+            blocks.queries(q, heads, sample);
+            for block in Block::each(heads, len) {
+                let scores = blocks.score(block, k, heads, sample);
+                weights.fill(0.0);
+                for c in 0..block.n {
+                    let i = block.first + c;
+                    let keys = heads.keys(i, len);
+                    let row = &mut row[..keys.clone().count()];
+                    for (s, j) in row.iter_mut().zip(keys.clone()) {
+                        *s = scores[block.at(j, c)] / temperature;
                     }
-                    for (o, &x) in out.iter_mut().zip(&v[at(j)..][..dh]) {
-                        *o += p * x;
+                    let max = row.iter().fold(f32::NEG_INFINITY, |m, &s| m.max(s));
+                    row.iter_mut().for_each(|s| *s = exp(*s - max));
+                    let sum: f32 = row.iter().sum();
+                    // Slot of key `j`: `j + back − i`.
+                    let slots = heads.row(batch, h, i) + keys.start() + back - i;
+                    for (r, (&s, j)) in row.iter().zip(keys).enumerate() {
+                        let mut p = s / sum;
+                        if let Some((probs, keep)) = saved.as_mut() {
+                            probs[slots + r] = p;
+                            p *= keep.map_or(1.0, |m| m[slots + r]);
+                        }
+                        weights[block.at(j, c)] = p;
                     }
                 }
-            });
+                let (queries, keys) = (&mut y[at(block.first)..], &v[at(block.lo)..]);
+                weigh(queries, keys, &weights, Rows::Queries, block, heads);
+            }
         }
     }
 }
@@ -284,4 +319,93 @@ fn score(lanes: &mut [f32], keys: [&[f32]; KEYS], qt: &[f32], stride: usize) {
         }
     }
     lanes.copy_from_slice(acc.as_flattened());
+}
+
+/// Which rows of a block [`weigh`] writes: each query's, weighing the keys' rows, or each key's,
+/// weighing the queries'.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Rows {
+    Queries,
+    Keys,
+}
+
+/// For the block's query rows `c` (from `out`, `x`'s rows its keys `j` from `lo`): with
+/// [`Rows::Queries`] `out_c += Σ_j w[block.at(j, c)] x_j`, with [`Rows::Keys`]
+/// `out_j += Σ_c w[block.at(j, c)] x_c`: one head, rows `d` apart; `w` is 0 outside the windows,
+/// whose band the sums skip. Each sum runs over the block in order, in rows of 16 dims at a time
+/// (vector lanes), then pairs.
+#[inline(always)]
+pub(super) fn weigh(
+    out: &mut [f32],
+    x: &[f32],
+    w: &[f32],
+    rows: Rows,
+    block: Block,
+    heads: &Heads,
+) {
+    let (d, dh) = (heads.d, heads.dh());
+    // Query `c` sees the keys `lo + c + off − back ..= lo + c + off + ahead`.
+    let off = (block.first - block.lo) as isize;
+    let (back, ahead) = (heads.back as isize, heads.ahead as isize);
+    let sums = match rows {
+        Rows::Queries => Sums {
+            strides: (1, BLOCK),
+            rows: (block.n, block.keys),
+            band: (off - back, off + ahead),
+        },
+        Rows::Keys => Sums {
+            strides: (BLOCK, 1),
+            rows: (block.keys, block.n),
+            band: (-off - ahead, back - off),
+        },
+    };
+    let wide = dh - dh % 16;
+    for l0 in (0..wide).step_by(16) {
+        weigh_dims::<16>(out, x, w, &sums, (d, l0));
+    }
+    for l0 in (wide..dh).step_by(2) {
+        weigh_dims::<2>(out, x, w, &sums, (d, l0));
+    }
+}
+
+/// `out_a += Σ_b w[a·sa + b·sb] x_b` for `a < na`, `b < nb`, where `w` is 0 unless
+/// `a + lo ≤ b ≤ a + hi` (`band = (lo, hi)`).
+struct Sums {
+    strides: (usize, usize),
+    rows: (usize, usize),
+    band: (isize, isize),
+}
+
+/// [`Sums`] on dims `l0..l0 + L`, [`KEYS`] rows `a` at a time (`w` holds `a` up to `na` rounded
+/// up to [`KEYS`]).
+#[inline(always)]
+fn weigh_dims<const L: usize>(
+    out: &mut [f32],
+    x: &[f32],
+    w: &[f32],
+    sums: &Sums,
+    (d, l0): (usize, usize),
+) {
+    let ((sa, sb), (na, nb), (lo, hi)) = (sums.strides, sums.rows, sums.band);
+    for a in (0..na).step_by(KEYS) {
+        let rows = KEYS.min(na - a);
+        let first = (a as isize + lo).max(0) as usize;
+        let last = ((a + KEYS) as isize + hi).clamp(0, nb as isize) as usize;
+        let mut acc = [[0.0f32; L]; KEYS];
+        for (r, acc) in acc.iter_mut().enumerate().take(rows) {
+            acc.copy_from_slice(&out[(a + r) * d + l0..][..L]);
+        }
+        for b in first..last {
+            let xb: &[f32; L] = x[b * d + l0..][..L].try_into().expect("L dims");
+            let wb: [f32; KEYS] = std::array::from_fn(|r| w[(a + r) * sa + b * sb]);
+            for (acc, w) in acc.iter_mut().zip(wb) {
+                for (acc, x) in acc.iter_mut().zip(xb) {
+                    *acc += w * x;
+                }
+            }
+        }
+        for (r, acc) in acc.iter().enumerate().take(rows) {
+            out[(a + r) * d + l0..][..L].copy_from_slice(acc);
+        }
+    }
 }

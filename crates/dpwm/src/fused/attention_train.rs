@@ -16,7 +16,7 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, backend_extension};
 use burn::tensor::Tensor;
 
-use super::attention::{Blocks, Heads, Samples, attend, rotate};
+use super::attention::{Block, Blocks, Heads, Rows, Samples, attend, rotate, weigh};
 use super::kernel::{contiguous, tensor, values, wide};
 use crate::dropout::keep_mask;
 use crate::rope::rope_tables;
@@ -182,7 +182,7 @@ impl AttentionKernels for Flex {
         let grad = contiguous(grad);
         let shape = q.layout().shape().clone();
         let (heads, samples) = (window.layout(&q), window.samples());
-        let (t, dh, back) = (heads.t, heads.dh(), heads.back);
+        let (t, dh) = (heads.t, heads.dh());
         let (q, k, v, p, keep, g) = (
             values(&q),
             values(&k),
@@ -193,38 +193,13 @@ impl AttentionKernels for Flex {
         );
         let (cos, sin) = rope_tables(t, dh, 0, window.theta);
         let sin: Vec<f32> = sin.iter().map(|s| -s).collect();
-        let temperature = (dh as f32).sqrt();
         let zeros = || vec![0.0f32; q.len()];
         let (mut dq, mut dk, mut dv) = (zeros(), zeros(), zeros());
         wide(
             #[inline(always)]
             || {
-                let mut blocks = Blocks::new(&heads);
-                let mut dp = vec![0.0f32; heads.slots()];
-                for (batch, start, len) in samples.each() {
-                    for h in 0..heads.heads {
-                        let at = |i: usize| heads.at(start, i, h);
-                        // `dots.of(j)` = `g_i · v_j`.
-                        blocks.each_query((g, v), &heads, (start, h, len), |i, dots| {
-                            let keys = heads.keys(i, len);
-                            let slots = heads.row(batch, h, i) + keys.start() + back - i;
-                            let (p, gi) = (&p[slots..], &g[at(i)..][..dh]);
-                            let mut sum = 0.0f32;
-                            for (r, j) in keys.clone().enumerate() {
-                                let m = keep.get(slots + r).copied().unwrap_or(1.0);
-                                axpy(&mut dv[at(j)..][..dh], p[r] * m, gi);
-                                dp[r] = dots.of(j) * m;
-                                sum += p[r] * dp[r];
-                            }
-                            let qi = &q[at(i)..][..dh];
-                            for (r, j) in keys.enumerate() {
-                                let ds = p[r] * (dp[r] - sum) / temperature;
-                                axpy(&mut dq[at(i)..][..dh], ds, &k[at(j)..][..dh]);
-                                axpy(&mut dk[at(j)..][..dh], ds, qi);
-                            }
-                        });
-                    }
-                }
+                let grads = [&mut dq[..], &mut dk[..], &mut dv[..]];
+                attend_backward([q, k, v, p, keep], g, grads, samples, &heads);
                 rotate(&mut dq, &heads, samples, &cos, &sin);
                 rotate(&mut dk, &heads, samples, &cos, &sin);
             },
@@ -233,11 +208,74 @@ impl AttentionKernels for Flex {
     }
 }
 
-/// `y += a·x`.
+/// `[dq̃, dk̃, dv] += ` the gradients of [`attend`] from the kept `[q̃, k̃, v, P, M]` and `g = dy`
+/// (the equations of the module's head), a block of queries at a time: `dP` as the block's
+/// scores of `g` against `v`, then `dv`, `dk̃` and `dq̃` as [`weigh`]'s sums.
 #[inline(always)]
-fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
-    for (y, &x) in y.iter_mut().zip(x) {
-        *y += a * x;
+fn attend_backward(
+    [q, k, v, p, keep]: [&[f32]; 5],
+    g: &[f32],
+    [dq, dk, dv]: [&mut [f32]; 3],
+    samples: Samples,
+    heads: &Heads,
+) {
+    let temperature = (heads.dh() as f32).sqrt();
+    let mut blocks = Blocks::new(heads);
+    let (mut kept, mut ds) = (blocks.weights(), blocks.weights());
+    let mut dp = vec![0.0f32; heads.slots()];
+    for (batch, start, len) in samples.each() {
+        for h in 0..heads.heads {
+            let at = |i: usize| heads.at(start, i, h);
+            let sample = (start, h, len);
+            blocks.queries(g, heads, sample);
+            for block in Block::each(heads, len) {
+                // `dots[block.at(j, c)]` = `g_i · v_j`.
+                let dots = blocks.score(block, v, heads, sample);
+                kept.fill(0.0);
+                ds.fill(0.0);
+                for c in 0..block.n {
+                    let i = block.first + c;
+                    let keys = heads.keys(i, len);
+                    let slots = heads.row(batch, h, i) + keys.start() + heads.back - i;
+                    let p = &p[slots..];
+                    let mut sum = 0.0f32;
+                    for (r, j) in keys.clone().enumerate() {
+                        let m = keep.get(slots + r).copied().unwrap_or(1.0);
+                        kept[block.at(j, c)] = p[r] * m;
+                        dp[r] = dots[block.at(j, c)] * m;
+                        sum += p[r] * dp[r];
+                    }
+                    for (r, j) in keys.enumerate() {
+                        ds[block.at(j, c)] = p[r] * (dp[r] - sum) / temperature;
+                    }
+                }
+                let (queries, keys) = (at(block.first), at(block.lo));
+                weigh(
+                    &mut dv[keys..],
+                    &g[queries..],
+                    &kept,
+                    Rows::Keys,
+                    block,
+                    heads,
+                );
+                weigh(
+                    &mut dk[keys..],
+                    &q[queries..],
+                    &ds,
+                    Rows::Keys,
+                    block,
+                    heads,
+                );
+                weigh(
+                    &mut dq[queries..],
+                    &k[keys..],
+                    &ds,
+                    Rows::Queries,
+                    block,
+                    heads,
+                );
+            }
+        }
     }
 }
 
