@@ -5,8 +5,8 @@
 //! and keys in six element-wise passes, cuts each query chunk's keys out of the sequence (more
 //! copies), scores them in a batch of small products and copies the heads back. Here RoPE rotates
 //! `q` and `k` in their buffers, each block of 16 queries is scored against the keys of its
-//! windows only (the queries as vector lanes), and each query's softmax weights the values straight
-//! into the `[B, T, D]` output.
+//! windows only (the queries as vector lanes), and the block's softmax weighs the values in sums
+//! held in registers ([`weigh`]) into the `[B, T, D]` output.
 
 use burn::tensor::{Tensor, TensorData};
 
@@ -321,19 +321,17 @@ fn score(lanes: &mut [f32], keys: [&[f32]; KEYS], qt: &[f32], stride: usize) {
     lanes.copy_from_slice(acc.as_flattened());
 }
 
-/// Which rows of a block [`weigh`] writes: each query's, weighing the keys' rows, or each key's,
-/// weighing the queries'.
+/// Which rows of a block [`weigh`] writes.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Rows {
     Queries,
     Keys,
 }
 
-/// For the block's query rows `c` (from `out`, `x`'s rows its keys `j` from `lo`): with
-/// [`Rows::Queries`] `out_c += Σ_j w[block.at(j, c)] x_j`, with [`Rows::Keys`]
-/// `out_j += Σ_c w[block.at(j, c)] x_c`: one head, rows `d` apart; `w` is 0 outside the windows,
-/// whose band the sums skip. Each sum runs over the block in order, in rows of 16 dims at a time
-/// (vector lanes), then pairs.
+/// [`Rows::Queries`]: `out_c += Σ_j w[block.at(j, c)] x_j` (`out` from the block's first query,
+/// `x` from its first key); [`Rows::Keys`]: `out_j += Σ_c w[block.at(j, c)] x_c` (the other way
+/// round). One head, rows `d` apart; `w` is 0 outside the windows, whose band the sums skip; each
+/// sum in order, 16 dims at a time (the vector lanes), then pairs.
 #[inline(always)]
 pub(super) fn weigh(
     out: &mut [f32],
@@ -368,8 +366,7 @@ pub(super) fn weigh(
     }
 }
 
-/// `out_a += Σ_b w[a·sa + b·sb] x_b` for `a < na`, `b < nb`, where `w` is 0 unless
-/// `a + lo ≤ b ≤ a + hi` (`band = (lo, hi)`).
+/// `out_a += Σ_b w[a·sa + b·sb] x_b` for `a < na`, `b < nb`; `w` is 0 unless `a + lo ≤ b ≤ a + hi`.
 struct Sums {
     strides: (usize, usize),
     rows: (usize, usize),
@@ -377,7 +374,7 @@ struct Sums {
 }
 
 /// [`Sums`] on dims `l0..l0 + L`, [`KEYS`] rows `a` at a time (`w` holds `a` up to `na` rounded
-/// up to [`KEYS`]).
+/// up), each row's sum starting from its `out`.
 #[inline(always)]
 fn weigh_dims<const L: usize>(
     out: &mut [f32],

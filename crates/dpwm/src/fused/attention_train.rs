@@ -6,7 +6,7 @@
 //! −1e9 (whose `exp` takes libm's slow underflow path), the mask, softmax, dropout and two
 //! batched products, each a node with its own passes backward. Here the forward keeps the
 //! rotated `q̃`, `k̃`, `v`, the probabilities `P` of each query's window and the dropout mask
-//! `M`, and the backward is one pass per head over the same windows: with `P' = P ⊙ M` and
+//! `M`, and the backward is one pass per head over the same query blocks: with `P' = P ⊙ M` and
 //! `g = dy`, `dv_j = Σ_i P'_ij g_i`, `dP_ij = M_ij (g_i · v_j)`,
 //! `dS_ij = P_ij (dP_ij − Σ_l P_il dP_il) / √dh`, `dq̃_i = Σ_j dS_ij k̃_j`, `dk̃_j = Σ_i dS_ij q̃_i`,
 //! then RoPE's transpose (the rotation with `sin` negated) takes `dq̃`, `dk̃` to `dq`, `dk`.
