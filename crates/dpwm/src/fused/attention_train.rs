@@ -249,31 +249,10 @@ fn attend_backward(
                         ds[block.at(j, c)] = p[r] * (dp[r] - sum) / temperature;
                     }
                 }
-                let (queries, keys) = (at(block.first), at(block.lo));
-                weigh(
-                    &mut dv[keys..],
-                    &g[queries..],
-                    &kept,
-                    Rows::Keys,
-                    block,
-                    heads,
-                );
-                weigh(
-                    &mut dk[keys..],
-                    &q[queries..],
-                    &ds,
-                    Rows::Keys,
-                    block,
-                    heads,
-                );
-                weigh(
-                    &mut dq[queries..],
-                    &k[keys..],
-                    &ds,
-                    Rows::Queries,
-                    block,
-                    heads,
-                );
+                let (first, lo) = (at(block.first), at(block.lo));
+                weigh(&mut dv[lo..], &g[first..], &kept, Rows::Keys, block, heads);
+                weigh(&mut dk[lo..], &q[first..], &ds, Rows::Keys, block, heads);
+                weigh(&mut dq[first..], &k[lo..], &ds, Rows::Queries, block, heads);
             }
         }
     }
