@@ -84,7 +84,18 @@ def collect(argv):
         s.add_argument("--eval-episodes", type=episodes, default=None, help="evaluation episodes (default: episodes/10, at least 1)")
         s.add_argument("--seed", type=bounded(0, MAX_SEED, SEED_WHY), default=0, help=f"0..={MAX_SEED}")
         s.add_argument("--out", required=True)
+    v = sub.add_parser("serve", help="one dm_control environment stepped over JSON lines (dpwm plan)")
+    v.add_argument("--task", required=True, choices=["cheetah-run", "humanoid-walk", "hopper-hop", "walker-run"])
+    v.add_argument("--out", required=True, help="where saved episodes and meta.json go")
+    m = sub.add_parser("merge", help="one dataset of several datasets' training episodes")
+    m.add_argument("sources", nargs="+", help="dataset directories (the first one's eval split is kept)")
+    m.add_argument("--out", required=True)
     args = p.parse_args(argv)
+    if args.source in ("serve", "merge"):
+        require("numpy", "mujoco", "dm_control")
+        from . import serve
+
+        return serve.serve(args.task, args.out) if args.source == "serve" else serve.merge(args.out, args.sources)
     n_eval = args.eval_episodes if args.eval_episodes is not None else max(1, args.episodes // 10)
     train, evals = common.split_seeds(args.seed, args.episodes, n_eval)
     if args.source == "dmc":

@@ -80,6 +80,9 @@ pub struct TrainConfig {
     /// Weights file to start from instead of a fresh init (fine-tuning; fresh Adam moments). Its
     /// model config and normalization must be this run's.
     pub init: Option<PathBuf>,
+    /// With `init`: keep its state normalization instead of fitting this dataset's (a warm start
+    /// on a grown dataset, as the model-based RL rounds do; beyond the paper).
+    pub init_normalizer: bool,
     /// Frames only (beyond the paper; 0, the plain MSE, by default): values that changed since
     /// the start frame weigh `1 + change_weight` in the loss (`train::change_weight`), so that
     /// the few pixels of the objects that moved are not drowned by the static background.
@@ -103,6 +106,7 @@ impl Default for TrainConfig {
             buckets: 4,
             shards: 2,
             init: None,
+            init_normalizer: false,
             change_weight: 0.0,
         }
     }

@@ -60,6 +60,8 @@ pub struct Episode {
     pub obs: Frames,
     /// `T × step_len` values (discrete actions as whole numbers).
     pub actions: Vec<f32>,
+    /// The environment's reward for each action, `T` values, where the file has them.
+    pub rewards: Option<Vec<f32>>,
 }
 
 #[derive(Clone, Debug)]
@@ -209,12 +211,30 @@ fn read_episode(
         .with_context(|| format!("episode {name}: not a readable .npz (truncated?)"))?;
     let obs_frames = read_obs(&mut npz, &name, e.steps, obs)?;
     let act = read_actions(&mut npz, &name, e.steps, actions)?;
+    let rewards = read_rewards(&mut npz, &name, e.steps)?;
     Ok(Episode {
         file: e.file.clone(),
         steps: e.steps,
         obs: obs_frames,
         actions: act,
+        rewards,
     })
+}
+
+/// The optional `rewards` array: `T` finite float32 values.
+fn read_rewards(npz: &mut Npz, name: &str, steps: usize) -> Result<Option<Vec<f32>>> {
+    if npz.by_name("rewards").ok().flatten().is_none() {
+        return Ok(None);
+    }
+    let file = open(npz, name, "rewards")?;
+    let dtype = dtype_str(&file.dtype());
+    check_shape(name, "rewards", file.shape(), &[steps])?;
+    if dtype != "<f4" {
+        bail!("episode {name}: 'rewards' has dtype {dtype}, expected float32 (<f4)");
+    }
+    let v = f32s(raw(file, name, "rewards", steps * 4)?);
+    check_finite(name, "rewards", &v, 1)?;
+    Ok(Some(v))
 }
 
 type Npz = npyz::npz::NpzArchive<std::io::Cursor<Vec<u8>>>;

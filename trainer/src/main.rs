@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
 use clap::{Parser, Subcommand};
-use dpwm::{Model, Numerics};
+use dpwm::{Model, Numerics, PlanSettings};
 use dpwm_trainer::config::RunConfig;
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::{backend, eval, python, report, repro, train};
@@ -92,6 +92,35 @@ enum Command {
         #[arg(long, default_value = "exact")]
         numerics: Numerics,
     },
+    /// MPC in the real simulator: the planner (MPPI over the model) chooses every action;
+    /// writes DIR/plan.json and the episodes as a dataset (docs/planning.md).
+    Plan {
+        #[arg(long)]
+        weights: PathBuf,
+        /// cheetah-run, hopper-hop or walker-run (the model's own task).
+        #[arg(long)]
+        task: String,
+        #[arg(long, default_value_t = 5)]
+        episodes: usize,
+        /// Episode i's seed is SEED·10^6 + i.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Steps per episode at most (default: the task's 1000).
+        #[arg(long)]
+        max_steps: Option<usize>,
+        #[command(flatten)]
+        settings: PlanArgs,
+    },
+    /// The planner's reward function on a dataset's true states against its recorded rewards.
+    Reward {
+        #[arg(long)]
+        data: PathBuf,
+        /// train or eval.
+        #[arg(long, default_value = "eval")]
+        split: String,
+    },
     /// One Markdown table and one plot for several runs.
     Report {
         #[arg(required = true)]
@@ -110,6 +139,46 @@ enum Command {
     },
 }
 
+/// The planner's settings on the command line (defaults: [`PlanSettings::default`]).
+#[derive(clap::Args)]
+struct PlanArgs {
+    #[arg(long, default_value_t = PlanSettings::default().samples)]
+    samples: usize,
+    #[arg(long, default_value_t = PlanSettings::default().iterations)]
+    iterations: usize,
+    #[arg(long, default_value_t = PlanSettings::default().horizon)]
+    horizon: usize,
+    #[arg(long, default_value_t = PlanSettings::default().elites)]
+    elites: usize,
+    #[arg(long, default_value_t = PlanSettings::default().noise)]
+    noise: f64,
+    #[arg(long, default_value_t = PlanSettings::default().min_noise)]
+    min_noise: f64,
+    #[arg(long, default_value_t = PlanSettings::default().temperature)]
+    temperature: f64,
+    #[arg(long, default_value_t = PlanSettings::default().replan)]
+    replan: usize,
+    #[arg(long, default_value_t = PlanSettings::default().stride)]
+    stride: usize,
+}
+
+impl PlanArgs {
+    fn settings(&self, seed: u64) -> PlanSettings {
+        PlanSettings {
+            samples: self.samples,
+            iterations: self.iterations,
+            horizon: self.horizon,
+            elites: self.elites,
+            noise: self.noise,
+            min_noise: self.min_noise,
+            temperature: self.temperature,
+            replan: self.replan,
+            stride: self.stride,
+            seed,
+        }
+    }
+}
+
 /// Every failure is one line on stderr naming the problem (clap's usage text and anyhow's chain
 /// of causes folded into it) and exit status 1; `--help` and `--version` print as usual.
 fn main() -> ExitCode {
@@ -119,7 +188,7 @@ fn main() -> ExitCode {
         Err(e) if !e.use_stderr() => e.exit(),
         Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
             eprintln!(
-                "error: dpwm needs a subcommand: collect, data, train, eval, episode, report or repro (see dpwm --help)"
+                "error: dpwm needs a subcommand: collect, data, train, eval, plan, episode, report or repro (see dpwm --help)"
             );
             return ExitCode::FAILURE;
         }
@@ -139,6 +208,9 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// Largest `--seed` of `dpwm plan`: episode seeds `seed · 10^6 + i` fit the simulators' 32 bits.
+const MAX_SEED: u64 = (u32::MAX as u64 - 1_000_000) / 1_000_000;
 
 /// Longest re-anchoring period `dpwm episode` takes.
 const MAX_ANCHOR: usize = 128;
@@ -301,6 +373,59 @@ state std  {:?}",
             }
         }
         Command::Repro { out } => repro::run(&out)?,
+        Command::Reward { data, split } => {
+            let d = Dataset::load(&data)?;
+            let episodes = match split.as_str() {
+                "train" => &d.train,
+                "eval" => &d.eval,
+                other => bail!("--split: '{other}' is not train or eval"),
+            };
+            let e = dpwm_trainer::reward_check::check(&d, episodes)?;
+            println!(
+                "{} ({split}, {} steps): |r(s) - r| mean {:.2e}, max {:.2e}; episode return error at most {:.2e} (returns up to {:.1})",
+                e.task, e.steps, e.mean_abs, e.max_abs, e.max_return_error, e.max_return
+            );
+        }
+        Command::Plan {
+            weights,
+            task,
+            episodes,
+            seed,
+            out,
+            max_steps,
+            settings,
+        } => {
+            if !(1..=100_000).contains(&episodes) {
+                bail!("--episodes: {episodes} is outside 1..=100000");
+            }
+            if seed > MAX_SEED {
+                bail!(
+                    "--seed: {seed} is outside 0..={MAX_SEED} (episode seeds SEED·10^6 + i are 32-bit)"
+                );
+            }
+            let model = Model::load(&weights, &Device::flex())?;
+            let request = dpwm_trainer::plan::Request {
+                weights: &weights,
+                task: &task,
+                episodes,
+                seed,
+                out: &out,
+                settings: settings.settings(seed),
+                max_steps,
+            };
+            let run = dpwm_trainer::plan::run(&model, &request)?;
+            for e in &run.episodes {
+                println!("seed {}: return {:.1} in {} steps", e.seed, e.ret, e.steps);
+            }
+            println!(
+                "mean return {:.1} ± {:.1} over {} episodes; {:.1} decisions/s; {}/plan.json",
+                run.mean_return,
+                run.sd_return,
+                run.episodes.len(),
+                run.decisions_per_s,
+                out.display()
+            );
+        }
     }
     Ok(())
 }

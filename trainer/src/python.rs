@@ -8,12 +8,13 @@ use std::process::Command;
 use anyhow::Context;
 
 /// The `collect` package, file by file.
-const COLLECT: [(&str, &str); 6] = [
+const COLLECT: [(&str, &str); 7] = [
     ("__init__.py", include_str!("../collect/__init__.py")),
     ("__main__.py", include_str!("../collect/__main__.py")),
     ("common.py", include_str!("../collect/common.py")),
     ("dmc.py", include_str!("../collect/dmc.py")),
     ("pong.py", include_str!("../collect/pong.py")),
+    ("serve.py", include_str!("../collect/serve.py")),
     (
         "requirements.txt",
         include_str!("../collect/requirements.txt"),

@@ -234,7 +234,17 @@ pub fn train(
         anyhow::bail!("train.change_weight weighs changed pixels: it needs frames, not states");
     }
     let device = device.clone().autodiff();
-    let normalizer = data.normalizer()?;
+    let normalizer = match (&t.init, t.init_normalizer) {
+        (Some(path), true) => {
+            let init = Model::load(path, &Device::flex())
+                .with_context(|| format!("train.init {}", path.display()))?;
+            init.meta.normalizer
+        }
+        (None, true) => {
+            anyhow::bail!("train.init_normalizer keeps train.init's normalization: set train.init")
+        }
+        (_, false) => data.normalizer()?,
+    };
     let provenance = Provenance {
         dataset_hash: data.hash.clone(),
         k_max: t.k_max,

@@ -157,6 +157,26 @@ impl WorldModel for Dpwm {
     }
 
     /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.
+    fn predict_horizons(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+    ) -> Tensor<2> {
+        let p = horizons.len();
+        let all: Vec<usize> = (0..actions.batch_size())
+            .flat_map(|_| horizons.iter().copied())
+            .collect();
+        match self.causal() {
+            true => self.predict_from(
+                repeat_rows(self.encode(obs), p),
+                self.action_encoder.prefix_codes(actions, &all),
+            ),
+            false => self.rollout(repeat_rows(obs, p), &actions.prefixes_of(&all)),
+        }
+    }
+
+    /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.
     fn horizons_loss(
         &self,
         obs: Tensor<2>,

@@ -208,6 +208,44 @@ impl Model {
         self.outputs(pred)
     }
 
+    /// For one observation and `B` action sequences of equal length `T`, the predictions after
+    /// `horizons` steps of each (every one in `1..=T`), `B × P` back to back, sequence by
+    /// sequence: the candidates' predicted trajectories a planner scores
+    /// ([`crate::planner::Planner`]).
+    pub fn predict_horizons(
+        &self,
+        obs: &[f32],
+        actions: &[&[f32]],
+        horizons: &[usize],
+    ) -> Result<Vec<f32>> {
+        let batch = self.actions(actions, false)?;
+        let t = batch.steps();
+        if let Some(b) = batch.lengths.iter().position(|&k| k != t) {
+            return Err(Error::Shape {
+                what: format!("action sequence {b}"),
+                expected: format!("{t} steps, as long as the others"),
+                got: batch.lengths[b].to_string(),
+            });
+        }
+        match horizons.iter().find(|&&h| h == 0 || h > t) {
+            Some(&k) => return Err(Error::Horizon { k, max: t }),
+            None if horizons.is_empty() => return Err(Error::Horizon { k: 0, max: t }),
+            None => {}
+        }
+        let queries = actions.len() * horizons.len();
+        check_work(
+            "predictions (sequences × horizons)",
+            queries,
+            MAX_CALL_QUERIES,
+        )?;
+        check_len("observations", obs.len(), self.obs_len())?;
+        let obs = self.observations(obs, 1)?.repeat_dim(0, actions.len());
+        let pred = with_numerics(self.numerics, || {
+            self.network.predict_horizons(obs, &batch, horizons)
+        });
+        self.outputs(pred)
+    }
+
     fn inputs(&self, obs: &[f32], actions: &[&[f32]]) -> Result<(Tensor<2>, ActionBatch)> {
         let batch = self.actions(actions, false)?;
         check_len("observations", obs.len(), actions.len() * self.obs_len())?;

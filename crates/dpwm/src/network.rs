@@ -83,6 +83,14 @@ impl WorldModel for Network {
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.inner().rollout_encoded(s, actions)
     }
+    fn predict_horizons(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+    ) -> Tensor<2> {
+        self.inner().predict_horizons(obs, actions, horizons)
+    }
     fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Target) -> Tensor<1> {
         self.inner().endpoint_loss(obs, actions, target)
     }

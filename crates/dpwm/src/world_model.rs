@@ -23,6 +23,22 @@ pub trait WorldModel {
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.rollout(s, actions)
     }
+    /// Predictions at the same `P = horizons.len()` horizons of every sample (each within its
+    /// length): row `b · P + p` is sample `b`'s prediction `horizons[p]` steps on, what a
+    /// planner scores. By default one rollout per prefix; the step-wise models read one
+    /// trajectory, and DPWM with a causal φ encodes every prefix in one pass.
+    fn predict_horizons(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+    ) -> Tensor<2> {
+        let p = horizons.len();
+        let all: Vec<usize> = (0..actions.batch_size())
+            .flat_map(|_| horizons.iter().copied())
+            .collect();
+        self.rollout(repeat_rows(obs, p), &actions.prefixes_of(&all))
+    }
     /// The endpoint objective (Eq. `eq:k_step_loss`) of these samples, summed:
     /// `Σ_b ‖forward(o_b, a_b) − o_{b,t+K_b}‖²` in normalized space, `[1]` ([`Target::loss`]).
     /// The trainer divides the sum over a batch's parts by the batch's values (or weights).
@@ -69,6 +85,18 @@ impl From<Tensor<2>> for Target {
             weight: None,
         }
     }
+}
+
+/// From a trajectory `[B, T, D]` (the state after step `t` at index `t − 1`), the states after
+/// `horizons` steps of every sample: `[B · P, D]`, row `b · P + p` after `horizons[p]` steps.
+pub fn trajectory_at(trajectory: Tensor<3>, horizons: &[usize]) -> Tensor<2> {
+    let [b, _, d] = trajectory.dims();
+    let idx: Vec<i64> = horizons.iter().map(|&h| h as i64 - 1).collect();
+    let idx = burn::tensor::Tensor::<1, burn::tensor::Int>::from_data(
+        burn::tensor::TensorData::new(idx, [horizons.len()]),
+        &trajectory.device(),
+    );
+    trajectory.select(1, idx).reshape([b * horizons.len(), d])
 }
 
 /// [`WorldModel::horizons_loss`] with one prediction per prefix.

@@ -21,7 +21,7 @@ use crate::config::AdmConfig;
 use crate::fused;
 use crate::input::ActionBatch;
 use crate::rng::Rng;
-use crate::world_model::WorldModel;
+use crate::world_model::{WorldModel, trajectory_at};
 
 /// How the rollout picks its backtracking length (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -148,5 +148,15 @@ impl WorldModel for Adm {
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         self.trajectory(obs, &prefix_steps(actions), Backtrack::Longest)
             .squeeze_dim::<2>(0)
+    }
+
+    /// One backtracking rollout, read at `horizons`.
+    fn predict_horizons(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+    ) -> Tensor<2> {
+        trajectory_at(self.trajectory(obs, actions, Backtrack::Longest), horizons)
     }
 }

@@ -6,7 +6,7 @@ use burn::tensor::{Int, Tensor, TensorData};
 
 use crate::config::ActionSpace;
 use crate::input::ActionBatch;
-use crate::world_model::WorldModel;
+use crate::world_model::{WorldModel, trajectory_at};
 
 /// From a trajectory `[B, T, D]` (state after step `t` at index `t`), each sample's state after
 /// its own `lengths[b]` steps: `[B, D]`.
@@ -102,5 +102,15 @@ impl<M: Stepwise> WorldModel for M {
 
     fn prefixes(&self, obs: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
         trajectory(self, obs, &prefix_steps(actions)).squeeze_dim::<2>(0)
+    }
+
+    /// One rollout, read at `horizons`.
+    fn predict_horizons(
+        &self,
+        obs: Tensor<2>,
+        actions: &ActionBatch,
+        horizons: &[usize],
+    ) -> Tensor<2> {
+        trajectory_at(trajectory(self, obs, actions), horizons)
     }
 }

@@ -1,0 +1,260 @@
+//! Model-predictive control over any world model: MPPI (Williams et al., 2017) in the elite form
+//! of TD-MPC2 (Hansen et al., 2024), warm-started from the shifted previous plan.
+//!
+//! Each decision, from the current state `s_t` and a Gaussian over plans `N(μ, σ²)` of
+//! `horizon` actions: `iterations` times, draw `samples` plans (the first is `μ` itself), predict
+//! each one's states at every `stride`-th step with the model ([`Model::predict_horizons`]),
+//! score it by the task's reward on them, `R = Σ_p (h_p − h_{p−1}) r(ŝ_{t+h_p})` ([`Reward`]), keep the
+//! `elites` best and refit `μ, σ` to them weighted by `exp((R − max R) / (temperature · sd R))`.
+//! The first `replan` actions of `μ` are executed; `μ` shifted by as many steps (its last action
+//! repeated) starts the next decision.
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{ActionSpace, ObsSpace};
+use crate::error::{Error, Result};
+use crate::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_HORIZON, Model};
+use crate::reward::Reward;
+use crate::rng::Rng;
+
+/// The planner's settings; every model is planned over with the same ones.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlanSettings {
+    /// Plans drawn per iteration.
+    pub samples: usize,
+    /// Refits of the plan distribution per decision.
+    pub iterations: usize,
+    /// Actions per plan.
+    pub horizon: usize,
+    /// Plans the distribution is refitted to.
+    pub elites: usize,
+    /// `σ` at the start of each decision (actions lie in `[−1, 1]`).
+    pub noise: f64,
+    /// Smallest `σ` a refit may give.
+    pub min_noise: f64,
+    /// Softness of the elites' weights, in units of their returns' standard deviation.
+    pub temperature: f64,
+    /// Actions executed per decision.
+    pub replan: usize,
+    /// The reward is read every `stride` steps of a plan (and at its end).
+    pub stride: usize,
+    pub seed: u64,
+}
+
+impl Default for PlanSettings {
+    fn default() -> Self {
+        Self {
+            samples: 128,
+            iterations: 3,
+            horizon: 30,
+            elites: 16,
+            noise: 0.5,
+            min_noise: 0.05,
+            temperature: 0.5,
+            replan: 1,
+            stride: 1,
+            seed: 0,
+        }
+    }
+}
+
+impl PlanSettings {
+    /// Refuses settings no planner can run with, naming the setting.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |msg: String| Err(Error::Config(format!("planner: {msg}")));
+        let within = |name: &str, v: usize, lo: usize, hi: usize| match (lo..=hi).contains(&v) {
+            true => Ok(()),
+            false => bad(format!("{name} = {v} is outside {lo}..={hi}")),
+        };
+        within("samples", self.samples, 2, MAX_CALL_QUERIES)?;
+        within("iterations", self.iterations, 1, 100)?;
+        within("horizon", self.horizon, 1, MAX_HORIZON)?;
+        within("elites", self.elites, 1, self.samples)?;
+        within("replan", self.replan, 1, self.horizon)?;
+        within("stride", self.stride, 1, self.horizon)?;
+        if !(self.noise.is_finite() && self.noise > 0.0 && self.noise <= 2.0) {
+            return bad(format!("noise = {} is outside (0, 2]", self.noise));
+        }
+        if !(self.min_noise.is_finite() && self.min_noise >= 0.0 && self.min_noise <= self.noise) {
+            return bad(format!(
+                "min_noise = {} is outside [0, noise = {}]",
+                self.min_noise, self.noise
+            ));
+        }
+        if !(self.temperature.is_finite() && self.temperature > 0.0) {
+            return bad(format!(
+                "temperature = {} is not positive",
+                self.temperature
+            ));
+        }
+        Ok(())
+    }
+
+    /// The steps whose predicted state is scored: every `stride`-th, and the last.
+    pub fn horizons(&self) -> Vec<usize> {
+        let mut h: Vec<usize> = (self.stride..=self.horizon).step_by(self.stride).collect();
+        if h.last() != Some(&self.horizon) {
+            h.push(self.horizon);
+        }
+        h
+    }
+}
+
+/// What one decision chose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decision {
+    /// The `replan` actions to execute, `replan × A` values.
+    pub actions: Vec<f32>,
+    /// The plan `μ` after the last refit, `horizon × A`.
+    pub plan: Vec<f32>,
+    /// The predicted return of `μ`'s best-scored draw, `R` of the module docs.
+    pub predicted_return: f32,
+    /// Sequences the model predicted (`samples × iterations`).
+    pub evaluations: usize,
+}
+
+/// MPPI over one model, for one episode at a time ([`Planner::reset`] between episodes).
+#[derive(Clone, Debug)]
+pub struct Planner {
+    settings: PlanSettings,
+    reward: Reward,
+    action_dim: usize,
+    mean: Vec<f32>,
+    rng: Rng,
+}
+
+impl Planner {
+    /// A planner for `model` (a state model of a task with a [`Reward`], continuous actions).
+    pub fn new(model: &Model, settings: PlanSettings) -> Result<Self> {
+        settings.validate()?;
+        let reward = Reward::for_env(&model.meta.env)?;
+        let config = model.config();
+        let action_dim = match (config.obs(), config.actions()) {
+            (ObsSpace::State { dim }, ActionSpace::Continuous { dim: a })
+                if dim == reward.state_len() && config.frames() == 1 =>
+            {
+                a
+            }
+            (obs, actions) => {
+                return Err(Error::Config(format!(
+                    "planner: {} needs a state model of {} values with continuous actions; this model has {obs:?} and {actions:?}",
+                    reward.env(),
+                    reward.state_len()
+                )));
+            }
+        };
+        Ok(Self {
+            mean: vec![0.0; settings.horizon * action_dim],
+            rng: Rng::new(settings.seed),
+            settings,
+            reward,
+            action_dim,
+        })
+    }
+
+    pub fn settings(&self) -> &PlanSettings {
+        &self.settings
+    }
+
+    pub fn reward(&self) -> Reward {
+        self.reward
+    }
+
+    /// A new episode: the plan back to zeros, the random stream back to its seed.
+    pub fn reset(&mut self) {
+        self.mean.fill(0.0);
+        self.rng = Rng::new(self.settings.seed);
+    }
+
+    /// Chooses the next `replan` actions from the raw state `obs`.
+    pub fn decide(&mut self, model: &Model, obs: &[f32]) -> Result<Decision> {
+        let s = self.settings.clone();
+        let n = self.mean.len();
+        let mut std = vec![s.noise as f32; n];
+        let mut best = f32::NEG_INFINITY;
+        for _ in 0..s.iterations {
+            let plans = self.draw(&std);
+            let returns = self.returns(model, obs, &plans)?;
+            let mut order: Vec<usize> = (0..s.samples).collect();
+            order.sort_by(|&a, &b| returns[b].total_cmp(&returns[a]).then(a.cmp(&b)));
+            let elites = &order[..s.elites];
+            best = returns[elites[0]];
+            let values: Vec<f64> = elites.iter().map(|&i| returns[i] as f64).collect();
+            let spread = sd(&values).max(1e-6);
+            let w: Vec<f64> = (values.iter())
+                .map(|v| ((v - values[0]) / (s.temperature * spread)).exp())
+                .collect();
+            let total: f64 = w.iter().sum();
+            for j in 0..n {
+                let at = |e: usize| plans[elites[e]][j] as f64;
+                let m = (0..elites.len()).map(|e| w[e] * at(e)).sum::<f64>() / total;
+                let v = (0..elites.len())
+                    .map(|e| w[e] * (at(e) - m).powi(2))
+                    .sum::<f64>();
+                self.mean[j] = m as f32;
+                std[j] = ((v / total).sqrt() as f32).clamp(s.min_noise as f32, s.noise as f32);
+            }
+        }
+        let (a, k) = (self.action_dim, s.replan);
+        let decision = Decision {
+            actions: self.mean[..k * a].to_vec(),
+            plan: self.mean.clone(),
+            predicted_return: best,
+            evaluations: s.samples * s.iterations,
+        };
+        let last = self.mean[n - a..].to_vec();
+        self.mean.rotate_left(k * a);
+        for step in self.mean[n - k * a..].chunks_mut(a) {
+            step.copy_from_slice(&last);
+        }
+        Ok(decision)
+    }
+
+    /// `samples` plans: `μ` itself, then `μ + σ ε` clipped to `[−1, 1]`.
+    fn draw(&mut self, std: &[f32]) -> Vec<Vec<f32>> {
+        let mut plans = vec![self.mean.clone()];
+        for _ in 1..self.settings.samples {
+            let plan = (self.mean.iter().zip(std))
+                .map(|(m, s)| (m + s * self.rng.normal() as f32).clamp(-1.0, 1.0))
+                .collect();
+            plans.push(plan);
+        }
+        plans
+    }
+
+    /// `R` of each plan, the model's predictions asked for in as few calls as its limits allow.
+    fn returns(&self, model: &Model, obs: &[f32], plans: &[Vec<f32>]) -> Result<Vec<f32>> {
+        let horizons = self.settings.horizons();
+        let per_call = (MAX_CALL_STEPS / self.settings.horizon)
+            .min(MAX_CALL_QUERIES / horizons.len())
+            .max(1);
+        let d = self.reward.state_len();
+        // Each scored state stands for the steps since the one before it.
+        let weight: Vec<f32> = (horizons.iter().scan(0, |prev, &h| {
+            let w = h - *prev;
+            *prev = h;
+            Some(w as f32)
+        }))
+        .collect();
+        let mut returns = Vec::with_capacity(plans.len());
+        for chunk in plans.chunks(per_call) {
+            let seqs: Vec<&[f32]> = chunk.iter().map(|p| p.as_slice()).collect();
+            let pred = model.predict_horizons(obs, &seqs, &horizons)?;
+            for states in pred.chunks(horizons.len() * d) {
+                let r = states
+                    .chunks(d)
+                    .zip(&weight)
+                    .map(|(s, w)| w * self.reward.of(s));
+                returns.push(r.sum());
+            }
+        }
+        Ok(returns)
+    }
+}
+
+/// The standard deviation of `v`.
+fn sd(v: &[f64]) -> f64 {
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+}

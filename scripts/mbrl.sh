@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Model-based RL rounds on a DMC task (docs/planning.md): a few random episodes, then rounds of
+# plan → collect → retrain (warm start) with `dpwm plan` in the real simulator.
+#
+#   bash scripts/mbrl.sh                       # DPWM (cpu recipe) on cheetah-run, into runs/mbrl/
+#   KIND=one_step bash scripts/mbrl.sh         # the same rounds over the one-step model (or adm3)
+#
+# Settings (environment): TASK, KIND (dpwm | one_step | adm3), SEED, RANDOM_EPISODES, ROUNDS,
+# PER_ROUND (episodes planned per round), STEPS0 / STEPS (training steps of round 0 / later
+# rounds, in DPWM's batches of 16; the baselines get the same wall-clock, as in the DMC study),
+# PLAN_ARGS (planner flags of `dpwm plan`), OUT. Environment steps used after round r:
+# 1000 · (RANDOM_EPISODES + r · PER_ROUND).
+#
+# Resumable and kill-safe: a finished step is skipped (its output exists), training resumes at
+# its checkpoint and planning at its last finished episode.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+TASK=${TASK:-cheetah-run}
+KIND=${KIND:-dpwm}
+SEED=${SEED:-0}
+RANDOM_EPISODES=${RANDOM_EPISODES:-20}
+ROUNDS=${ROUNDS:-16}
+PER_ROUND=${PER_ROUND:-5}
+STEPS0=${STEPS0:-1800}
+STEPS=${STEPS:-600}
+PLAN_ARGS=${PLAN_ARGS:-}
+OUT=${OUT:-runs/mbrl/$TASK/$KIND-s$SEED}
+DPWM=${DPWM:-target/release/dpwm}
+
+[ -x "$DPWM" ] || cargo build --release -q --bin dpwm
+mkdir -p "$OUT"
+
+# One run's training config: the kind's model and batch, `steps` scaled to the kind's speed
+# (the DMC study's 5-minute budgets: DPWM 1800 × 16, one-step 24000 × 256, ADM_{K=3} 6000 × 256).
+config() { # round data steps init
+  local round=$1 data=$2 steps=$3 init=${4:-}
+  local model batch extra
+  case "$KIND" in
+    dpwm) model='kind = "dpwm"
+preset = "cpu-recipe"'
+      batch=16 extra='k_max = 100
+horizon = "mix"
+prefix_targets = 8' ;;
+    one_step) model='kind = "one_step"
+preset = "cpu-small"'
+      batch=256 steps=$((steps * 40 / 3)) extra='k_max = 1' ;;
+    adm3) model='kind = "adm"
+preset = "cpu-small"'
+      batch=256 steps=$((steps * 10 / 3)) extra='k_max = 3' ;;
+    *) echo "mbrl: unknown KIND '$KIND' (dpwm, one_step, adm3)" >&2; exit 1 ;;
+  esac
+  cat <<TOML
+name = "mbrl-$KIND-r$round"
+data = "$data"
+
+[model]
+$model
+
+[train]
+steps = $steps
+batch = $batch
+lr = 1e-3
+$extra
+seed = $((SEED * 1000 + round))
+checkpoint_every = $(( (steps + 3) / 4 ))
+${init:+init = \"$init\"
+init_normalizer = true}
+
+[eval]
+horizons = [1, 16, 50]
+curve = [1, 4, 16, 30, 50]
+windows = 64
+TOML
+}
+
+train() { # round data steps init
+  local dir=$OUT/r$1/model
+  [ -f "$dir/eval.json" ] && return
+  mkdir -p "$dir"
+  config "$@" > "$OUT/r$1/train.toml"
+  "$DPWM" train --config "$OUT/r$1/train.toml" --out "$dir" --resume > "$OUT/r$1/train.log" 2>&1
+}
+
+# Round 0: random episodes (seeds SEED·10^6 + i) and a model trained on them alone.
+[ -f "$OUT/random/meta.json" ] ||
+  "$DPWM" collect dmc --task "$TASK" --policy random --episodes "$RANDOM_EPISODES" --eval-episodes 4 \
+    --seed "$SEED" --out "$OUT/random" > /dev/null
+train 0 "$OUT/random" "$STEPS0"
+sources=("$OUT/random")
+for r in $(seq 1 "$ROUNDS"); do
+  prev=$OUT/r$((r - 1))/model/model.safetensors
+  # Planning seeds 1000 + 100·SEED + r: never the random data's, nor the reports' (777).
+  # shellcheck disable=SC2086
+  "$DPWM" plan --weights "$prev" --task "$TASK" --episodes "$PER_ROUND" --seed $((1000 + 100 * SEED + r)) \
+    --out "$OUT/r$r/plan" $PLAN_ARGS | tail -1
+  sources+=("$OUT/r$r/plan")
+  [ -f "$OUT/r$r/data/meta.json" ] || "$DPWM" collect merge "${sources[@]}" --out "$OUT/r$r/data" > /dev/null
+  train "$r" "$OUT/r$r/data" "$STEPS" "$prev"
+  echo "round $r: $((1000 * (RANDOM_EPISODES + r * PER_ROUND))) environment steps; $(tail -1 "$OUT/r$r/train.log")"
+done
