@@ -20,13 +20,15 @@ TASK=${TASK:-cheetah-run}
 KIND=${KIND:-dpwm}
 SEED=${SEED:-0}
 RANDOM_EPISODES=${RANDOM_EPISODES:-20}
-ROUNDS=${ROUNDS:-16}
-PER_ROUND=${PER_ROUND:-5}
+ROUNDS=${ROUNDS:-8}
+PER_ROUND=${PER_ROUND:-10}
 STEPS0=${STEPS0:-1800}
-STEPS=${STEPS:-600}
+STEPS=${STEPS:-900}
 PLAN_ARGS=${PLAN_ARGS:-}
 OUT=${OUT:-runs/mbrl/$TASK/$KIND-s$SEED}
 DPWM=${DPWM:-target/release/dpwm}
+# One thread per run: two runs share the 2 cores.
+export RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-1}
 
 [ -x "$DPWM" ] || cargo build --release -q --bin dpwm
 mkdir -p "$OUT"
@@ -39,7 +41,7 @@ config() { # round data steps init
   case "$KIND" in
     dpwm) model='kind = "dpwm"
 preset = "cpu-recipe"'
-      batch=16 extra='k_max = 100
+      batch=16 extra='k_max = 50
 horizon = "mix"
 prefix_targets = 8' ;;
     one_step) model='kind = "one_step"
@@ -87,14 +89,15 @@ train() { # round data steps init
   "$DPWM" collect dmc --task "$TASK" --policy random --episodes "$RANDOM_EPISODES" --eval-episodes 4 \
     --seed "$SEED" --out "$OUT/random" > /dev/null
 train 0 "$OUT/random" "$STEPS0"
-sources=("$OUT/random")
+# Absolute: the collectors run in their own directory.
+sources=("$(realpath "$OUT/random")")
 for r in $(seq 1 "$ROUNDS"); do
   prev=$OUT/r$((r - 1))/model/model.safetensors
   # Planning seeds 1000 + 100·SEED + r: never the random data's, nor the reports' (777).
   # shellcheck disable=SC2086
   "$DPWM" plan --weights "$prev" --task "$TASK" --episodes "$PER_ROUND" --seed $((1000 + 100 * SEED + r)) \
     --out "$OUT/r$r/plan" $PLAN_ARGS | tail -1
-  sources+=("$OUT/r$r/plan")
+  sources+=("$(realpath "$OUT/r$r/plan")")
   [ -f "$OUT/r$r/data/meta.json" ] || "$DPWM" collect merge "${sources[@]}" --out "$OUT/r$r/data" > /dev/null
   train "$r" "$OUT/r$r/data" "$STEPS" "$prev"
   echo "round $r: $((1000 * (RANDOM_EPISODES + r * PER_ROUND))) environment steps; $(tail -1 "$OUT/r$r/train.log")"

@@ -241,11 +241,14 @@ impl Env {
         python::check()?;
         let out: PathBuf = std::path::absolute(out)?;
         let mut cmd = python::collect_command(&["serve", "--task", task], &out)?;
-        let mut child = cmd
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .spawn()
-            .context("cannot start the simulator (python -m collect serve)")?;
+        // One thread for the simulator's numpy: the planner has the core.
+        let mut child = (cmd
+            .env("OPENBLAS_NUM_THREADS", "1")
+            .env("OMP_NUM_THREADS", "1"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .context("cannot start the simulator (python -m collect serve)")?;
         let stdin = child.stdin.take().context("no pipe to the simulator")?;
         let stdout = BufReader::new(child.stdout.take().context("no pipe from the simulator")?);
         Ok(Self {

@@ -45,15 +45,15 @@ pub struct PlanSettings {
 impl Default for PlanSettings {
     fn default() -> Self {
         Self {
-            samples: 128,
-            iterations: 3,
-            horizon: 30,
-            elites: 16,
+            samples: 64,
+            iterations: 2,
+            horizon: 15,
+            elites: 8,
             noise: 0.5,
             min_noise: 0.05,
             temperature: 0.5,
             replan: 1,
-            stride: 1,
+            stride: 3,
             seed: 0,
         }
     }

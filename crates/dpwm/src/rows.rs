@@ -74,8 +74,10 @@ impl Rows {
 }
 
 /// `Σ_i w(k, i) · token_i` for each of the `P = horizons.len() / B` prefix lengths `k` of each
-/// sample, its steps `i` the rows `rows` gives it among `tokens: [R, D]`: `[B · P, D]`, one
-/// product with a `[B · P, R]` matrix of the weights.
+/// sample, its steps `i` the rows `rows` gives it among `tokens: [R, D]`: `[B · P, D]`. Where
+/// every sample holds `L = R / B` rows of its own (equal lengths, or the padded layout), one
+/// `[P, L]·[L, D]` product per sample; otherwise one product with a `[B · P, R]` matrix of the
+/// weights. Both add each output's terms in order of its rows (the other samples' zeros aside).
 pub(crate) fn pool(
     tokens: Tensor<2>,
     rows: &Rows,
@@ -84,13 +86,26 @@ pub(crate) fn pool(
 ) -> Tensor<2> {
     let (b, r) = (rows.starts.len(), rows.count());
     let p = horizons.len() / b;
-    let mut m = vec![0.0f32; b * p * r];
-    for (n, (&k, line)) in horizons.iter().zip(m.chunks_exact_mut(r)).enumerate() {
-        let start = rows.starts[n / p];
+    let l = r / b;
+    let blocks = r % b == 0 && (rows.starts.iter().enumerate()).all(|(i, &s)| s == i * l);
+    let width = if blocks { l } else { r };
+    let mut m = vec![0.0f32; b * p * width];
+    for (n, (&k, line)) in horizons.iter().zip(m.chunks_exact_mut(width)).enumerate() {
+        let start = if blocks { 0 } else { rows.starts[n / p] };
         for (i, v) in line[start..][..k].iter_mut().enumerate() {
             *v = w(k, i);
         }
     }
-    let m = Tensor::<2>::from_data(TensorData::new(m, [b * p, r]), &tokens.device());
-    fused::matmul(m, tokens)
+    let device = tokens.device();
+    match blocks {
+        true => {
+            let d = tokens.dims()[1];
+            let m = Tensor::<3>::from_data(TensorData::new(m, [b, p, l]), &device);
+            fused::matmul(m, tokens.reshape([b, l, d])).reshape([b * p, d])
+        }
+        false => fused::matmul(
+            Tensor::from_data(TensorData::new(m, [b * p, r]), &device),
+            tokens,
+        ),
+    }
 }
