@@ -6,6 +6,7 @@
 #   KIND=one_step bash scripts/mbrl.sh         # the same rounds over the one-step model (or adm3)
 #
 # Settings (environment): TASK, KIND (dpwm | one_step | adm3), SEED, RANDOM_EPISODES, ROUNDS,
+# KMAX (DPWM's largest training horizon; default 16, about the planner's horizon),
 # PER_ROUND (episodes planned per round), STEPS0 / STEPS (training steps of round 0 / later
 # rounds, in DPWM's batches of 16; the baselines get the same wall-clock, as in the DMC study),
 # PLAN_ARGS (planner flags of `dpwm plan`), OUT. Environment steps used after round r:
@@ -24,6 +25,7 @@ ROUNDS=${ROUNDS:-8}
 PER_ROUND=${PER_ROUND:-10}
 STEPS0=${STEPS0:-1800}
 STEPS=${STEPS:-900}
+KMAX=${KMAX:-16}
 PLAN_ARGS=${PLAN_ARGS:-}
 OUT=${OUT:-runs/mbrl/$TASK/$KIND-s$SEED}
 DPWM=${DPWM:-target/release/dpwm}
@@ -41,9 +43,9 @@ config() { # round data steps init
   case "$KIND" in
     dpwm) model='kind = "dpwm"
 preset = "cpu-recipe"'
-      batch=16 extra='k_max = 50
-horizon = "mix"
-prefix_targets = 8' ;;
+      batch=16 extra="k_max = $KMAX
+horizon = \"mix\"
+prefix_targets = 8" ;;
     one_step) model='kind = "one_step"
 preset = "cpu-small"'
       batch=256 steps=$((steps * 40 / 3)) extra='k_max = 1' ;;

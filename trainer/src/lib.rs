@@ -10,6 +10,7 @@ pub mod memory;
 pub mod object_scores;
 pub mod optim;
 pub mod plan;
+pub mod plan_report;
 pub mod python;
 pub mod report;
 pub mod repro;

@@ -113,6 +113,22 @@ enum Command {
         #[command(flatten)]
         settings: PlanArgs,
     },
+    /// The model-based RL rounds (scripts/mbrl.sh) as one table and one plot, with other
+    /// `dpwm plan` runs and references beside them.
+    PlanReport {
+        /// Run directories of scripts/mbrl.sh.
+        #[arg(long, num_args = 1.., required = true)]
+        runs: Vec<PathBuf>,
+        /// NAME=DIR: a `dpwm plan` output directory, a row of its own.
+        #[arg(long, num_args = 0..)]
+        eval: Vec<String>,
+        /// NAME=RETURN: a dashed line of the plot (e.g. random actions, MPPI over the simulator).
+        #[arg(long, num_args = 0..)]
+        reference: Vec<String>,
+        /// Stem of STEM.md / STEM.png / STEM.svg.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// The planner's reward function on a dataset's true states against its recorded rewards.
     Reward {
         #[arg(long)]
@@ -373,6 +389,43 @@ state std  {:?}",
             }
         }
         Command::Repro { out } => repro::run(&out)?,
+        Command::PlanReport {
+            runs,
+            eval,
+            reference,
+            out,
+        } => {
+            let pair = |s: &String| -> Result<(String, String)> {
+                let (a, b) = s
+                    .split_once('=')
+                    .with_context(|| format!("'{s}' is not NAME=VALUE"))?;
+                Ok((a.to_string(), b.to_string()))
+            };
+            let evals: Vec<(String, PathBuf)> = (eval.iter().map(pair))
+                .map(|p| p.map(|(a, b)| (a, PathBuf::from(b))))
+                .collect::<Result<_>>()?;
+            let refs: Vec<(String, f64)> = (reference.iter().map(pair))
+                .map(|p| {
+                    let (a, b) = p?;
+                    Ok((
+                        a,
+                        b.parse::<f64>()
+                            .with_context(|| format!("--reference: '{b}' is not a number"))?,
+                    ))
+                })
+                .collect::<Result<_>>()?;
+            let rounds = (runs
+                .iter()
+                .map(|d| dpwm_trainer::plan_report::load_rounds(d)))
+            .collect::<Result<Vec<_>>>()?;
+            let md = dpwm_trainer::plan_report::table(&rounds, &evals)?;
+            if let Some(dir) = out.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            dpwm_trainer::checkpoint::write_atomic(&out.with_extension("md"), md.as_bytes())?;
+            dpwm_trainer::plan_report::plot(&rounds, &refs, &out)?;
+            println!("{md}\nplot: {}", out.with_extension("png").display());
+        }
         Command::Reward { data, split } => {
             let d = Dataset::load(&data)?;
             let episodes = match split.as_str() {

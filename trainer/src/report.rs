@@ -144,7 +144,7 @@ fn number(v: f64) -> String {
 
 /// Registers the labels' font with plotters, which keeps a `&'static` reference: the file is
 /// read once per process, not leaked once per plot.
-fn register_font() -> Result<()> {
+pub(crate) fn register_font() -> Result<()> {
     static FONT_BYTES: OnceLock<Vec<u8>> = OnceLock::new();
     let bytes = match FONT_BYTES.get() {
         Some(bytes) => bytes,
