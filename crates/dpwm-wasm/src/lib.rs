@@ -12,6 +12,9 @@ use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 mod js;
+mod planner;
+
+pub use planner::{Planner, task_reward};
 
 /// The compute backend: burn-flex (its convolutions are far faster than burn-ndarray's,
 /// docs/benchmarks.md).

@@ -7,7 +7,9 @@
 //! score it by the task's reward on them, `R = Σ_p (h_p − h_{p−1}) r(ŝ_{t+h_p})` ([`Reward`]), keep the
 //! `elites` best and refit `μ, σ` to them weighted by `exp((R − max R) / (temperature · sd R))`.
 //! The first `replan` actions of `μ` are executed; `μ` shifted by as many steps (its last action
-//! repeated) starts the next decision.
+//! repeated) starts the next decision. Its arithmetic is the same on every target (`libm`, not
+//! the platform's `exp` and `ln`): over a model in exact numerics, native and wasm builds choose
+//! the same actions bit for bit.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +19,8 @@ use crate::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_HORIZON, Model};
 use crate::reward::Reward;
 use crate::rng::Rng;
 
-/// The planner's settings; every model is planned over with the same ones.
+/// The planner's settings; every model is planned over with the same ones. (In JavaScript,
+/// `minNoise` names `min_noise`.)
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlanSettings {
@@ -32,6 +35,7 @@ pub struct PlanSettings {
     /// `σ` at the start of each decision (actions lie in `[−1, 1]`).
     pub noise: f64,
     /// Smallest `σ` a refit may give.
+    #[serde(alias = "minNoise")]
     pub min_noise: f64,
     /// Softness of the elites' weights, in units of their returns' standard deviation.
     pub temperature: f64,
@@ -183,7 +187,7 @@ impl Planner {
             let values: Vec<f64> = elites.iter().map(|&i| returns[i] as f64).collect();
             let spread = sd(&values).max(1e-6);
             let w: Vec<f64> = (values.iter())
-                .map(|v| ((v - values[0]) / (s.temperature * spread)).exp())
+                .map(|v| libm::exp((v - values[0]) / (s.temperature * spread)))
                 .collect();
             let total: f64 = w.iter().sum();
             for j in 0..n {
@@ -216,7 +220,7 @@ impl Planner {
         let mut plans = vec![self.mean.clone()];
         for _ in 1..self.settings.samples {
             let plan = (self.mean.iter().zip(std))
-                .map(|(m, s)| (m + s * self.rng.normal() as f32).clamp(-1.0, 1.0))
+                .map(|(m, s)| (m + s * normal(&mut self.rng) as f32).clamp(-1.0, 1.0))
                 .collect();
             plans.push(plan);
         }
@@ -251,6 +255,14 @@ impl Planner {
         }
         Ok(returns)
     }
+}
+
+/// A standard normal draw (Box–Muller) through `libm`, so that native and wasm builds draw the
+/// same plans (`std`'s `ln` and `cos` are the platform's).
+fn normal(rng: &mut Rng) -> f64 {
+    let u1 = 1.0 - rng.uniform();
+    let u2 = rng.uniform();
+    (-2.0 * libm::log(u1)).sqrt() * libm::cos(core::f64::consts::TAU * u2)
 }
 
 /// The standard deviation of `v`.

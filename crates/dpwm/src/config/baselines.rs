@@ -116,7 +116,8 @@ impl AdmConfig {
         width("hidden", self.hidden)?;
         depth("gru_layers", self.gru_layers, 1)?;
         depth("res_blocks", self.res_blocks, 0)?;
-        depth("m (backtracking length)", self.m, 1)?;
+        // The paper's long-horizon ADM has m = 100: any horizon a prediction takes is allowed.
+        within("m (backtracking length)", self.m, 1, crate::MAX_HORIZON)?;
         check_dropout(self.dropout)
     }
 }

@@ -2,7 +2,8 @@
 //! reward functions of cheetah-run, hopper-hop and walker-run (`suite/{cheetah,hopper,walker}.py`),
 //! computed from the raw state `[qpos, qvel]` through the bodies' planar kinematics ([`planar`]).
 //! On true states they give dm_control's rewards (docs/planning.md measures it on held-out
-//! episodes). humanoid-walk is not planar and has none.
+//! episodes). humanoid-walk is not planar and has none. The trigonometry is `libm`'s, the same on
+//! every target.
 
 mod bodies;
 pub mod planar;
@@ -78,7 +79,7 @@ impl Reward {
             Self::WalkerRun => {
                 let pose = Pose::new(bodies, joints, q);
                 let standing = gaussian(pose.origin[0][1], 1.2, 0.6, 0.1);
-                let upright = (1.0 + pose.angle[0].cos()) / 2.0;
+                let upright = (1.0 + libm::cos(pose.angle[0])) / 2.0;
                 (3.0 * standing + upright) / 4.0 * (5.0 * linear(speed, 8.0, 4.0, 0.5) + 1.0) / 6.0
             }
         };
@@ -98,6 +99,6 @@ fn linear(x: f64, lo: f64, margin: f64, at_margin: f64) -> f64 {
 fn gaussian(x: f64, lo: f64, margin: f64, at_margin: f64) -> f64 {
     match x >= lo {
         true => 1.0,
-        false => (-0.5 * ((lo - x) / margin).powi(2) * -2.0 * at_margin.ln()).exp(),
+        false => libm::exp(-0.5 * ((lo - x) / margin).powi(2) * -2.0 * libm::log(at_margin)),
     }
 }

@@ -32,7 +32,7 @@ pub struct Joint {
 
 /// `v` turned by `t` about `y`, in `(x, z)`.
 fn turn(t: f64, [x, z]: [f64; 2]) -> [f64; 2] {
-    let (s, c) = t.sin_cos();
+    let (s, c) = (libm::sin(t), libm::cos(t));
     [c * x + s * z, -s * x + c * z]
 }
 
