@@ -9,7 +9,8 @@
 # KMAX (DPWM's largest training horizon; default 16, about the planner's horizon),
 # PER_ROUND (episodes planned per round), STEPS0 / STEPS (training steps of round 0 / later
 # rounds, in DPWM's batches of 16; the baselines get the same wall-clock, as in the DMC study),
-# PLAN_ARGS (planner flags of `dpwm plan`), OUT. Environment steps used after round r:
+# PLAN_ARGS (planner flags of `dpwm plan`), JOBS (planners run at once, each on its own core;
+# PER_ROUND a multiple of it) from round JOBS_FROM on (one before it), OUT. Environment steps used after round r:
 # 1000 · (RANDOM_EPISODES + r · PER_ROUND).
 #
 # Resumable and kill-safe: a finished step is skipped (its output exists), training resumes at
@@ -26,6 +27,9 @@ PER_ROUND=${PER_ROUND:-10}
 STEPS0=${STEPS0:-1800}
 STEPS=${STEPS:-900}
 KMAX=${KMAX:-16}
+JOBS=${JOBS:-1}
+JOBS_FROM=${JOBS_FROM:-1}
+(( PER_ROUND % JOBS == 0 )) || { echo "mbrl: PER_ROUND ($PER_ROUND) must be a multiple of JOBS ($JOBS)" >&2; exit 1; }
 PLAN_ARGS=${PLAN_ARGS:-}
 OUT=${OUT:-runs/mbrl/$TASK/$KIND-s$SEED}
 DPWM=${DPWM:-target/release/dpwm}
@@ -95,11 +99,25 @@ train 0 "$OUT/random" "$STEPS0"
 sources=("$(realpath "$OUT/random")")
 for r in $(seq 1 "$ROUNDS"); do
   prev=$OUT/r$((r - 1))/model/model.safetensors
-  # Planning seeds 1000 + 100·SEED + r: never the random data's, nor the reports' (777).
-  # shellcheck disable=SC2086
-  "$DPWM" plan --weights "$prev" --task "$TASK" --episodes "$PER_ROUND" --seed $((1000 + 100 * SEED + r)) \
-    --out "$OUT/r$r/plan" $PLAN_ARGS | tail -1
-  sources+=("$(realpath "$OUT/r$r/plan")")
+  # The round's episodes over JOBS planners at once, job j into r$r/plan (j = 0) or r$r/plan-$j,
+  # with seeds 1000 · (j + 1) + 100 · SEED + r: never the random data's, nor the reports' (777).
+  dirs=() pids=()
+  mkdir -p "$OUT/r$r"
+  jobs=1
+  (( r < JOBS_FROM )) || jobs=$JOBS
+  for j in $(seq 0 $((jobs - 1))); do
+    dir=$OUT/r$r/plan
+    [ "$j" = 0 ] || dir=$OUT/r$r/plan-$j
+    # shellcheck disable=SC2086
+    "$DPWM" plan --weights "$prev" --task "$TASK" --episodes $((PER_ROUND / jobs)) \
+      --seed $((1000 * (j + 1) + 100 * SEED + r)) --out "$dir" $PLAN_ARGS > "$dir.log" 2>&1 &
+    dirs+=("$dir") pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid"; done # set -e: a failed planner stops the rounds
+  for dir in "${dirs[@]}"; do
+    tail -1 "$dir.log"
+    sources+=("$(realpath "$dir")")
+  done
   [ -f "$OUT/r$r/data/meta.json" ] || "$DPWM" collect merge "${sources[@]}" --out "$OUT/r$r/data" > /dev/null
   train "$r" "$OUT/r$r/data" "$STEPS" "$prev"
   echo "round $r: $((1000 * (RANDOM_EPISODES + r * PER_ROUND))) environment steps; $(tail -1 "$OUT/r$r/train.log")"

@@ -208,7 +208,8 @@ fn episode(
     })
 }
 
-fn summarize(run: &mut PlanRun) {
+/// The mean and spread of the returns, and the decision rate, over `run`'s episodes.
+pub fn summarize(run: &mut PlanRun) {
     let r: Vec<f64> = run.episodes.iter().map(|e| e.ret).collect();
     let n = r.len().max(1) as f64;
     run.mean_return = r.iter().sum::<f64>() / n;

@@ -36,6 +36,20 @@ fn train_steps(dir: &Path) -> Result<usize> {
     Ok(eps.iter().filter_map(|e| e["steps"].as_u64()).sum::<u64>() as usize)
 }
 
+/// A round's `plan.json`s (`rR/plan`, and `rR/plan-J` of its other planners) as one.
+fn read_round(round: &Path) -> Result<PlanRun> {
+    let mut run = read_plan(&round.join("plan"))?;
+    for j in 1.. {
+        let dir = round.join(format!("plan-{j}"));
+        if !dir.join("plan.json").exists() {
+            break;
+        }
+        run.episodes.extend(read_plan(&dir)?.episodes);
+    }
+    crate::plan::summarize(&mut run);
+    Ok(run)
+}
+
 /// The rounds of `dir` (`r1/plan`, `r2/plan`, … as far as they have episodes).
 pub fn load_rounds(dir: &Path) -> Result<Rounds> {
     let mut rounds = vec![];
@@ -49,7 +63,7 @@ pub fn load_rounds(dir: &Path) -> Result<Rounds> {
             1 => dir.join("random"),
             _ => dir.join(format!("r{}/data", r - 1)),
         };
-        rounds.push((train_steps(&data)?, read_plan(&plan)?));
+        rounds.push((train_steps(&data)?, read_round(&dir.join(format!("r{r}")))?));
     }
     if rounds.is_empty() {
         bail!(
