@@ -1,6 +1,30 @@
 /* tslint:disable */
 /* eslint-disable */
 
+/** The planner's settings (docs/planning.md): any of them in `new Planner`, all from `settings`. */
+export interface PlanSettings {
+    samples?: number;
+    iterations?: number;
+    horizon?: number;
+    elites?: number;
+    noise?: number;
+    minNoise?: number;
+    min_noise?: number;
+    temperature?: number;
+    replan?: number;
+    stride?: number;
+    seed?: number;
+}
+/** What `planner.decide` chose: the `replan` actions to execute and the whole plan. */
+export interface Decision {
+    actions: Float32Array;
+    plan: Float32Array;
+    predictedReturn: number;
+    evaluations: number;
+}
+
+
+
 /**
  * Observations through the model's encoder (`model.encode`), for `model.predictEncoded`.
  */
@@ -12,6 +36,34 @@ export class EncodedObservation {
      * How many observations it holds.
      */
     readonly length: number;
+}
+
+/**
+ * MPC over one world model for one episode at a time.
+ */
+export class Planner {
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * The next `replan` actions from the raw state `[qpos, qvel]` (a `Float32Array`):
+     * `{ actions, plan, predictedReturn, evaluations }`, `actions` and `plan` `Float32Array`s.
+     */
+    decide(model: WorldModel, state: Float32Array): Decision;
+    /**
+     * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
+     * `settings` names any of `samples`, `iterations`, `horizon`, `elites`, `noise`,
+     * `minNoise`, `temperature`, `replan`, `stride`, `seed`; the others keep their defaults
+     * (docs/planning.md). An unknown name or a value out of range throws, naming it.
+     */
+    constructor(model: WorldModel, settings: PlanSettings | undefined);
+    /**
+     * A new episode: the plan back to zeros, the random stream back to its seed.
+     */
+    reset(): void;
+    /**
+     * The settings in force, every one named.
+     */
+    readonly settings: PlanSettings;
 }
 
 /**
@@ -77,14 +129,26 @@ export class WorldModel {
  */
 export function compareObjects(pred: any, truth: any, height: number, width: number): any;
 
+/**
+ * dm_control's reward of one raw state `[qpos, qvel]` of `task` (cheetah-run, hopper-hop,
+ * walker-run): what the planner scores predicted states by.
+ */
+export function taskReward(task: string, state: Float32Array): number;
+
 export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembly.Module;
 
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
+    readonly __wbg_planner_free: (a: number, b: number) => void;
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
     readonly compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
     readonly encodedobservation_length: (a: number) => number;
+    readonly planner_decide: (a: number, b: number, c: any) => [number, number, number];
+    readonly planner_new: (a: number, b: any) => [number, number, number];
+    readonly planner_reset: (a: number) => void;
+    readonly planner_settings: (a: number) => [number, number, number];
+    readonly taskReward: (a: number, b: number, c: any) => [number, number, number];
     readonly worldmodel_encode: (a: number, b: any) => [number, number, number];
     readonly worldmodel_fromBytes: (a: any) => [number, number, number];
     readonly worldmodel_info: (a: number) => [number, number, number];

@@ -32,6 +32,73 @@ export class EncodedObservation {
 if (Symbol.dispose) EncodedObservation.prototype[Symbol.dispose] = EncodedObservation.prototype.free;
 
 /**
+ * MPC over one world model for one episode at a time.
+ */
+export class Planner {
+    __destroy_into_raw() {
+        const ptr = this.__wbg_ptr;
+        this.__wbg_ptr = 0;
+        PlannerFinalization.unregister(this);
+        return ptr;
+    }
+    free() {
+        const ptr = this.__destroy_into_raw();
+        wasm.__wbg_planner_free(ptr, 0);
+    }
+    /**
+     * The next `replan` actions from the raw state `[qpos, qvel]` (a `Float32Array`):
+     * `{ actions, plan, predictedReturn, evaluations }`, `actions` and `plan` `Float32Array`s.
+     * @param {WorldModel} model
+     * @param {Float32Array} state
+     * @returns {Decision}
+     */
+    decide(model, state) {
+        _assertClass(model, WorldModel);
+        const ret = wasm.planner_decide(this.__wbg_ptr, model.__wbg_ptr, state);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
+     * `settings` names any of `samples`, `iterations`, `horizon`, `elites`, `noise`,
+     * `minNoise`, `temperature`, `replan`, `stride`, `seed`; the others keep their defaults
+     * (docs/planning.md). An unknown name or a value out of range throws, naming it.
+     * @param {WorldModel} model
+     * @param {PlanSettings | undefined} settings
+     */
+    constructor(model, settings) {
+        _assertClass(model, WorldModel);
+        const ret = wasm.planner_new(model.__wbg_ptr, settings);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        this.__wbg_ptr = ret[0];
+        PlannerFinalization.register(this, this.__wbg_ptr, this);
+        return this;
+    }
+    /**
+     * A new episode: the plan back to zeros, the random stream back to its seed.
+     */
+    reset() {
+        wasm.planner_reset(this.__wbg_ptr);
+    }
+    /**
+     * The settings in force, every one named.
+     * @returns {PlanSettings}
+     */
+    get settings() {
+        const ret = wasm.planner_settings(this.__wbg_ptr);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+}
+if (Symbol.dispose) Planner.prototype[Symbol.dispose] = Planner.prototype.free;
+
+/**
  * A trained world model.
  */
 export class WorldModel {
@@ -195,6 +262,23 @@ export function compareObjects(pred, truth, height, width) {
         throw takeFromExternrefTable0(ret[1]);
     }
     return takeFromExternrefTable0(ret[0]);
+}
+
+/**
+ * dm_control's reward of one raw state `[qpos, qvel]` of `task` (cheetah-run, hopper-hop,
+ * walker-run): what the planner scores predicted states by.
+ * @param {string} task
+ * @param {Float32Array} state
+ * @returns {number}
+ */
+export function taskReward(task, state) {
+    const ptr0 = passStringToWasm0(task, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+    const len0 = WASM_VECTOR_LEN;
+    const ret = wasm.taskReward(ptr0, len0, state);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return ret[0];
 }
 function __wbg_get_imports() {
     const import0 = {
@@ -366,12 +450,20 @@ function __wbg_get_imports() {
             const ret = new Uint8Array(arg0 >>> 0);
             return ret;
         },
+        __wbg_set_2793479888329cb6: function() { return handleError(function (arg0, arg1, arg2) {
+            const ret = Reflect.set(arg0, arg1, arg2);
+            return ret;
+        }, arguments); },
         __wbg_set_d2d33b52458e984a: function(arg0, arg1, arg2) {
             arg0[arg1 >>> 0] = arg2;
         },
         __wbg_set_e4b9a833d288759a: function(arg0, arg1, arg2) {
             arg0[arg1] = arg2;
         },
+        __wbg_stringify_0a0fbf2ef722380a: function() { return handleError(function (arg0) {
+            const ret = JSON.stringify(arg0);
+            return ret;
+        }, arguments); },
         __wbindgen_generic_0000000000000001: function(arg0) {
             // Cast intrinsic for `F64 -> Externref`.
             const ret = arg0;
@@ -415,6 +507,9 @@ function __wbg_get_imports() {
 const EncodedObservationFinalization = (typeof FinalizationRegistry === 'undefined')
     ? { register: () => {}, unregister: () => {} }
     : new FinalizationRegistry(ptr => wasm.__wbg_encodedobservation_free(ptr, 1));
+const PlannerFinalization = (typeof FinalizationRegistry === 'undefined')
+    ? { register: () => {}, unregister: () => {} }
+    : new FinalizationRegistry(ptr => wasm.__wbg_planner_free(ptr, 1));
 const WorldModelFinalization = (typeof FinalizationRegistry === 'undefined')
     ? { register: () => {}, unregister: () => {} }
     : new FinalizationRegistry(ptr => wasm.__wbg_worldmodel_free(ptr, 1));

@@ -2,9 +2,15 @@
 /* eslint-disable */
 export const memory: WebAssembly.Memory;
 export const __wbg_encodedobservation_free: (a: number, b: number) => void;
+export const __wbg_planner_free: (a: number, b: number) => void;
 export const __wbg_worldmodel_free: (a: number, b: number) => void;
 export const compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
 export const encodedobservation_length: (a: number) => number;
+export const planner_decide: (a: number, b: number, c: any) => [number, number, number];
+export const planner_new: (a: number, b: any) => [number, number, number];
+export const planner_reset: (a: number) => void;
+export const planner_settings: (a: number) => [number, number, number];
+export const taskReward: (a: number, b: number, c: any) => [number, number, number];
 export const worldmodel_encode: (a: number, b: any) => [number, number, number];
 export const worldmodel_fromBytes: (a: any) => [number, number, number];
 export const worldmodel_info: (a: number) => [number, number, number];

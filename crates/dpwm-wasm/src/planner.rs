@@ -25,7 +25,13 @@ impl Planner {
     ) -> Result<Planner, JsError> {
         let settings: dpwm::PlanSettings = match settings.is_undefined() {
             true => Default::default(),
-            false => serde_wasm_bindgen::from_value(settings)
+            // Through JSON, so that a misspelt name is refused (serde-wasm-bindgen reads only
+            // the names it knows).
+            false => js_sys::JSON::stringify(&settings)
+                .ok()
+                .and_then(|s| s.as_string())
+                .ok_or_else(|| "not a plain object".to_string())
+                .and_then(|s| serde_json::from_str(&s).map_err(|e| e.to_string()))
                 .map_err(|e| JsError::new(&format!("planner settings: {e}")))?,
         };
         let planner = dpwm::Planner::new(&model.model, settings).map_err(js_err)?;
@@ -35,7 +41,11 @@ impl Planner {
     /// The next `replan` actions from the raw state `[qpos, qvel]` (a `Float32Array`):
     /// `{ actions, plan, predictedReturn, evaluations }`, `actions` and `plan` `Float32Array`s.
     #[wasm_bindgen(unchecked_return_type = "Decision")]
-    pub fn decide(&mut self, model: &WorldModel, state: JsValue) -> Result<JsValue, JsError> {
+    pub fn decide(
+        &mut self,
+        model: &WorldModel,
+        #[wasm_bindgen(unchecked_param_type = "Float32Array")] state: JsValue,
+    ) -> Result<JsValue, JsError> {
         let len = self.planner.reward().state_len();
         let state = js::f32s(&state, "state", len)?.ok_or_else(|| {
             JsError::new(&format!(
@@ -73,7 +83,10 @@ impl Planner {
 /// dm_control's reward of one raw state `[qpos, qvel]` of `task` (cheetah-run, hopper-hop,
 /// walker-run): what the planner scores predicted states by.
 #[wasm_bindgen(js_name = taskReward)]
-pub fn task_reward(task: &str, state: JsValue) -> Result<f32, JsError> {
+pub fn task_reward(
+    task: &str,
+    #[wasm_bindgen(unchecked_param_type = "Float32Array")] state: JsValue,
+) -> Result<f32, JsError> {
     let reward = dpwm::Reward::for_env(task).map_err(js_err)?;
     let len = reward.state_len();
     match js::f32s(&state, "state", len)? {
