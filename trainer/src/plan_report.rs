@@ -1,7 +1,8 @@
 //! `dpwm plan-report`: the model-based RL rounds of `scripts/mbrl.sh` as one Markdown table and
 //! one plot (return against the environment steps the planning model was trained on), with
 //! standalone `dpwm plan` runs (e.g. the final models on unseen seeds) and the references
-//! (random actions, MPPI over the true simulator) as rows of their own.
+//! (random actions, MPPI over the true simulator) as rows of their own. It reads only the runs'
+//! `random/meta.json` and `rR/plan*/plan.json`, the files docs/results/planning/ keeps.
 
 use std::path::{Path, PathBuf};
 
@@ -50,20 +51,21 @@ fn read_round(round: &Path) -> Result<PlanRun> {
     Ok(run)
 }
 
-/// The rounds of `dir` (`r1/plan`, `r2/plan`, … as far as they have episodes).
+/// The rounds of `dir` (`r1/plan`, `r2/plan`, … as far as they have episodes), each with the
+/// environment steps its planning model was trained on: the random episodes' (`random/meta.json`)
+/// and those of the rounds before it.
 pub fn load_rounds(dir: &Path) -> Result<Rounds> {
-    let mut rounds = vec![];
+    let mut rounds: Vec<(usize, PlanRun)> = vec![];
+    let mut steps = train_steps(&dir.join("random"))?;
     for r in 1.. {
-        let plan = dir.join(format!("r{r}/plan"));
-        if !plan.join("plan.json").exists() {
+        let round = dir.join(format!("r{r}"));
+        if !round.join("plan/plan.json").exists() {
             break;
         }
-        // Round r plans with the model trained on the data of round r − 1.
-        let data = match r {
-            1 => dir.join("random"),
-            _ => dir.join(format!("r{}/data", r - 1)),
-        };
-        rounds.push((train_steps(&data)?, read_round(&dir.join(format!("r{r}")))?));
+        let run = read_round(&round)?;
+        let planned: usize = run.episodes.iter().map(|e| e.steps).sum();
+        rounds.push((steps, run));
+        steps += planned;
     }
     if rounds.is_empty() {
         bail!(
