@@ -133,6 +133,7 @@ BENCH := target/bench
 bench: pkg $(REF_STAMP) bench-models
 	cargo bench -p dpwm --bench predict                              # one thread: every kernel on the caller
 	RAYON_NUM_THREADS=1 cargo bench -p dpwm --bench predict --features rayon  # burn's rayon kernels, one worker
+	cargo bench -p dpwm --bench plan                                 # one planner decision (docs/planning.md)
 	cargo bench -p dpwm-trainer --bench train_step
 	$(REF) tests/reference/train_speed.py --threads 1,2
 	$(REF) tests/reference/export_onnx.py $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
@@ -145,6 +146,7 @@ bench: pkg $(REF_STAMP) bench-models
 # One iteration of every benchmark that needs no PyTorch (run by .ci/run, so they cannot rot).
 bench-smoke: pkg bench-models
 	cargo bench -p dpwm --bench predict -- --test
+	cargo bench -p dpwm --bench plan -- --test
 	cargo bench -p dpwm-trainer --bench train_step -- --test
 	node benches/node/predict.mjs --reps 1 --warmup-ms 0 $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg $(BENCH)/pong-cpu-small.safetensors
