@@ -18,6 +18,8 @@ p.exports = {
   "./package.json": "./package.json",
 };
 p.engines = { node: ">=20" };
+// The licence texts wasm-pack copied beside the module ship in the tarball too.
+p.files = [...new Set([...p.files, "LICENSE-MIT", "LICENSE-APACHE"])];
 writeFileSync(path + ".tmp", JSON.stringify(p, null, 2) + "\n");
 renameSync(path + ".tmp", path);
 '
