@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use burn::tensor::Device;
 use clap::{Parser, Subcommand};
-use dpwm::{Model, Numerics, PlanSettings};
+use dpwm::{Model, Numerics};
 use dpwm_trainer::config::RunConfig;
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::{backend, eval, python, report, repro, train};
@@ -111,7 +111,7 @@ enum Command {
         #[arg(long)]
         max_steps: Option<usize>,
         #[command(flatten)]
-        settings: PlanArgs,
+        settings: dpwm_trainer::plan::PlanArgs,
     },
     /// The model-based RL rounds (scripts/mbrl.sh) as one table and one plot, with other
     /// `dpwm plan` runs and references beside them.
@@ -153,46 +153,6 @@ enum Command {
         #[arg(long, default_value = "runs/quick")]
         out: PathBuf,
     },
-}
-
-/// The planner's settings on the command line (defaults: [`PlanSettings::default`]).
-#[derive(clap::Args)]
-struct PlanArgs {
-    #[arg(long, default_value_t = PlanSettings::default().samples)]
-    samples: usize,
-    #[arg(long, default_value_t = PlanSettings::default().iterations)]
-    iterations: usize,
-    #[arg(long, default_value_t = PlanSettings::default().horizon)]
-    horizon: usize,
-    #[arg(long, default_value_t = PlanSettings::default().elites)]
-    elites: usize,
-    #[arg(long, default_value_t = PlanSettings::default().noise)]
-    noise: f64,
-    #[arg(long, default_value_t = PlanSettings::default().min_noise)]
-    min_noise: f64,
-    #[arg(long, default_value_t = PlanSettings::default().temperature)]
-    temperature: f64,
-    #[arg(long, default_value_t = PlanSettings::default().replan)]
-    replan: usize,
-    #[arg(long, default_value_t = PlanSettings::default().stride)]
-    stride: usize,
-}
-
-impl PlanArgs {
-    fn settings(&self, seed: u64) -> PlanSettings {
-        PlanSettings {
-            samples: self.samples,
-            iterations: self.iterations,
-            horizon: self.horizon,
-            elites: self.elites,
-            noise: self.noise,
-            min_noise: self.min_noise,
-            temperature: self.temperature,
-            replan: self.replan,
-            stride: self.stride,
-            seed,
-        }
-    }
 }
 
 /// Every failure is one line on stderr naming the problem (clap's usage text and anyhow's chain
@@ -394,50 +354,12 @@ state std  {:?}",
             eval,
             reference,
             out,
-        } => {
-            let pair = |s: &String| -> Result<(String, String)> {
-                let (a, b) = s
-                    .split_once('=')
-                    .with_context(|| format!("'{s}' is not NAME=VALUE"))?;
-                Ok((a.to_string(), b.to_string()))
-            };
-            let evals: Vec<(String, PathBuf)> = (eval.iter().map(pair))
-                .map(|p| p.map(|(a, b)| (a, PathBuf::from(b))))
-                .collect::<Result<_>>()?;
-            let refs: Vec<(String, f64)> = (reference.iter().map(pair))
-                .map(|p| {
-                    let (a, b) = p?;
-                    Ok((
-                        a,
-                        b.parse::<f64>()
-                            .with_context(|| format!("--reference: '{b}' is not a number"))?,
-                    ))
-                })
-                .collect::<Result<_>>()?;
-            let rounds = (runs
-                .iter()
-                .map(|d| dpwm_trainer::plan_report::load_rounds(d)))
-            .collect::<Result<Vec<_>>>()?;
-            let md = dpwm_trainer::plan_report::table(&rounds, &evals)?;
-            if let Some(dir) = out.parent() {
-                std::fs::create_dir_all(dir)?;
-            }
-            dpwm_trainer::checkpoint::write_atomic(&out.with_extension("md"), md.as_bytes())?;
-            dpwm_trainer::plan_report::plot(&rounds, &refs, &out)?;
-            println!("{md}\nplot: {}", out.with_extension("png").display());
-        }
+        } => println!(
+            "{}",
+            dpwm_trainer::plan_report::run(&runs, &eval, &reference, &out)?
+        ),
         Command::Reward { data, split } => {
-            let d = Dataset::load(&data)?;
-            let episodes = match split.as_str() {
-                "train" => &d.train,
-                "eval" => &d.eval,
-                other => bail!("--split: '{other}' is not train or eval"),
-            };
-            let e = dpwm_trainer::reward_check::check(&d, episodes)?;
-            println!(
-                "{} ({split}, {} steps): |r(s) - r| mean {:.2e}, max {:.2e}; episode return error at most {:.2e} (returns up to {:.1})",
-                e.task, e.steps, e.mean_abs, e.max_abs, e.max_return_error, e.max_return
-            );
+            println!("{}", dpwm_trainer::reward_check::run(&data, &split)?)
         }
         Command::Plan {
             weights,

@@ -16,6 +16,46 @@ use serde_json::{Value, json};
 use crate::checkpoint::write_atomic;
 use crate::python;
 
+/// The planner's settings on the command line (defaults: [`PlanSettings::default`]).
+#[derive(clap::Args)]
+pub struct PlanArgs {
+    #[arg(long, default_value_t = PlanSettings::default().samples)]
+    samples: usize,
+    #[arg(long, default_value_t = PlanSettings::default().iterations)]
+    iterations: usize,
+    #[arg(long, default_value_t = PlanSettings::default().horizon)]
+    horizon: usize,
+    #[arg(long, default_value_t = PlanSettings::default().elites)]
+    elites: usize,
+    #[arg(long, default_value_t = PlanSettings::default().noise)]
+    noise: f64,
+    #[arg(long, default_value_t = PlanSettings::default().min_noise)]
+    min_noise: f64,
+    #[arg(long, default_value_t = PlanSettings::default().temperature)]
+    temperature: f64,
+    #[arg(long, default_value_t = PlanSettings::default().replan)]
+    replan: usize,
+    #[arg(long, default_value_t = PlanSettings::default().stride)]
+    stride: usize,
+}
+
+impl PlanArgs {
+    pub fn settings(&self, seed: u64) -> PlanSettings {
+        PlanSettings {
+            samples: self.samples,
+            iterations: self.iterations,
+            horizon: self.horizon,
+            elites: self.elites,
+            noise: self.noise,
+            min_noise: self.min_noise,
+            temperature: self.temperature,
+            replan: self.replan,
+            stride: self.stride,
+            seed,
+        }
+    }
+}
+
 /// One planned episode, as `plan.json` lists it.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EpisodeResult {

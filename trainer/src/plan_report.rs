@@ -212,3 +212,46 @@ where
     area.present().map_err(e)?;
     Ok(())
 }
+
+/// `dpwm plan-report`: `runs` (run directories), `evals` (`NAME=DIR`), `references`
+/// (`NAME=RETURN`) into `out.md`, `out.png` and `out.svg`; returns the table.
+pub fn run(
+    runs: &[PathBuf],
+    evals: &[String],
+    references: &[String],
+    out: &Path,
+) -> Result<String> {
+    let pair = |s: &String| -> Result<(String, String)> {
+        let (a, b) = s
+            .split_once('=')
+            .with_context(|| format!("'{s}' is not NAME=VALUE"))?;
+        Ok((a.to_string(), b.to_string()))
+    };
+    let evals: Vec<(String, PathBuf)> = (evals.iter().map(pair))
+        .map(|p| p.map(|(a, b)| (a, PathBuf::from(b))))
+        .collect::<Result<_>>()?;
+    let refs: Vec<(String, f64)> = (references.iter().map(pair))
+        .map(|p| {
+            let (a, b) = p?;
+            let v = b.parse::<f64>();
+            Ok((
+                a,
+                v.with_context(|| format!("--reference: '{b}' is not a number"))?,
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let rounds = runs
+        .iter()
+        .map(|d| load_rounds(d))
+        .collect::<Result<Vec<_>>>()?;
+    let md = table(&rounds, &evals)?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    crate::checkpoint::write_atomic(&out.with_extension("md"), md.as_bytes())?;
+    plot(&rounds, &refs, out)?;
+    Ok(format!(
+        "{md}\nplot: {}",
+        out.with_extension("png").display()
+    ))
+}

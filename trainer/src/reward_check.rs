@@ -2,6 +2,8 @@
 //! against the rewards dm_control recorded for them: how much of a planning result is the
 //! reward's error rather than the model's.
 
+use std::path::Path;
+
 use anyhow::{Result, bail};
 use dpwm::Reward;
 
@@ -49,4 +51,19 @@ pub fn check(data: &Dataset, episodes: &[Episode]) -> Result<RewardError> {
     }
     e.mean_abs /= e.steps.max(1) as f64;
     Ok(e)
+}
+
+/// `dpwm reward`: [`check`] on `split` (train or eval) of the dataset `data`, as one line.
+pub fn run(data: &Path, split: &str) -> Result<String> {
+    let d = Dataset::load(data)?;
+    let episodes = match split {
+        "train" => &d.train,
+        "eval" => &d.eval,
+        other => bail!("--split: '{other}' is not train or eval"),
+    };
+    let e = check(&d, episodes)?;
+    Ok(format!(
+        "{} ({split}, {} steps): |r(s) - r| mean {:.2e}, max {:.2e}; episode return error at most {:.2e} (returns up to {:.1})",
+        e.task, e.steps, e.mean_abs, e.max_abs, e.max_return_error, e.max_return
+    ))
 }

@@ -16,7 +16,7 @@ use crate::fused;
 use crate::input::{ActionBatch, repeat_rows};
 use crate::obs::{Decoder, ObsEncoder};
 use crate::skip::Skip;
-use crate::world_model::{Target, WorldModel, per_prefix_loss};
+use crate::world_model::{Target, WorldModel, every_sample, per_prefix_horizons, per_prefix_loss};
 
 /// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
 /// the decoded frames.
@@ -163,17 +163,12 @@ impl WorldModel for Dpwm {
         actions: &ActionBatch,
         horizons: &[usize],
     ) -> Tensor<2> {
-        let p = horizons.len();
-        let all: Vec<usize> = (0..actions.batch_size())
-            .flat_map(|_| horizons.iter().copied())
-            .collect();
-        match self.causal() {
-            true => self.predict_from(
-                repeat_rows(self.encode(obs), p),
-                self.action_encoder.prefix_codes(actions, &all),
-            ),
-            false => self.rollout(repeat_rows(obs, p), &actions.prefixes_of(&all)),
+        if !self.causal() {
+            return per_prefix_horizons(self, obs, actions, horizons);
         }
+        let all = every_sample(actions.batch_size(), horizons);
+        let s = repeat_rows(self.encode(obs), horizons.len());
+        self.predict_from(s, self.action_encoder.prefix_codes(actions, &all))
     }
 
     /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.

@@ -33,11 +33,7 @@ pub trait WorldModel {
         actions: &ActionBatch,
         horizons: &[usize],
     ) -> Tensor<2> {
-        let p = horizons.len();
-        let all: Vec<usize> = (0..actions.batch_size())
-            .flat_map(|_| horizons.iter().copied())
-            .collect();
-        self.rollout(repeat_rows(obs, p), &actions.prefixes_of(&all))
+        per_prefix_horizons(self, obs, actions, horizons)
     }
     /// The endpoint objective (Eq. `eq:k_step_loss`) of these samples, summed:
     /// `Σ_b ‖forward(o_b, a_b) − o_{b,t+K_b}‖²` in normalized space, `[1]` ([`Target::loss`]).
@@ -97,6 +93,22 @@ pub fn trajectory_at(trajectory: Tensor<3>, horizons: &[usize]) -> Tensor<2> {
         &trajectory.device(),
     );
     trajectory.select(1, idx).reshape([b * horizons.len(), d])
+}
+
+/// `horizons` repeated for each of `b` samples: the per-row horizons of [`WorldModel::predict_horizons`].
+pub fn every_sample(b: usize, horizons: &[usize]) -> Vec<usize> {
+    (0..b).flat_map(|_| horizons.iter().copied()).collect()
+}
+
+/// [`WorldModel::predict_horizons`] with one rollout per prefix.
+pub fn per_prefix_horizons<M: WorldModel + ?Sized>(
+    model: &M,
+    obs: Tensor<2>,
+    actions: &ActionBatch,
+    horizons: &[usize],
+) -> Tensor<2> {
+    let all = every_sample(actions.batch_size(), horizons);
+    model.rollout(repeat_rows(obs, horizons.len()), &actions.prefixes_of(&all))
 }
 
 /// [`WorldModel::horizons_loss`] with one prediction per prefix.
