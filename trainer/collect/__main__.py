@@ -134,22 +134,7 @@ def run_splits(args, seeds, make_episode, meta):
 
 
 def collect_dmc(args, dmc, train, evals):
-    env = dmc.load(args.task, 0)
-    meta = {
-        "format_version": common.FORMAT_VERSION,
-        "source": "dmc",
-        "env": args.task,
-        "policy": args.policy,
-        "policy_params": dmc.POLICY_PARAMS[args.policy],
-        "seed": args.seed,
-        "obs": {"dtype": "float32", "shape": [int(env.physics.model.nq + env.physics.model.nv)], "layout": "qpos, qvel",
-                "nq": int(env.physics.model.nq), "nv": int(env.physics.model.nv)},
-        "actions": {"type": "continuous", "dtype": "float32", "dim": int(env.action_spec().shape[0]), "low": -1.0, "high": 1.0},
-        "control_timestep": float(env.control_timestep()),
-        "action_repeat": 1,
-        "versions": common.versions("numpy", "mujoco", "dm_control"),
-        "splits": {},
-    }
+    meta = dmc.meta(args.task, args.policy, dmc.POLICY_PARAMS[args.policy], args.seed)
 
     def make(seed):
         obs, actions, rewards = dmc.episode(args.task, args.policy, seed, args.max_steps)

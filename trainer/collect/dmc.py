@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from . import common
+
 TASKS = {
     "cheetah-run": ("cheetah", "run"),
     "humanoid-walk": ("humanoid", "walk"),
@@ -37,6 +39,26 @@ def load(task, seed):
         raise SystemExit(f"unknown task '{task}' (known: {', '.join(TASKS)})")
     domain, name = TASKS[task]
     return suite.load(domain, name, task_kwargs={"random": seed})
+
+
+def meta(task, policy, policy_params, seed):
+    """A dataset's meta.json for `task` (docs/data-format.md), its splits still empty."""
+    env = load(task, 0)
+    nq, nv = int(env.physics.model.nq), int(env.physics.model.nv)
+    return {
+        "format_version": common.FORMAT_VERSION,
+        "source": "dmc",
+        "env": task,
+        "policy": policy,
+        "policy_params": policy_params,
+        "seed": seed,
+        "obs": {"dtype": "float32", "shape": [nq + nv], "layout": "qpos, qvel", "nq": nq, "nv": nv},
+        "actions": {"type": "continuous", "dtype": "float32", "dim": int(env.action_spec().shape[0]), "low": -1.0, "high": 1.0},
+        "control_timestep": float(env.control_timestep()),
+        "action_repeat": 1,
+        "versions": common.versions("numpy", "mujoco", "dm_control"),
+        "splits": {},
+    }
 
 
 def state(physics):

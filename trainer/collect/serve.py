@@ -56,19 +56,7 @@ class Server:
                 "return": round(float(rewards.sum()), 3)}
 
     def meta(self, policy, policy_params, seed, splits):
-        env = self.env or dmc.load(self.task, 0)
-        physics = env.physics
-        nq, nv = int(physics.model.nq), int(physics.model.nv)
-        meta = {
-            "format_version": common.FORMAT_VERSION, "source": "dmc", "env": self.task,
-            "policy": policy, "policy_params": policy_params, "seed": seed,
-            "obs": {"dtype": "float32", "shape": [nq + nv], "layout": "qpos, qvel", "nq": nq, "nv": nv},
-            "actions": {"type": "continuous", "dtype": "float32", "dim": int(env.action_spec().shape[0]),
-                        "low": -1.0, "high": 1.0},
-            "control_timestep": float(env.control_timestep()), "action_repeat": 1,
-            "versions": common.versions("numpy", "mujoco", "dm_control"), "splits": splits,
-        }
-        common.write_meta(self.out, meta)
+        common.write_meta(self.out, {**dmc.meta(self.task, policy, policy_params, seed), "splits": splits})
         return {"ok": True}
 
 
