@@ -1,7 +1,135 @@
 /* tslint:disable */
 /* eslint-disable */
 
-/** The planner's settings (docs/planning.md): any of them in `new Planner`, all from `settings`. */
+/** How predictions multiply (`model.numerics`): docs/numerics.md. */
+export type Numerics = "fast" | "exact";
+
+/** What a model observes: a physics state `[qpos, qvel]`, or RGB frames. */
+export type ObsSpace =
+| { type: "state"; dim: number }
+| { type: "pixels"; channels: number; height: number; width: number };
+
+/** What a model is driven by: `dim` reals per step, or one of `n` discrete actions. */
+export type ActionSpace = { type: "continuous"; dim: number } | { type: "discrete"; n: number };
+
+/**
+ * An observation (several back to back where a call takes several): a state's floats, or a
+ * frame's RGB or RGBA bytes (`Uint8ClampedArray`: RGBA, as `ImageData` gives), or its floats in
+ * `[0, 1]`.
+ */
+export type Observation = Float32Array | Uint8Array | Uint8ClampedArray;
+
+/** One action sequence: `K × dim` floats (continuous), or `K` action indices (discrete). */
+export type Actions = Float32Array | Uint8Array;
+
+/** Predictions back to back: states as floats, frames as `H × W × 4` RGBA bytes. */
+export type Prediction = Float32Array | Uint8ClampedArray;
+
+/** `E` for states (DPWM). */
+export interface StateEncoderConfig { width: number; layers: number }
+/** `E` / `D` for frames (DPWM). */
+export interface PixelCodecConfig { channels: number[]; groups: number }
+/** `φ`, the action sequence encoder (DPWM); the optional fields are options beyond the paper. */
+export interface ActionEncoderConfig {
+    d_model: number;
+    layers: number;
+    heads: number;
+    ffn_mult: number;
+    dropout: number;
+    window: number;
+    rope_theta: number;
+    horizon_code?: number;
+    last_token?: boolean;
+    causal?: boolean;
+}
+/** `g`, the FiLM dynamics (DPWM). */
+export interface DynamicsConfig { hidden: number; blocks: number }
+/** A DPWM (docs/model.md); the optional fields are options beyond the paper. */
+export interface DpwmConfig {
+    kind: "dpwm";
+    obs: ObsSpace;
+    actions: ActionSpace;
+    latent: number;
+    state_encoder: StateEncoderConfig;
+    pixel_codec: PixelCodecConfig;
+    action_encoder: ActionEncoderConfig;
+    dynamics: DynamicsConfig;
+    residual?: boolean;
+    residual_gate?: boolean;
+    frames?: number;
+    skip?: number;
+}
+/** The one-step MLP baseline. */
+export interface OneStepConfig {
+    kind: "one_step";
+    obs: ObsSpace;
+    actions: ActionSpace;
+    width: number;
+    layers: number;
+}
+/** ADM, the GRU baseline with backtracking (`m`: its backtracking length). */
+export interface AdmConfig {
+    kind: "adm";
+    obs: ObsSpace;
+    actions: ActionSpace;
+    hidden: number;
+    gru_layers: number;
+    res_blocks: number;
+    dropout: number;
+    m: number;
+}
+/** One of MoSim's residual MLPs. */
+export interface ResMlpConfig { blocks: number; width: number }
+/** MoSim, the neural ODE baseline. */
+export interface MoSimConfig {
+    kind: "mosim";
+    obs: ObsSpace;
+    actions: ActionSpace;
+    nq: number;
+    nv: number;
+    dt: number;
+    substeps: number;
+    free_joint: boolean;
+    m_net: ResMlpConfig;
+    b_net: ResMlpConfig;
+    a_net: ResMlpConfig;
+    c_net: ResMlpConfig;
+    state_mean: number[];
+    state_std: number[];
+}
+/** A model's architecture, by `kind`. */
+export type ModelConfig = DpwmConfig | OneStepConfig | AdmConfig | MoSimConfig;
+
+/** How the weights were made (`dataset_hash`: empty for an untrained model). */
+export interface Provenance { dataset_hash: string; k_max: number; steps: number; seed: number }
+
+/** `model.info`. `frames` > 1: every observation is `frames` frames back to back, oldest first. */
+export interface ModelInfo {
+    kind: ModelConfig["kind"];
+    env: string;
+    obsSpace: ObsSpace;
+    actionSpace: ActionSpace;
+    frames: number;
+    kMax: number;
+    maxHorizon: number;
+    parameters: number;
+    config: ModelConfig;
+    provenance: Provenance;
+}
+
+/**
+ * `compareObjects`' result: the paddles' `|Δy|` (px) and row IoU, the ball's distance (px; `-1`
+ * where the prediction draws none); `null` where the true frame lacks the object.
+ */
+export interface ObjectScores {
+    agentDy: number | null;
+    agentIou: number | null;
+    opponentDy: number | null;
+    opponentIou: number | null;
+    ball: number | null;
+}
+
+/** The planner's settings (docs/planning.md): those given in `new Planner`, all from `settings`. */
 export interface PlanSettings {
     samples?: number;
     iterations?: number;
@@ -15,6 +143,7 @@ export interface PlanSettings {
     stride?: number;
     seed?: number;
 }
+
 /** What `planner.decide` chose: the `replan` actions to execute and the whole plan. */
 export interface Decision {
     actions: Float32Array;
@@ -33,7 +162,7 @@ export class EncodedObservation {
     free(): void;
     [Symbol.dispose](): void;
     /**
-     * How many observations it holds.
+     * The number of observations it holds.
      */
     readonly length: number;
 }
@@ -51,7 +180,7 @@ export class Planner {
     decide(model: WorldModel, state: Float32Array): Decision;
     /**
      * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
-     * `settings` names any of `samples`, `iterations`, `horizon`, `elites`, `noise`,
+     * `settings` names some of `samples`, `iterations`, `horizon`, `elites`, `noise`,
      * `minNoise`, `temperature`, `replan`, `stride`, `seed`; the others keep their defaults
      * (docs/planning.md). An unknown name or a value out of range throws, naming it.
      */
@@ -67,17 +196,19 @@ export class Planner {
 }
 
 /**
- * A trained world model.
+ * A trained world model. Every method throws an `Error` naming the problem on bad input (wrong
+ * type or length, a value out of range, a call over the limits, a freed object: docs/reliability.md),
+ * and the model stays usable.
  */
 export class WorldModel {
     private constructor();
     free(): void;
     [Symbol.dispose](): void;
     /**
-     * `E(o)` for one observation or several back to back, computed once for many predictions
+     * `E(o)` for one observation or several back to back, computed once for repeated predictions
      * (`predictEncoded`): a replay or a planner that queries the same start again and again.
      */
-    encode(obs: any): EncodedObservation;
+    encode(obs: Observation): EncodedObservation;
     /**
      * Loads a `.safetensors` weights file written by `dpwm train`, from its bytes (a
      * `Uint8Array`, e.g. a Node `Buffer`, or an `ArrayBuffer`).
@@ -89,37 +220,37 @@ export class WorldModel {
      * `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
      * predictions back to back.
      */
-    predictBatch(obs: any, sequences: Array<Float32Array | Uint8Array>): any;
+    predictBatch(obs: Observation, sequences: Array<Actions>): Prediction;
     /**
      * `predict` (one action sequence) or `predictBatch` (an array of them) from `encode`'s
      * result: one encoded observation shared by every sequence, or one per sequence. The same
      * values as `predict` / `predictBatch`, without running `E` again.
      */
-    predictEncoded(encoded: EncodedObservation, actions: any): any;
+    predictEncoded(encoded: EncodedObservation, actions: Actions | Array<Actions>): Prediction;
     /**
      * Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
      * back to back (`T` states, or `T` RGBA frames).
      */
-    predictPrefixes(obs: any, actions: any): any;
+    predictPrefixes(obs: Observation, actions: Actions): Prediction;
     /**
      * One endpoint prediction `o_{t+K}` from `obs` and `K` actions. States come back as a
      * `Float32Array`; frames as `H×W×4` RGBA bytes (`Uint8ClampedArray`, for `ImageData`).
      */
-    predict(obs: any, actions: any): any;
+    predict(obs: Observation, actions: Actions): Prediction;
     /**
      * Sets `numerics`: `"fast"` or `"exact"`.
      */
-    setNumerics(mode: any): void;
+    setNumerics(mode: Numerics): void;
     /**
      * The model's metadata as a plain object.
      */
-    readonly info: any;
+    readonly info: ModelInfo;
     /**
      * How predictions multiply: `"exact"` (the default): the same bits as the native crate gives
-     * in exact mode, on any CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
+     * in exact mode, on every CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
      * native build picks by speed (docs/numerics.md).
      */
-    readonly numerics: string;
+    readonly numerics: Numerics;
 }
 
 /**
@@ -127,7 +258,7 @@ export class WorldModel {
  * (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
  * the object. Frames as `height × width` RGB or RGBA bytes.
  */
-export function compareObjects(pred: any, truth: any, height: number, width: number): any;
+export function compareObjects(pred: Uint8Array | Uint8ClampedArray, truth: Uint8Array | Uint8ClampedArray, height: number, width: number): ObjectScores;
 
 /**
  * dm_control's reward of one raw state `[qpos, qvel]` of `task` (cheetah-run, hopper-hop,
@@ -142,22 +273,22 @@ export interface InitOutput {
     readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
     readonly __wbg_planner_free: (a: number, b: number) => void;
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
-    readonly compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
+    readonly compareObjects: (a: unknown, b: unknown, c: number, d: number) => [number, number, number];
     readonly encodedobservation_length: (a: number) => number;
-    readonly planner_decide: (a: number, b: number, c: any) => [number, number, number];
-    readonly planner_new: (a: number, b: any) => [number, number, number];
+    readonly planner_decide: (a: number, b: number, c: unknown) => [number, number, number];
+    readonly planner_new: (a: number, b: unknown) => [number, number, number];
     readonly planner_reset: (a: number) => void;
     readonly planner_settings: (a: number) => [number, number, number];
-    readonly taskReward: (a: number, b: number, c: any) => [number, number, number];
-    readonly worldmodel_encode: (a: number, b: any) => [number, number, number];
-    readonly worldmodel_fromBytes: (a: any) => [number, number, number];
+    readonly taskReward: (a: number, b: number, c: unknown) => [number, number, number];
+    readonly worldmodel_encode: (a: number, b: unknown) => [number, number, number];
+    readonly worldmodel_fromBytes: (a: unknown) => [number, number, number];
     readonly worldmodel_info: (a: number) => [number, number, number];
     readonly worldmodel_numerics: (a: number) => [number, number];
-    readonly worldmodel_predict: (a: number, b: any, c: any) => [number, number, number];
-    readonly worldmodel_predictBatch: (a: number, b: any, c: any) => [number, number, number];
-    readonly worldmodel_predictEncoded: (a: number, b: number, c: any) => [number, number, number];
-    readonly worldmodel_predictPrefixes: (a: number, b: any, c: any) => [number, number, number];
-    readonly worldmodel_setNumerics: (a: number, b: any) => [number, number];
+    readonly worldmodel_predict: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly worldmodel_predictBatch: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly worldmodel_predictEncoded: (a: number, b: number, c: unknown) => [number, number, number];
+    readonly worldmodel_predictPrefixes: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly worldmodel_setNumerics: (a: number, b: unknown) => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;
     readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;
     readonly __wbindgen_free: (a: number, b: number, c: number) => void;

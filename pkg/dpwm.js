@@ -21,7 +21,7 @@ export class EncodedObservation {
         wasm.__wbg_encodedobservation_free(ptr, 0);
     }
     /**
-     * How many observations it holds.
+     * The number of observations it holds.
      * @returns {number}
      */
     get length() {
@@ -62,7 +62,7 @@ export class Planner {
     }
     /**
      * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
-     * `settings` names any of `samples`, `iterations`, `horizon`, `elites`, `noise`,
+     * `settings` names some of `samples`, `iterations`, `horizon`, `elites`, `noise`,
      * `minNoise`, `temperature`, `replan`, `stride`, `seed`; the others keep their defaults
      * (docs/planning.md). An unknown name or a value out of range throws, naming it.
      * @param {WorldModel} model
@@ -99,7 +99,9 @@ export class Planner {
 if (Symbol.dispose) Planner.prototype[Symbol.dispose] = Planner.prototype.free;
 
 /**
- * A trained world model.
+ * A trained world model. Every method throws an `Error` naming the problem on bad input (wrong
+ * type or length, a value out of range, a call over the limits, a freed object: docs/reliability.md),
+ * and the model stays usable.
  */
 export class WorldModel {
     static __wrap(ptr) {
@@ -119,9 +121,9 @@ export class WorldModel {
         wasm.__wbg_worldmodel_free(ptr, 0);
     }
     /**
-     * `E(o)` for one observation or several back to back, computed once for many predictions
+     * `E(o)` for one observation or several back to back, computed once for repeated predictions
      * (`predictEncoded`): a replay or a planner that queries the same start again and again.
-     * @param {any} obs
+     * @param {Observation} obs
      * @returns {EncodedObservation}
      */
     encode(obs) {
@@ -146,7 +148,7 @@ export class WorldModel {
     }
     /**
      * The model's metadata as a plain object.
-     * @returns {any}
+     * @returns {ModelInfo}
      */
     get info() {
         const ret = wasm.worldmodel_info(this.__wbg_ptr);
@@ -157,9 +159,9 @@ export class WorldModel {
     }
     /**
      * How predictions multiply: `"exact"` (the default): the same bits as the native crate gives
-     * in exact mode, on any CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
+     * in exact mode, on every CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
      * native build picks by speed (docs/numerics.md).
-     * @returns {string}
+     * @returns {Numerics}
      */
     get numerics() {
         let deferred1_0;
@@ -178,9 +180,9 @@ export class WorldModel {
      * observation shared by every sequence (encoded once) or `B` of them back to back,
      * `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
      * predictions back to back.
-     * @param {any} obs
-     * @param {Array<Float32Array | Uint8Array>} sequences
-     * @returns {any}
+     * @param {Observation} obs
+     * @param {Array<Actions>} sequences
+     * @returns {Prediction}
      */
     predictBatch(obs, sequences) {
         const ret = wasm.worldmodel_predictBatch(this.__wbg_ptr, obs, sequences);
@@ -194,8 +196,8 @@ export class WorldModel {
      * result: one encoded observation shared by every sequence, or one per sequence. The same
      * values as `predict` / `predictBatch`, without running `E` again.
      * @param {EncodedObservation} encoded
-     * @param {any} actions
-     * @returns {any}
+     * @param {Actions | Array<Actions>} actions
+     * @returns {Prediction}
      */
     predictEncoded(encoded, actions) {
         _assertClass(encoded, EncodedObservation);
@@ -208,9 +210,9 @@ export class WorldModel {
     /**
      * Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
      * back to back (`T` states, or `T` RGBA frames).
-     * @param {any} obs
-     * @param {any} actions
-     * @returns {any}
+     * @param {Observation} obs
+     * @param {Actions} actions
+     * @returns {Prediction}
      */
     predictPrefixes(obs, actions) {
         const ret = wasm.worldmodel_predictPrefixes(this.__wbg_ptr, obs, actions);
@@ -222,9 +224,9 @@ export class WorldModel {
     /**
      * One endpoint prediction `o_{t+K}` from `obs` and `K` actions. States come back as a
      * `Float32Array`; frames as `H×W×4` RGBA bytes (`Uint8ClampedArray`, for `ImageData`).
-     * @param {any} obs
-     * @param {any} actions
-     * @returns {any}
+     * @param {Observation} obs
+     * @param {Actions} actions
+     * @returns {Prediction}
      */
     predict(obs, actions) {
         const ret = wasm.worldmodel_predict(this.__wbg_ptr, obs, actions);
@@ -235,7 +237,7 @@ export class WorldModel {
     }
     /**
      * Sets `numerics`: `"fast"` or `"exact"`.
-     * @param {any} mode
+     * @param {Numerics} mode
      */
     setNumerics(mode) {
         const ret = wasm.worldmodel_setNumerics(this.__wbg_ptr, mode);
@@ -250,11 +252,11 @@ if (Symbol.dispose) WorldModel.prototype[Symbol.dispose] = WorldModel.prototype.
  * Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
  * (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
  * the object. Frames as `height × width` RGB or RGBA bytes.
- * @param {any} pred
- * @param {any} truth
+ * @param {Uint8Array | Uint8ClampedArray} pred
+ * @param {Uint8Array | Uint8ClampedArray} truth
  * @param {number} height
  * @param {number} width
- * @returns {any}
+ * @returns {ObjectScores}
  */
 export function compareObjects(pred, truth, height, width) {
     const ret = wasm.compareObjects(pred, truth, height, width);

@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
 # Builds the npm package `dpwm` into pkg/: wasm-pack (release, simd128, ES module for browsers
-# and Node), then names the package and adds its `exports`, and words wasm-bindgen's runtime
-# errors. Run it as `make pkg`, which sets the
+# and Node), wasm-opt (the name section stripped), then names the package and adds its `exports`,
+# and words wasm-bindgen's runtime errors. Run it as `make pkg`, which sets the
 # wasm target's flags (simd128 and the path remapping that makes the bytes reproducible).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -n "${CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS:-}" ] || { echo "build-pkg.sh: run it as make pkg" >&2; exit 1; }
 wasm-pack build crates/dpwm-wasm --release --target web --out-dir ../../pkg --out-name dpwm
+# The name section (function names for stack traces: 8 % of the module, 9 % gzipped) stripped by
+# binaryen's wasm-opt from npm, pinned in scripts/wasm-opt (Debian's wasm-opt 108 breaks the
+# module). No optimization passes: measured, -O2/-O3 make the gzipped module larger and no faster,
+# and so does LTO (docs/benchmarks.md).
+scripts/wasm-opt/node_modules/.bin/wasm-opt --strip-debug --strip-producers --enable-simd \
+  --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+  --enable-mutable-globals --enable-multivalue pkg/dpwm_bg.wasm -o pkg/dpwm_bg.wasm.tmp
+mv pkg/dpwm_bg.wasm.tmp pkg/dpwm_bg.wasm
 node --input-type=module -e '
 import { readFileSync, writeFileSync, renameSync } from "node:fs";
 const path = "pkg/package.json";
@@ -17,7 +25,9 @@ p.exports = {
   "./dpwm_bg.wasm": "./dpwm_bg.wasm",
   "./package.json": "./package.json",
 };
-p.engines = { node: ">=20" };
+// import.meta.resolve, which the README example uses, is unflagged from Node 20.6.
+p.engines = { node: ">=20.6" };
+p.keywords = ["world-model", "dpwm", "webassembly", "model-predictive-control", "reinforcement-learning", "mujoco"];
 // The licence texts wasm-pack copied beside the module ship in the tarball too.
 p.files = [...new Set([...p.files, "LICENSE-MIT", "LICENSE-APACHE"])];
 writeFileSync(path + ".tmp", JSON.stringify(p, null, 2) + "\n");
@@ -40,6 +50,15 @@ const RUNTIME_MESSAGES = {
 `;
 const out = js.replace(from, "const m = getStringFromWasm0(arg0, arg1); throw new Error(RUNTIME_MESSAGES[m] ?? m);") + messages;
 writeFileSync(path + ".tmp", out);
+renameSync(path + ".tmp", path);
+'
+# The raw exports' JS values (externrefs) are `unknown` to TypeScript, not `any`: no `any` is
+# left in dpwm.d.ts (tests/node/types.test.mjs).
+node --input-type=module -e '
+import { readFileSync, writeFileSync, renameSync } from "node:fs";
+const path = "pkg/dpwm.d.ts";
+const ts = readFileSync(path, "utf8").replace(/\b(\w+): any\b/g, "$1: unknown");
+writeFileSync(path + ".tmp", ts);
 renameSync(path + ".tmp", path);
 '
 # wasm-pack's pkg/.gitignore ignores everything: pkg/ is committed.

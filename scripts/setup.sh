@@ -4,7 +4,7 @@
 #
 #   bash scripts/setup.sh demo     what `make demo` needs (Python 3 and the committed pkg/)
 #   bash scripts/setup.sh pkg      what building pkg/ needs: the wasm32 target, wasm-bindgen-cli
-#                                  at Cargo.lock's version, wasm-pack
+#                                  at Cargo.lock's version, wasm-pack, binaryen's wasm-opt
 #   bash scripts/setup.sh venv     .venv/ with the simulators (trainer/collect/requirements.txt)
 #   bash scripts/setup.sh test     pkg + venv + a browser, the fonts and a Vulkan driver (lavapipe)
 #                                  (what `make test` needs)
@@ -83,8 +83,8 @@ pkg() {
   need_node
   rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
   # wasm-pack cannot download its helpers here: wasm-bindgen-cli at exactly Cargo.lock's version
-  # (unlocked: a pinned dependency of its lock file is missing from the registry); wasm-opt is
-  # off (crates/dpwm-wasm/Cargo.toml).
+  # (unlocked: a pinned dependency of its lock file is missing from the registry); wasm-pack's own
+  # wasm-opt is off (crates/dpwm-wasm/Cargo.toml): scripts/build-pkg.sh runs npm's.
   local bindgen
   bindgen=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/"/, "", $3); print $3 }' Cargo.lock)
   if [ "$(wasm-bindgen --version 2>/dev/null | cut -d' ' -f2)" != "$bindgen" ]; then
@@ -94,6 +94,12 @@ pkg() {
   local pack=0.15.1
   if [ "$(wasm-pack --version 2>/dev/null | cut -d' ' -f2)" != "$pack" ]; then
     cargo install wasm-pack --version "$pack" --force
+  fi
+  # binaryen's wasm-opt, at scripts/wasm-opt/package.json's version (scripts/build-pkg.sh).
+  local opt
+  opt=$(node -p 'require("./scripts/wasm-opt/package.json").dependencies.binaryen.split(".")[0]')
+  if [ "$(scripts/wasm-opt/node_modules/.bin/wasm-opt --version 2>/dev/null | cut -d' ' -f3)" != "$opt" ]; then
+    (cd scripts/wasm-opt && npm install --no-audit --no-fund --no-package-lock --silent)
   fi
 }
 

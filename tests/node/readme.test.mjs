@@ -33,8 +33,8 @@ test("the repository README's JS example runs as written", () => {
 test("the package README names the Node version package.json requires, and how to run the example", () => {
   const readme = readFileSync(new URL("../../pkg/README.md", import.meta.url), "utf8");
   const engines = JSON.parse(readFileSync(new URL("../../pkg/package.json", import.meta.url), "utf8")).engines.node;
-  assert.equal(engines, ">=20");
-  assert.match(readme, /Node ≥ 20\)/);
+  assert.equal(engines, ">=20.6");
+  assert.match(readme, /Node ≥ 20\.6\)/);
   assert.doesNotMatch(readme, /Node ≥ 1\d/);
   assert.match(readme, /save it as `predict\.mjs`/);
 });

@@ -13,6 +13,7 @@ use wasm_bindgen::prelude::*;
 
 mod js;
 mod planner;
+mod types;
 
 pub use planner::{Planner, task_reward};
 
@@ -32,7 +33,9 @@ fn js_err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
-/// A trained world model.
+/// A trained world model. Every method throws an `Error` naming the problem on bad input (wrong
+/// type or length, a value out of range, a call over the limits, a freed object: docs/reliability.md),
+/// and the model stays usable.
 #[wasm_bindgen]
 pub struct WorldModel {
     model: Model,
@@ -46,7 +49,7 @@ pub struct EncodedObservation {
 
 #[wasm_bindgen]
 impl EncodedObservation {
-    /// How many observations it holds.
+    /// The number of observations it holds.
     #[wasm_bindgen(getter)]
     pub fn length(&self) -> usize {
         self.encoded.len()
@@ -147,16 +150,19 @@ impl WorldModel {
     }
 
     /// How predictions multiply: `"exact"` (the default): the same bits as the native crate gives
-    /// in exact mode, on any CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
+    /// in exact mode, on every CPU, and as fast as `"fast"` in wasm; or `"fast"`, the kernels a
     /// native build picks by speed (docs/numerics.md).
-    #[wasm_bindgen(getter)]
+    #[wasm_bindgen(getter, unchecked_return_type = "Numerics")]
     pub fn numerics(&self) -> String {
         self.model.numerics().name().into()
     }
 
     /// Sets `numerics`: `"fast"` or `"exact"`.
     #[wasm_bindgen(js_name = setNumerics)]
-    pub fn set_numerics(&mut self, mode: JsValue) -> Result<(), JsError> {
+    pub fn set_numerics(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Numerics")] mode: JsValue,
+    ) -> Result<(), JsError> {
         let numerics = match mode.as_string() {
             Some(name) => name.parse::<dpwm::Numerics>(),
             None => Err(format!(
@@ -169,7 +175,7 @@ impl WorldModel {
     }
 
     /// The model's metadata as a plain object.
-    #[wasm_bindgen(getter)]
+    #[wasm_bindgen(getter, unchecked_return_type = "ModelInfo")]
     pub fn info(&self) -> Result<JsValue, JsError> {
         let m = &self.model.meta;
         let info = Info {
@@ -210,16 +216,24 @@ impl WorldModel {
 
     /// One endpoint prediction `o_{t+K}` from `obs` and `K` actions. States come back as a
     /// `Float32Array`; frames as `H×W×4` RGBA bytes (`Uint8ClampedArray`, for `ImageData`).
-    pub fn predict(&self, obs: JsValue, actions: JsValue) -> Result<JsValue, JsError> {
+    #[wasm_bindgen(unchecked_return_type = "Prediction")]
+    pub fn predict(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Observation")] obs: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Actions")] actions: JsValue,
+    ) -> Result<JsValue, JsError> {
         let obs = self.input(&obs)?;
         let actions = actions_from_js(&actions, self.model.config().actions(), "actions")?;
         let pred = self.model.predict(&obs, &[&actions]).map_err(js_err)?;
         self.output(pred)
     }
 
-    /// `E(o)` for one observation or several back to back, computed once for many predictions
+    /// `E(o)` for one observation or several back to back, computed once for repeated predictions
     /// (`predictEncoded`): a replay or a planner that queries the same start again and again.
-    pub fn encode(&self, obs: JsValue) -> Result<EncodedObservation, JsError> {
+    pub fn encode(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Observation")] obs: JsValue,
+    ) -> Result<EncodedObservation, JsError> {
         let obs = self.input(&obs)?;
         let encoded = self.model.encode(&obs).map_err(js_err)?;
         Ok(EncodedObservation { encoded })
@@ -228,11 +242,11 @@ impl WorldModel {
     /// `predict` (one action sequence) or `predictBatch` (an array of them) from `encode`'s
     /// result: one encoded observation shared by every sequence, or one per sequence. The same
     /// values as `predict` / `predictBatch`, without running `E` again.
-    #[wasm_bindgen(js_name = predictEncoded)]
+    #[wasm_bindgen(js_name = predictEncoded, unchecked_return_type = "Prediction")]
     pub fn predict_encoded(
         &self,
         encoded: &EncodedObservation,
-        actions: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Actions | Array<Actions>")] actions: JsValue,
     ) -> Result<JsValue, JsError> {
         let seqs = match self.sequences(&actions)? {
             Some(seqs) => seqs,
@@ -254,12 +268,11 @@ impl WorldModel {
     /// observation shared by every sequence (encoded once) or `B` of them back to back,
     /// `sequences` an array of `B` action sequences (lengths may differ). Returns the `B`
     /// predictions back to back.
-    #[wasm_bindgen(js_name = predictBatch)]
+    #[wasm_bindgen(js_name = predictBatch, unchecked_return_type = "Prediction")]
     pub fn predict_batch(
         &self,
-        obs: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "Array<Float32Array | Uint8Array>")]
-        sequences: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Observation")] obs: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Array<Actions>")] sequences: JsValue,
     ) -> Result<JsValue, JsError> {
         let seqs = self.sequences(&sequences)?.ok_or_else(|| {
             JsError::new(&format!(
@@ -303,8 +316,12 @@ impl WorldModel {
 
     /// Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
     /// back to back (`T` states, or `T` RGBA frames).
-    #[wasm_bindgen(js_name = predictPrefixes)]
-    pub fn predict_prefixes(&self, obs: JsValue, actions: JsValue) -> Result<JsValue, JsError> {
+    #[wasm_bindgen(js_name = predictPrefixes, unchecked_return_type = "Prediction")]
+    pub fn predict_prefixes(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Observation")] obs: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Actions")] actions: JsValue,
+    ) -> Result<JsValue, JsError> {
         let obs = self.input(&obs)?;
         let actions = actions_from_js(&actions, self.model.config().actions(), "actions")?;
         let pred = self
@@ -318,10 +335,10 @@ impl WorldModel {
 /// Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
 /// (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
 /// the object. Frames as `height × width` RGB or RGBA bytes.
-#[wasm_bindgen(js_name = compareObjects)]
+#[wasm_bindgen(js_name = compareObjects, unchecked_return_type = "ObjectScores")]
 pub fn compare_objects(
-    pred: JsValue,
-    truth: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | Uint8ClampedArray")] pred: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | Uint8ClampedArray")] truth: JsValue,
     height: usize,
     width: usize,
 ) -> Result<JsValue, JsError> {

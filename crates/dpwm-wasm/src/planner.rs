@@ -15,7 +15,7 @@ pub struct Planner {
 #[wasm_bindgen]
 impl Planner {
     /// A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
-    /// `settings` names any of `samples`, `iterations`, `horizon`, `elites`, `noise`,
+    /// `settings` names some of `samples`, `iterations`, `horizon`, `elites`, `noise`,
     /// `minNoise`, `temperature`, `replan`, `stride`, `seed`; the others keep their defaults
     /// (docs/planning.md). An unknown name or a value out of range throws, naming it.
     #[wasm_bindgen(constructor)]
@@ -97,28 +97,3 @@ pub fn task_reward(
         ))),
     }
 }
-
-#[wasm_bindgen(typescript_custom_section)]
-const TYPES: &str = r#"
-/** The planner's settings (docs/planning.md): any of them in `new Planner`, all from `settings`. */
-export interface PlanSettings {
-  samples?: number;
-  iterations?: number;
-  horizon?: number;
-  elites?: number;
-  noise?: number;
-  minNoise?: number;
-  min_noise?: number;
-  temperature?: number;
-  replan?: number;
-  stride?: number;
-  seed?: number;
-}
-/** What `planner.decide` chose: the `replan` actions to execute and the whole plan. */
-export interface Decision {
-  actions: Float32Array;
-  plan: Float32Array;
-  predictedReturn: number;
-  evaluations: number;
-}
-"#;
