@@ -3,8 +3,9 @@
 //   node benches/node/ab.mjs [--reps N] [--warmup-ms MS] PKG_A PKG_B [PONG.safetensors]
 // Prints, per call, the median ms of each package and B / A: for a Pong model (the default) one
 // frame and a prefix trajectory, for a state model (e.g. target/bench/state-paper.safetensors)
-// `predict` at K = 1, 16, 100, 200, 400. `--reps 1 --warmup-ms 0` is
-// the smoke run of `make bench-smoke`.
+// `predict` at K = 1, 16, 100, 200, 400, and for a model of a planning task (e.g.
+// docs/results/weights/cheetah-run/planning/dpwm.safetensors) one planner decision at the
+// defaults. `--reps 1 --warmup-ms 0` is the smoke run of `make bench-smoke`.
 import { readFile } from "node:fs/promises";
 import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
@@ -21,7 +22,9 @@ const bytes = await readFile(weights);
 const load = async (pkg) => {
   const m = await import(pathToFileURL(resolve(pkg, "dpwm.js")));
   await m.default({ module_or_path: await readFile(resolve(pkg, "dpwm_bg.wasm")) });
-  return m.WorldModel.fromBytes(bytes);
+  const model = m.WorldModel.fromBytes(bytes);
+  model.Planner = m.Planner;
+  return model;
 };
 const [A, B] = [await load(pkgA), await load(pkgB)];
 const { obsSpace, actionSpace } = A.info;
@@ -41,6 +44,10 @@ if (obsSpace.type === "pixels") {
   for (const k of [1, 16, 100, 200, 400]) {
     const actions = Float32Array.from({ length: k * actionSpace.dim }, (_, i) => Math.sin(i));
     cases[`predict K=${k}`] = (m) => m.predict(obs, actions);
+  }
+  if (["cheetah-run", "hopper-hop", "walker-run"].includes(A.info.env)) {
+    const planners = new Map([A, B].map((m) => [m, new m.Planner(m, {})]));
+    cases["Planner.decide, default settings"] = (m) => planners.get(m).decide(m, obs);
   }
 }
 const median = (x) => x.sort((p, q) => p - q)[x.length >> 1];
