@@ -68,11 +68,15 @@ def main(argv=None):
         sys.exit(f"collect: error: {type(e).__name__}: {e} (DPWM_DEBUG=1 shows the traceback)")
 
 
+# dmc.TASKS' names (dmc imports the simulators, which argparse must not wait for).
+DMC_TASKS = ["cheetah-run", "humanoid-walk", "hopper-hop", "walker-run"]
+
+
 def collect(argv):
     p = Parser(prog="python -m collect", epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="source", required=True)
     d = sub.add_parser("dmc", help="DeepMind Control physics states")
-    d.add_argument("--task", required=True, help="cheetah-run, humanoid-walk, hopper-hop, walker-run")
+    d.add_argument("--task", required=True, choices=DMC_TASKS)
     d.add_argument("--policy", default="random", choices=["random", "ou", "planner", "intermix"])
     steps = bounded(1, 1_000_000)
     d.add_argument("--max-steps", type=steps, default=None, help="cut episodes short (tests)")
@@ -85,7 +89,7 @@ def collect(argv):
         s.add_argument("--seed", type=bounded(0, MAX_SEED, SEED_WHY), default=0, help=f"0..={MAX_SEED}")
         s.add_argument("--out", required=True)
     v = sub.add_parser("serve", help="one dm_control environment stepped over JSON lines (dpwm plan)")
-    v.add_argument("--task", required=True, choices=["cheetah-run", "humanoid-walk", "hopper-hop", "walker-run"])
+    v.add_argument("--task", required=True, choices=DMC_TASKS)
     v.add_argument("--out", required=True, help="where saved episodes and meta.json go")
     m = sub.add_parser("merge", help="one dataset of several datasets' training episodes")
     m.add_argument("sources", nargs="+", help="dataset directories (the first one's eval split is kept)")

@@ -15,5 +15,6 @@ pub mod python;
 pub mod report;
 pub mod repro;
 pub mod reward_check;
+pub mod stdout;
 pub mod train;
 pub mod windows;

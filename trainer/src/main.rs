@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 use dpwm::{Model, Numerics};
 use dpwm_trainer::config::RunConfig;
 use dpwm_trainer::data::Dataset;
+use dpwm_trainer::say;
 use dpwm_trainer::{backend, eval, python, report, repro, train};
 
 #[derive(Parser)]
@@ -66,6 +67,9 @@ enum Command {
         /// fast, or exact: the bits the npm package computes (docs/numerics.md).
         #[arg(long, default_value = "fast")]
         numerics: Numerics,
+        /// Compute backend: flex (default), or ndarray / wgpu / cuda when built with that feature.
+        #[arg(long, default_value = "flex")]
+        backend: String,
     },
     /// Export a held-out episode slice for the browser demo: frames, actions, native MSE per t.
     Episode {
@@ -178,6 +182,8 @@ fn main() -> ExitCode {
     };
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
+        // `dpwm … | head`: the reader has what it wanted.
+        Err(e) if e.chain().any(|c| c.is::<dpwm_trainer::stdout::Closed>()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", one_line(&format!("{e:#}")));
             ExitCode::FAILURE
@@ -247,11 +253,11 @@ fn run(command: Command) -> Result<()> {
             let dir = out.unwrap_or_else(|| Path::new("runs").join(&c.name));
             let run = train::train_and_evaluate(&c, &data, &dir, &backend::device(&name)?, resume)?;
             let (table, seconds) = (run.table, run.seconds);
-            println!("{table}");
-            println!(
+            say!("{table}")?;
+            say!(
                 "trained in {seconds:.0} s; weights, metrics, eval.json/md/png in {}",
                 dir.display()
-            );
+            )?;
         }
         Command::Episode {
             weights,
@@ -278,8 +284,8 @@ fn run(command: Command) -> Result<()> {
                 pictures: pictures.as_deref(),
             };
             let slice = dpwm_trainer::episode::export(&model, &data, &request, &out)?;
-            println!("{}", slice.table());
-            println!("wrote {}/episode.json and frames.rgb.gz", out.display());
+            say!("{}", slice.table())?;
+            say!("wrote {}/episode.json and frames.rgb.gz", out.display())?;
         }
         Command::Eval {
             weights,
@@ -290,9 +296,10 @@ fn run(command: Command) -> Result<()> {
             out,
             name,
             numerics,
+            backend,
         } => {
             check_eval_args(&horizons, windows)?;
-            let mut model = Model::load(&weights, &Device::flex())?;
+            let mut model = Model::load(&weights, &backend::device(&backend)?)?;
             model.set_numerics(numerics)?;
             let data = Dataset::load(&data)?;
             data.check_fits(model.config(), &format!("{}: config", weights.display()))?;
@@ -310,7 +317,7 @@ fn run(command: Command) -> Result<()> {
             let dir =
                 out.unwrap_or_else(|| weights.parent().unwrap_or(Path::new(".")).to_path_buf());
             std::fs::create_dir_all(&dir)?;
-            println!("{}", report::write_run(&dir, &result, &horizons)?);
+            say!("{}", report::write_run(&dir, &result, &horizons)?)?;
         }
         Command::Report {
             runs,
@@ -322,30 +329,32 @@ fn run(command: Command) -> Result<()> {
             let stem =
                 out.unwrap_or_else(|| runs[0].parent().unwrap_or(Path::new(".")).join("report"));
             let md = report::write_report(&results, &horizons, &stem)?;
-            println!("{md}\nplot: {}", stem.with_extension("png").display());
+            say!("{md}\nplot: {}", stem.with_extension("png").display())?;
         }
         Command::Data { dir } => {
             let d = Dataset::load(&dir)?;
             let steps =
                 |eps: &[dpwm_trainer::data::Episode]| eps.iter().map(|e| e.steps).sum::<usize>();
-            println!("{}: {} ({})", dir.display(), d.meta.env, d.hash);
-            println!(
+            say!("{}: {} ({})", dir.display(), d.meta.env, d.hash)?;
+            say!(
                 "observations {:?}, actions {:?}",
-                d.obs_space, d.action_space
-            );
-            println!(
+                d.obs_space,
+                d.action_space
+            )?;
+            say!(
                 "train: {} episodes, {} steps; eval: {} episodes, {} steps",
                 d.train.len(),
                 steps(&d.train),
                 d.eval.len(),
                 steps(&d.eval)
-            );
+            )?;
             if let Some(n) = d.normalizer()? {
-                println!(
+                say!(
                     "state mean {:?}
 state std  {:?}",
-                    n.mean, n.std
-                );
+                    n.mean,
+                    n.std
+                )?;
             }
         }
         Command::Repro { out } => repro::run(&out)?,
@@ -354,12 +363,12 @@ state std  {:?}",
             eval,
             reference,
             out,
-        } => println!(
+        } => say!(
             "{}",
             dpwm_trainer::plan_report::run(&runs, &eval, &reference, &out)?
-        ),
+        )?,
         Command::Reward { data, split } => {
-            println!("{}", dpwm_trainer::reward_check::run(&data, &split)?)
+            say!("{}", dpwm_trainer::reward_check::run(&data, &split)?)?
         }
         Command::Plan {
             weights,
@@ -390,16 +399,16 @@ state std  {:?}",
             };
             let run = dpwm_trainer::plan::run(&model, &request)?;
             for e in &run.episodes {
-                println!("seed {}: return {:.1} in {} steps", e.seed, e.ret, e.steps);
+                say!("seed {}: return {:.1} in {} steps", e.seed, e.ret, e.steps)?;
             }
-            println!(
+            say!(
                 "mean return {:.1} ± {:.1} over {} episodes; {:.1} decisions/s; {}/plan.json",
                 run.mean_return,
                 run.sd_return,
                 run.episodes.len(),
                 run.decisions_per_s,
                 out.display()
-            );
+            )?;
         }
     }
     Ok(())

@@ -54,15 +54,15 @@ pub fn run(out: &Path) -> Result<()> {
     for c in &configs {
         let dir = out.join(&c.name);
         let run = train::train_and_evaluate(c, &data, &dir, &burn::tensor::Device::flex(), true)?;
-        println!("{}: trained in {:.0} s", c.name, run.seconds);
+        crate::say!("{}: trained in {:.0} s", c.name, run.seconds)?;
         results.push(run.result);
     }
     let stem = out.join("report");
     let md = report::write_report(&results, &configs[0].eval.horizons, &stem)?;
-    println!(
+    crate::say!(
         "{md}\ntable: {}\nplot: {}",
         stem.with_extension("md").display(),
         stem.with_extension("png").display()
-    );
+    )?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! The `dpwm` binary end to end: train → eval → report on a tiny real dataset, and its errors.
 
 use std::path::PathBuf;
-use std::process::Command;
+use std::process::{Command, Stdio};
 
 mod common;
 use common::{collect_random, tmp};
@@ -74,10 +74,23 @@ fn train_eval_report() {
         "1,5",
         "--windows",
         "4",
+        "--backend",
+        "flex",
         "--out",
         root.join("again").to_str().unwrap(),
     ]);
     assert!(ok && out.contains("| 5 |"), "{out}");
+    // `dpwm data DIR | head -0`: the reader gone before the output comes, a quiet success.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dpwm"))
+        .args(["data", data.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && err.is_empty(), "{err}");
     let stem = root.join("report");
     let (ok, out) = dpwm(&[
         "report",

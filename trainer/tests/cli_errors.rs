@@ -99,6 +99,18 @@ fn every_subcommand_refuses_bad_arguments_in_one_line() {
             "truncated",
         ),
         (
+            vec![
+                "eval",
+                "--weights",
+                &garbage,
+                "--data",
+                &nope,
+                "--backend",
+                "tpu",
+            ],
+            "backend 'tpu' is not in this build",
+        ),
+        (
             vec!["eval", "--weights", "w", "--data", "d", "--horizons", "0"],
             "--horizons: 0 is outside 1..=1000",
         ),
@@ -164,7 +176,7 @@ fn every_subcommand_refuses_bad_arguments_in_one_line() {
         ),
         (
             vec!["collect", "dmc", "--task", "nope", "--out", out],
-            "unknown task 'nope'",
+            "--task: invalid choice: 'nope' (choose from",
         ),
         (
             vec![
