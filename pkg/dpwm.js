@@ -6,26 +6,26 @@
 export class EncodedObservation {
     static __wrap(ptr) {
         const obj = Object.create(EncodedObservation.prototype);
-        obj.__wbg_ptr = ptr;
-        EncodedObservationFinalization.register(obj, obj.__wbg_ptr, obj);
+        HANDLES.set(obj, { klass: EncodedObservation, ptr: ptr });
+        EncodedObservationFinalization.register(obj, handle(obj, EncodedObservation), obj);
         return obj;
     }
     __destroy_into_raw() {
-        const ptr = this.__wbg_ptr;
-        this.__wbg_ptr = 0;
+        const ptr = release(this, EncodedObservation);
         EncodedObservationFinalization.unregister(this);
         return ptr;
     }
     free() {
-        const ptr = this.__destroy_into_raw();
-        wasm.__wbg_encodedobservation_free(ptr, 0);
+        const ptr = release(this, EncodedObservation);
+        EncodedObservationFinalization.unregister(this);
+        if (ptr !== 0) wasm.__wbg_encodedobservation_free(ptr, 0);
     }
     /**
      * The number of observations it holds.
      * @returns {number}
      */
     get length() {
-        const ret = wasm.encodedobservation_length(this.__wbg_ptr);
+        const ret = wasm.encodedobservation_length(handle(this, EncodedObservation));
         return ret >>> 0;
     }
 }
@@ -36,14 +36,14 @@ if (Symbol.dispose) EncodedObservation.prototype[Symbol.dispose] = EncodedObserv
  */
 export class Planner {
     __destroy_into_raw() {
-        const ptr = this.__wbg_ptr;
-        this.__wbg_ptr = 0;
+        const ptr = release(this, Planner);
         PlannerFinalization.unregister(this);
         return ptr;
     }
     free() {
-        const ptr = this.__destroy_into_raw();
-        wasm.__wbg_planner_free(ptr, 0);
+        const ptr = release(this, Planner);
+        PlannerFinalization.unregister(this);
+        if (ptr !== 0) wasm.__wbg_planner_free(ptr, 0);
     }
     /**
      * The next `replan` actions from the raw state `[qpos, qvel]` (a `Float32Array`):
@@ -53,8 +53,7 @@ export class Planner {
      * @returns {Decision}
      */
     decide(model, state) {
-        _assertClass(model, WorldModel);
-        const ret = wasm.planner_decide(this.__wbg_ptr, model.__wbg_ptr, state);
+        const ret = wasm.planner_decide(handle(this, Planner), handle(model, WorldModel), state);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -69,27 +68,26 @@ export class Planner {
      * @param {PlanSettings | undefined} settings
      */
     constructor(model, settings) {
-        _assertClass(model, WorldModel);
-        const ret = wasm.planner_new(model.__wbg_ptr, settings);
+        const ret = wasm.planner_new(handle(model, WorldModel), settings);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
-        this.__wbg_ptr = ret[0];
-        PlannerFinalization.register(this, this.__wbg_ptr, this);
+        HANDLES.set(this, { klass: Planner, ptr: ret[0] });
+        PlannerFinalization.register(this, handle(this, Planner), this);
         return this;
     }
     /**
      * A new episode: the plan back to zeros, the random stream back to its seed.
      */
     reset() {
-        wasm.planner_reset(this.__wbg_ptr);
+        wasm.planner_reset(handle(this, Planner));
     }
     /**
      * The settings in force, every one named.
      * @returns {PlanSettings}
      */
     get settings() {
-        const ret = wasm.planner_settings(this.__wbg_ptr);
+        const ret = wasm.planner_settings(handle(this, Planner));
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -106,19 +104,19 @@ if (Symbol.dispose) Planner.prototype[Symbol.dispose] = Planner.prototype.free;
 export class WorldModel {
     static __wrap(ptr) {
         const obj = Object.create(WorldModel.prototype);
-        obj.__wbg_ptr = ptr;
-        WorldModelFinalization.register(obj, obj.__wbg_ptr, obj);
+        HANDLES.set(obj, { klass: WorldModel, ptr: ptr });
+        WorldModelFinalization.register(obj, handle(obj, WorldModel), obj);
         return obj;
     }
     __destroy_into_raw() {
-        const ptr = this.__wbg_ptr;
-        this.__wbg_ptr = 0;
+        const ptr = release(this, WorldModel);
         WorldModelFinalization.unregister(this);
         return ptr;
     }
     free() {
-        const ptr = this.__destroy_into_raw();
-        wasm.__wbg_worldmodel_free(ptr, 0);
+        const ptr = release(this, WorldModel);
+        WorldModelFinalization.unregister(this);
+        if (ptr !== 0) wasm.__wbg_worldmodel_free(ptr, 0);
     }
     /**
      * `E(o)` for one observation or several back to back, computed once for repeated predictions
@@ -127,7 +125,7 @@ export class WorldModel {
      * @returns {EncodedObservation}
      */
     encode(obs) {
-        const ret = wasm.worldmodel_encode(this.__wbg_ptr, obs);
+        const ret = wasm.worldmodel_encode(handle(this, WorldModel), obs);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -151,7 +149,7 @@ export class WorldModel {
      * @returns {ModelInfo}
      */
     get info() {
-        const ret = wasm.worldmodel_info(this.__wbg_ptr);
+        const ret = wasm.worldmodel_info(handle(this, WorldModel));
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -167,7 +165,7 @@ export class WorldModel {
         let deferred1_0;
         let deferred1_1;
         try {
-            const ret = wasm.worldmodel_numerics(this.__wbg_ptr);
+            const ret = wasm.worldmodel_numerics(handle(this, WorldModel));
             deferred1_0 = ret[0];
             deferred1_1 = ret[1];
             return getStringFromWasm0(ret[0], ret[1]);
@@ -185,7 +183,7 @@ export class WorldModel {
      * @returns {Prediction}
      */
     predictBatch(obs, sequences) {
-        const ret = wasm.worldmodel_predictBatch(this.__wbg_ptr, obs, sequences);
+        const ret = wasm.worldmodel_predictBatch(handle(this, WorldModel), obs, sequences);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -200,8 +198,7 @@ export class WorldModel {
      * @returns {Prediction}
      */
     predictEncoded(encoded, actions) {
-        _assertClass(encoded, EncodedObservation);
-        const ret = wasm.worldmodel_predictEncoded(this.__wbg_ptr, encoded.__wbg_ptr, actions);
+        const ret = wasm.worldmodel_predictEncoded(handle(this, WorldModel), handle(encoded, EncodedObservation), actions);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -215,7 +212,7 @@ export class WorldModel {
      * @returns {Prediction}
      */
     predictPrefixes(obs, actions) {
-        const ret = wasm.worldmodel_predictPrefixes(this.__wbg_ptr, obs, actions);
+        const ret = wasm.worldmodel_predictPrefixes(handle(this, WorldModel), obs, actions);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -229,7 +226,7 @@ export class WorldModel {
      * @returns {Prediction}
      */
     predict(obs, actions) {
-        const ret = wasm.worldmodel_predict(this.__wbg_ptr, obs, actions);
+        const ret = wasm.worldmodel_predict(handle(this, WorldModel), obs, actions);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -240,7 +237,7 @@ export class WorldModel {
      * @param {Numerics} mode
      */
     setNumerics(mode) {
-        const ret = wasm.worldmodel_setNumerics(this.__wbg_ptr, mode);
+        const ret = wasm.worldmodel_setNumerics(handle(this, WorldModel), mode);
         if (ret[1]) {
             throw takeFromExternrefTable0(ret[0]);
         }
@@ -822,3 +819,33 @@ const RUNTIME_MESSAGES = {
     "recursive use of an object detected which would lead to unsafe aliasing in rust": "this object is in use by a call that has not returned",
     "attempted to take ownership of Rust value while it was borrowed": "this object is in use by a call that has not returned: free() it afterwards",
 };
+
+/** Each object's pointer into wasm memory (scripts/pkg-handles.mjs): out of user code's reach. */
+const HANDLES = new WeakMap();
+
+/** `name` with its article: "a WorldModel", "an EncodedObservation". */
+const an = (name) => `${/^[AEIOU]/.test(name) ? "an" : "a"} ${name}`;
+
+function what(obj) {
+    const h = (typeof obj === "object" && obj !== null) ? HANDLES.get(obj) : undefined;
+    if (h !== undefined) return an(h.klass.name);
+    if (obj === null || obj === undefined) return String(obj);
+    return typeof obj === "object" ? "an object dpwm did not make" : `the ${typeof obj} ${String(obj)}`;
+}
+
+/** `obj`'s pointer, if dpwm made it as a `klass` and it is not freed. */
+function handle(obj, klass) {
+    const h = (typeof obj === "object" && obj !== null) ? HANDLES.get(obj) : undefined;
+    if (h === undefined || h.klass !== klass) throw new Error(`expected ${an(klass.name)} made by dpwm, got ${what(obj)}`);
+    if (h.ptr === 0) throw new Error("this object was freed (free() was called on it): it cannot be used any more");
+    return h.ptr;
+}
+
+/** `obj`'s pointer, which it gives up (0 when it was freed already: free() again is a no-op). */
+function release(obj, klass) {
+    const h = (typeof obj === "object" && obj !== null) ? HANDLES.get(obj) : undefined;
+    if (h === undefined || h.klass !== klass) throw new Error(`free: expected ${an(klass.name)} made by dpwm, got ${what(obj)}`);
+    const ptr = h.ptr;
+    h.ptr = 0;
+    return ptr;
+}

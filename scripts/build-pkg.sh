@@ -52,6 +52,9 @@ const out = js.replace(from, "const m = getStringFromWasm0(arg0, arg1); throw ne
 writeFileSync(path + ".tmp", out);
 renameSync(path + ".tmp", path);
 '
+# Handles that cannot be forged: each object's pointer in a module-private WeakMap, not on the
+# object (tests/node/handles.test.mjs).
+node scripts/pkg-handles.mjs pkg/dpwm.js
 # The raw exports' JS values (externrefs) are `unknown` to TypeScript, not `any`: no `any` is
 # left in dpwm.d.ts (tests/node/types.test.mjs).
 node --input-type=module -e '

@@ -79,11 +79,11 @@ test("encoded observations: another model's, a freed one, not one, the wrong cou
   start.free();
   const freed = /this object was freed \(free\(\) was called on it\): it cannot be used any more/;
   rejects(() => stateModel.predictEncoded(start, a7), freed);
-  rejects(() => start.free(), freed);
+  start.free(); // a second free() does nothing
   twin.free();
   rejects(() => twin.predict(obs, a7), freed);
   rejects(() => twin.info, freed);
-  rejects(() => twin.free(), freed);
+  twin.free();
   other.free();
 });
 
