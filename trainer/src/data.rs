@@ -126,7 +126,7 @@ impl Dataset {
                 meta_path.display()
             );
         }
-        let hash = hex(&Sha256::digest(&bytes));
+        let hash = identity(&bytes)?;
         Ok(Self {
             dir: dir.to_path_buf(),
             meta,
@@ -176,6 +176,16 @@ impl Dataset {
         }
         Ok(Some(Normalizer::fit(&rows, dim)?))
     }
+}
+
+/// The dataset's identity: SHA-256 of `meta.json` without `collection` (how long collecting
+/// took, which differs between two collections of the same episodes), as serde_json writes it.
+fn identity(meta_json: &[u8]) -> Result<String> {
+    let mut meta: serde_json::Value = serde_json::from_slice(meta_json)?;
+    if let Some(fields) = meta.as_object_mut() {
+        fields.remove("collection");
+    }
+    Ok(hex(&Sha256::digest(serde_json::to_vec(&meta)?)))
 }
 
 fn hex(bytes: &[u8]) -> String {

@@ -95,7 +95,13 @@ fn same_seed_same_files() {
             out,
         );
     }
+    // Collecting took another time (meta.json's `collection`): one identity still.
+    let meta = std::fs::read_to_string(b.join("meta.json")).unwrap();
+    let mut meta: serde_json::Value = serde_json::from_str(&meta).unwrap();
+    meta["collection"]["seconds"] = 12345.0.into();
+    std::fs::write(b.join("meta.json"), meta.to_string()).unwrap();
     let (da, db) = (Dataset::load(&a).unwrap(), Dataset::load(&b).unwrap());
+    assert_eq!(da.hash, db.hash);
     let shas = |d: &Dataset| {
         d.meta
             .splits
