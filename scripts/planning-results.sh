@@ -3,7 +3,7 @@
 # the table and plot of docs/results/planning/ from them and from the model-based RL rounds of
 # scripts/mbrl.sh (runs/mbrl/…). Each run is skipped when its plan.json is complete.
 #
-#   bash scripts/planning-results.sh            # after `bash scripts/mbrl.sh` (and KIND=one_step)
+#   bash scripts/planning-results.sh            # after `bash scripts/mbrl.sh` (and KIND=one_step, adm3)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DPWM=${DPWM:-target/release/dpwm}
@@ -29,6 +29,7 @@ plan() { # name weights
 }
 plan planning-dpwm "$W/planning/dpwm.safetensors"
 plan planning-one-step "$W/planning/one-step.safetensors"
+plan planning-adm-k3 "$W/planning/adm-k3.safetensors"
 plan random-dpwm-recipe "$W/random/dpwm-recipe.safetensors"
 plan random-one-step "$W/random/one-step.safetensors"
 plan intermix-dpwm-recipe "$W/intermix/dpwm-recipe.safetensors"
@@ -37,7 +38,7 @@ ret() { python3 -c "import json,sys; r=[e['return'] for e in json.load(open(sys.
 # The rounds' results kept in git: each run's random/meta.json and rR/plan*/plan.json.
 KEPT=docs/results/planning/$TASK
 runs=()
-for kind in dpwm one_step; do
+for kind in dpwm one_step adm3; do
   src=runs/mbrl/$TASK/$kind-s0
   [ -d "$src/r1" ] || continue
   (cd "$src" && find random/meta.json r*/plan*/plan.json r*/train.toml 2>/dev/null) | while read -r f; do
@@ -46,13 +47,14 @@ for kind in dpwm one_step; do
   done
   runs+=("$KEPT/rounds/$kind")
 done
-for name in planning-dpwm planning-one-step random-dpwm-recipe random-one-step intermix-dpwm-recipe; do
+for name in planning-dpwm planning-one-step planning-adm-k3 random-dpwm-recipe random-one-step intermix-dpwm-recipe; do
   mkdir -p "$KEPT/eval/$name"
   cp "$OUT/$name/plan.json" "$KEPT/eval/$name/plan.json"
 done
 "$DPWM" plan-report --runs "${runs[@]}" \
   --eval "DPWM, last round's model (seeds 777)=$KEPT/eval/planning-dpwm" \
   "one-step, last round's model (seeds 777)=$KEPT/eval/planning-one-step" \
+  "ADM_{K=3}, last round's model (seeds 777)=$KEPT/eval/planning-adm-k3" \
   "DPWM recipe, full random data (100 k)=$KEPT/eval/random-dpwm-recipe" \
   "one-step, full random data (100 k)=$KEPT/eval/random-one-step" \
   "DPWM recipe, intermix data=$KEPT/eval/intermix-dpwm-recipe" \
