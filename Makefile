@@ -36,7 +36,7 @@ test-exact:
 ifeq ($(shell uname -m),x86_64)
 	for cpu in Nehalem Haswell-v1; do \
 	  CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="qemu-x86_64 -cpu $$cpu" \
-	    cargo test --release -p dpwm --test golden exact || exit 1; \
+	    cargo test --release --workspace --test golden exact || exit 1; \
 	done
 else
 	@echo "test-exact: emulates x86-64 CPUs, skipped on $(shell uname -m)"
@@ -110,22 +110,29 @@ reference: $(REF_STAMP)
 bench-torch: $(REF_STAMP)
 	$(REF) tests/reference/train_speed.py --threads 1,2
 
+# Builds that `make test` shares: `--workspace` selects targets with the workspace's feature set
+# (burn with autodiff, as the trainer needs it), so test-exact, the benchmarks' models and the
+# smoke benchmarks reuse `cargo test --workspace --release`'s build of burn instead of building
+# it again for the model crate alone (`-p dpwm`: burn without autodiff).
+INIT = $(or $(CARGO_TARGET_DIR),target)/release/examples/init
+
 # The benchmarks' models, freshly initialized: the paper-size state DPWM and the cpu-small Pong one;
 # for bench-numerics also the cpu-small state DPWM and baselines.
 bench-models:
 	mkdir -p $(BENCH)
-	cargo run --release -p dpwm --example init -- cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
-	cargo run --release -p dpwm --example init -- pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
-	cargo run --release -p dpwm --example init -- cheetah-run dpwm cpu-small $(BENCH)/state-cpu-small.safetensors
-	cargo run --release -p dpwm --example init -- cheetah-run one_step cpu-small $(BENCH)/one-step.safetensors
-	cargo run --release -p dpwm --example init -- cheetah-run adm cpu-small $(BENCH)/adm.safetensors
-	cargo run --release -p dpwm --example init -- humanoid-walk mosim cpu-small $(BENCH)/mosim.safetensors
+	cargo build --release --workspace --example init
+	$(INIT) cheetah-run dpwm paper $(BENCH)/state-paper.safetensors
+	$(INIT) pong dpwm cpu-small $(BENCH)/pong-cpu-small.safetensors
+	$(INIT) cheetah-run dpwm cpu-small $(BENCH)/state-cpu-small.safetensors
+	$(INIT) cheetah-run one_step cpu-small $(BENCH)/one-step.safetensors
+	$(INIT) cheetah-run adm cpu-small $(BENCH)/adm.safetensors
+	$(INIT) humanoid-walk mosim cpu-small $(BENCH)/mosim.safetensors
 
 # What exact numerics cost, natively and in wasm (docs/numerics.md), on every model kind and the demo's model.
 NUMERICS_MODELS = $(addprefix $(CURDIR)/$(BENCH)/,state-paper.safetensors state-cpu-small.safetensors \
   pong-cpu-small.safetensors one-step.safetensors adm.safetensors mosim.safetensors) $(CURDIR)/www/assets/pong.safetensors
 bench-numerics: pkg bench-models
-	cargo bench -p dpwm --bench numerics -- $(NUMERICS_ARGS) $(NUMERICS_MODELS)
+	cargo bench --workspace --bench numerics -- $(NUMERICS_ARGS) $(NUMERICS_MODELS)
 	node benches/node/numerics.mjs $(NUMERICS_ARGS) $(NUMERICS_MODELS)
 
 # Every benchmark of docs/benchmarks.md, side by side on this machine (tens of minutes).
@@ -146,9 +153,9 @@ bench: pkg $(REF_STAMP) bench-models
 
 # One iteration of every benchmark that needs no PyTorch (run by .ci/run, so they cannot rot).
 bench-smoke: pkg bench-models
-	cargo bench -p dpwm --bench predict -- --test
-	cargo bench -p dpwm --bench plan -- --test
-	cargo bench -p dpwm-trainer --bench train_step -- --test
+	cargo bench --workspace --bench predict -- --test
+	cargo bench --workspace --bench plan -- --test
+	cargo bench --workspace --bench train_step -- --test
 	node benches/node/predict.mjs --reps 1 --warmup-ms 0 $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg docs/results/weights/cheetah-run/planning/dpwm.safetensors
