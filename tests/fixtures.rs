@@ -24,7 +24,10 @@ use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 /// The fixtures, by file stem.
 /// `two-frame-dpwm` is the pixel DPWM reading two frames (`frames = 2`); `skip-dpwm` reads two
 /// and has a skip path from `E`'s third block to `D` (`skip = 3`), as the demo's model.
-pub const NAMES: [&str; 7] = [
+/// `recipe-dpwm` and `recipe-pixel-dpwm` have the `cpu-recipe` preset's options (the state one's
+/// gated residual, the horizon code, the last token, the causal window), the pixel one also the
+/// demo's two frames and skip path.
+pub const NAMES: [&str; 9] = [
     "state-dpwm",
     "pixel-dpwm",
     "adm",
@@ -32,6 +35,8 @@ pub const NAMES: [&str; 7] = [
     "mosim",
     "two-frame-dpwm",
     "skip-dpwm",
+    "recipe-dpwm",
+    "recipe-pixel-dpwm",
 ];
 /// Endpoint horizons of every fixture: below, at and well above the attention window.
 pub const HORIZONS: [usize; 4] = [1, 7, 20, 100];

@@ -22,14 +22,21 @@ fn dir() -> PathBuf {
 /// The fixture model `name`, freshly initialized from its seed, with a non-trivial normalizer.
 fn build(name: &str) -> Model {
     let (kind, env) = match name {
-        "state-dpwm" => ("dpwm", "cheetah-run"),
-        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" => ("dpwm", "pong"),
+        "state-dpwm" | "recipe-dpwm" => ("dpwm", "cheetah-run"),
+        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" | "recipe-pixel-dpwm" => ("dpwm", "pong"),
         "adm" => ("adm", "cheetah-run"),
         "one-step" => ("one_step", "cheetah-run"),
         "mosim" => ("mosim", "humanoid-walk"),
         other => panic!("unknown fixture {other}"),
     };
-    let mut config = ModelConfig::preset(kind, "cpu-small", env).unwrap();
+    // The recipe's fixtures: its options (residual gate for states, horizon code, last token,
+    // causal window, no dropout) at the fixtures' small sizes; the pixel one as the demo's model
+    // (two frames, skip path).
+    let preset = match name.starts_with("recipe") {
+        true => "cpu-recipe",
+        false => "cpu-small",
+    };
+    let mut config = ModelConfig::preset(kind, preset, env).unwrap();
     match &mut config {
         ModelConfig::Dpwm(c) => {
             c.latent = 32;
@@ -39,12 +46,13 @@ fn build(name: &str) -> Model {
             c.action_encoder.d_model = 32;
             c.dynamics.hidden = 64;
             c.dynamics.blocks = 2;
-            c.frames = if matches!(name, "two-frame-dpwm" | "skip-dpwm") {
+            let demo = matches!(name, "skip-dpwm" | "recipe-pixel-dpwm");
+            c.frames = if demo || name == "two-frame-dpwm" {
                 2
             } else {
                 1
             };
-            c.skip = if name == "skip-dpwm" { 3 } else { 0 };
+            c.skip = if demo { 3 } else { 0 };
         }
         ModelConfig::Adm(c) => c.hidden = 32,
         ModelConfig::OneStep(c) => c.width = 32,
