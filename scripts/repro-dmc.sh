@@ -32,8 +32,8 @@ export -f train; export dpwm
 mkdir -p runs/dmc
 # Tab. 1's models on the four random datasets first, the costly K_max = 400 run last.
 order() {
-  for m in dpwm dpwm_recipe adm3 mosim one_step adm100; do ls trainer/configs/dmc/*/random/$m.toml; done
-  for m in dpwm dpwm_recipe adm3 mosim adm100 one_step dpwm_k50 dpwm_k400; do echo trainer/configs/dmc/cheetah-run/intermix/$m.toml; done
+  for m in dpwm dpwm_recipe adm3 mosim one_step adm100 dpwm_5min; do ls trainer/configs/dmc/*/random/$m.toml; done
+  for m in dpwm dpwm_recipe adm3 mosim adm100 one_step dpwm_5min dpwm_k50 dpwm_k400; do echo trainer/configs/dmc/cheetah-run/intermix/$m.toml; done
   ls trainer/configs/dmc/cheetah-run/random/*_20min.toml # the 4× budget check
   ls trainer/configs/dmc/humanoid-walk/intermix/*.toml
 }
