@@ -83,8 +83,9 @@ pkg() {
   need_node
   rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
   # wasm-pack cannot download its helpers here: wasm-bindgen-cli at exactly Cargo.lock's version
-  # (unlocked: a pinned dependency of its lock file is missing from the registry); wasm-pack's own
-  # wasm-opt is off (crates/dpwm-wasm/Cargo.toml): scripts/build-pkg.sh runs npm's.
+  # (unlocked: its lock file pins webpki-roots 1.0.11, which the registry does not have; checked
+  # 2026-12-20); wasm-pack's own wasm-opt is off (crates/dpwm-wasm/Cargo.toml):
+  # scripts/build-pkg.sh runs npm's.
   local bindgen
   bindgen=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/"/, "", $3); print $3 }' Cargo.lock)
   if [ "$(wasm-bindgen --version 2>/dev/null | cut -d' ' -f2)" != "$bindgen" ]; then
@@ -93,7 +94,7 @@ pkg() {
   # wasm-pack writes pkg/package.json: a pinned version keeps the committed pkg/ reproducible.
   local pack=0.15.1
   if [ "$(wasm-pack --version 2>/dev/null | cut -d' ' -f2)" != "$pack" ]; then
-    cargo install wasm-pack --version "$pack" --force
+    cargo install wasm-pack --version "$pack" --locked --force
   fi
   # binaryen's wasm-opt, at scripts/wasm-opt/package.json's version (scripts/build-pkg.sh).
   local opt
