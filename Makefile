@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` (the main job) and `make test` (every test). Both start
 # with scripts/setup.sh, which installs what is missing on a fresh machine.
 PY := .venv/bin/python
-.PHONY: test test-exact test-exact-aarch64 test-wgpu bench-numerics repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
+.PHONY: www/assets/planning test test-exact test-exact-aarch64 test-wgpu bench-numerics repro venv params pkg demo www/pkg lint reference bench-torch bench bench-smoke bench-models
 
 # wasm builds: .cargo/config.toml's flags plus the cargo home remapped in the dependencies'
 # source paths (panic messages), so that the package's bytes do not depend on where the cargo
@@ -20,7 +20,7 @@ venv:
 # info is 12 GB of test binaries.
 test:
 	bash scripts/setup.sh test
-	$(MAKE) --no-print-directory pkg www/pkg
+	$(MAKE) --no-print-directory pkg www/pkg www/assets/planning
 	cargo test --workspace --release
 	$(MAKE) --no-print-directory test-exact
 	wasm-pack test --node --release crates/dpwm-wasm
@@ -81,10 +81,15 @@ pkg:
 www/pkg:
 	rm -rf www/pkg.tmp && cp -r pkg www/pkg.tmp && rm -rf www/pkg && mv www/pkg.tmp www/pkg
 
+# The planning page's models: the planning weights of docs/planning.md beside the page.
+www/assets/planning:
+	rm -rf $@.tmp && mkdir -p $@.tmp && cp docs/results/weights/cheetah-run/planning/dpwm.safetensors \
+	  docs/results/weights/cheetah-run/planning/one-step.safetensors $@.tmp && rm -rf $@ && mv $@.tmp $@
+
 demo:
 	bash scripts/setup.sh demo
-	$(MAKE) --no-print-directory www/pkg
-	@echo "Pong demo on http://127.0.0.1:8080 (Ctrl-C stops)"
+	$(MAKE) --no-print-directory www/pkg www/assets/planning
+	@echo "Pong demo on http://127.0.0.1:8080, planning in MuJoCo on http://127.0.0.1:8080/planning/ (Ctrl-C stops)"
 	python3 -m http.server 8080 --bind 127.0.0.1 --directory www
 
 repro: venv

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The main job, tested as a newcomer runs it: `make demo` in the background, then the page, its
-# script, the package's wasm and the model's weights fetched over HTTP and compared with the
-# files, then the server stopped by its process id.
+# The main job, tested as a newcomer runs it: `make demo` in the background, then the pages, their
+# scripts, the package's wasm, MuJoCo's and the models' weights fetched over HTTP and compared with
+# the files, then the server stopped by its process id.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 log=$(mktemp)
@@ -14,7 +14,9 @@ for _ in $(seq 300); do
   kill -0 $pid 2>/dev/null || { cat "$log"; echo "check-demo: make demo exited" >&2; exit 1; }
   sleep 0.2
 done
-for path in index.html app.js pkg/dpwm.js pkg/dpwm_bg.wasm assets/pong.safetensors assets/episode.json; do
+for path in index.html app.js pkg/dpwm.js pkg/dpwm_bg.wasm assets/pong.safetensors assets/episode.json \
+  planning/index.html planning/page.js planning/loop.js planning/physics.js assets/cheetah/cheetah.xml \
+  assets/planning/dpwm.safetensors planning/node_modules/@mujoco/mujoco/mujoco.wasm; do
   url="$base/$path"
   [ "$path" = index.html ] && url="$base/"
   curl -fsS "$url" | cmp -s - "www/$path" || { echo "check-demo: $url differs from www/$path" >&2; exit 1; }

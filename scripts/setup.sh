@@ -2,7 +2,8 @@
 # The one set-up step of the README's two commands and of CI: installs what is missing (and only
 # that), and checks up front what a script cannot install. Safe to run again.
 #
-#   bash scripts/setup.sh demo     what `make demo` needs (Python 3 and the committed pkg/)
+#   bash scripts/setup.sh demo     what `make demo` needs (Python 3, the committed pkg/, and for
+#                                  the planning page MuJoCo's wasm build from npm)
 #   bash scripts/setup.sh pkg      what building pkg/ needs: the wasm32 target, wasm-bindgen-cli
 #                                  at Cargo.lock's version, wasm-pack, binaryen's wasm-opt
 #   bash scripts/setup.sh venv     .venv/ with the simulators (trainer/collect/requirements.txt)
@@ -76,6 +77,16 @@ find_browser() {
 demo() {
   need_python
   [ -f pkg/dpwm_bg.wasm ] || die "pkg/dpwm_bg.wasm is missing: build the package with 'make pkg'"
+  # The planning page's physics: MuJoCo's wasm build from npm, at www/planning/package.json's
+  # version. Without Node the Pong page is served alone.
+  if ! command -v npm >/dev/null; then
+    echo "setup: no npm (Node.js): the planning page (www/planning/) needs it to fetch MuJoCo; serving Pong only" >&2
+    return 0
+  fi
+  local want have
+  want=$(node -p 'require("./www/planning/package.json").dependencies["@mujoco/mujoco"]')
+  have=$(node -p 'try { require("./www/planning/node_modules/@mujoco/mujoco/package.json").version } catch { "" }')
+  [ "$have" = "$want" ] || (cd www/planning && npm install --no-audit --no-fund --no-package-lock --silent)
 }
 
 pkg() {
@@ -119,6 +130,7 @@ venv() {
 test_() {
   pkg
   venv
+  demo
   # Plot labels (dpwm report) and the page in the browser test are drawn with DejaVu Sans.
   [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || apt_missing+=(fonts-dejavu-core)
   find_browser >/dev/null || apt_missing+=(chromium)

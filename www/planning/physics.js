@@ -25,6 +25,11 @@ export class Cheetah {
     this.nu = this.model.nu;
   }
 
+  /** Back to the model's rest state (MuJoCo's mj_resetData: qpos0, zero velocity, time 0). */
+  reset() {
+    this.mujoco.mj_resetData(this.model, this.data);
+  }
+
   /** Sets the raw state `[qpos, qvel]` (what the datasets store and the planner reads). */
   setState(state) {
     if (state.length !== this.nq + this.nv) throw new Error(`cheetah: a state has ${this.nq + this.nv} values, got ${state.length}`);

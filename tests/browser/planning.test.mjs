@@ -1,0 +1,63 @@
+// The planning page (www/planning/, served as `make demo` serves it) in headless Chromium: MuJoCo's
+// wasm build and the package load, MPC over DPWM chooses the actions, the cheetah runs forward
+// and the page shows its numbers. Saves target/browser/planning.png (and planning-start.png).
+// Needs www/pkg, www/assets/planning and www/planning/node_modules (`make demo` makes them).
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { mkdirSync } from "node:fs";
+import { chromium } from "playwright-core";
+
+const root = new URL("../../", import.meta.url);
+const port = Number(process.env.PLANNING_TEST_PORT ?? 8182);
+const url = `http://127.0.0.1:${port}/planning/`;
+const shots = new URL("target/browser/", root);
+
+let server, browser;
+before(async () => {
+  server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", new URL("www/", root).pathname], { stdio: "ignore" });
+  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium", args: ["--no-sandbox"] });
+  for (let i = 0; i < 50; i++) {
+    try {
+      if ((await fetch(url)).ok) return;
+    } catch {}
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`no server on ${url}`);
+});
+after(async () => {
+  await browser?.close();
+  server?.kill();
+});
+
+test("MPC over DPWM drives MuJoCo's cheetah forward in the page, and the page says how fast", async (t) => {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(e.message));
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready]", { timeout: 120_000 });
+  assert.equal(await page.getAttribute("body", "data-ready"), "true", await page.textContent("#status"));
+  assert.equal(await page.inputValue("#mode"), "dpwm");
+  mkdirSync(shots, { recursive: true });
+  const x0 = await page.evaluate(() => window.planning.cheetah.state()[0]);
+  await page.waitForFunction(() => window.planning.episode().t >= 5, null, { timeout: 60_000 });
+  await page.screenshot({ path: new URL("planning-start.png", shots).pathname });
+  await page.waitForFunction(() => window.planning.episode().t >= 120, null, { timeout: 240_000 });
+  await page.screenshot({ path: new URL("planning.png", shots).pathname });
+  const s = await page.evaluate(() => {
+    const e = window.planning.episode();
+    return { t: e.t, ret: e.ret, rate: e.decisionsPerSecond, x: window.planning.cheetah.state()[0] };
+  });
+  const shown = {
+    step: Number(await page.textContent("#step")),
+    ret: Number(await page.textContent("#return")),
+    rate: Number(await page.textContent("#rate")),
+    pace: await page.textContent("#pace"),
+  };
+  t.diagnostic(`after ${s.t} steps: return ${s.ret.toFixed(1)}, Δx ${(s.x - x0).toFixed(2)} m, ${s.rate.toFixed(2)} decisions/s; page: ${JSON.stringify(shown)}`);
+  assert.ok(s.x - x0 > 1, `the cheetah moved ${s.x - x0} m`);
+  assert.ok(s.ret > 5, `return ${s.ret}`);
+  assert.ok(shown.step >= 120 && shown.ret > 5 && shown.rate > 0, JSON.stringify(shown));
+  assert.match(shown.pace, /slower than real time/);
+  assert.deepEqual(errors, []);
+});
