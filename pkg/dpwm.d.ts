@@ -174,10 +174,21 @@ export class Planner {
     free(): void;
     [Symbol.dispose](): void;
     /**
+     * `decide` with the plans scored on `rollout(state, plans, horizons)`: `plans` an Array of
+     * `Float32Array`s of `horizon × actionDim` actions, `horizons` the steps to report; it
+     * returns a `Float32Array` of every plan's raw states at those steps, plan by plan.
+     */
+    decideWith(state: Float32Array, rollout: (state: Float32Array, plans: Float32Array[], horizons: Uint32Array) => Float32Array): Decision;
+    /**
      * The next `replan` actions from the raw state `[qpos, qvel]` (a `Float32Array`):
      * `{ actions, plan, predictedReturn, evaluations }`, `actions` and `plan` `Float32Array`s.
      */
     decide(model: WorldModel, state: Float32Array): Decision;
+    /**
+     * A planner for `task` (cheetah-run, hopper-hop, walker-run) over dynamics a JS function
+     * computes (`decideWith`), e.g. the true simulator's rollouts.
+     */
+    static forTask(task: string, settings: PlanSettings | undefined): Planner;
     /**
      * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
      * `settings` names some of `samples`, `iterations`, `horizon`, `elites`, `noise`,
@@ -276,6 +287,8 @@ export interface InitOutput {
     readonly compareObjects: (a: unknown, b: unknown, c: number, d: number) => [number, number, number];
     readonly encodedobservation_length: (a: number) => number;
     readonly planner_decide: (a: number, b: number, c: unknown) => [number, number, number];
+    readonly planner_decideWith: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly planner_forTask: (a: number, b: number, c: unknown) => [number, number, number];
     readonly planner_new: (a: number, b: unknown) => [number, number, number];
     readonly planner_reset: (a: number) => void;
     readonly planner_settings: (a: number) => [number, number, number];

@@ -35,6 +35,12 @@ if (Symbol.dispose) EncodedObservation.prototype[Symbol.dispose] = EncodedObserv
  * MPC over one world model for one episode at a time.
  */
 export class Planner {
+    static __wrap(ptr) {
+        const obj = Object.create(Planner.prototype);
+        HANDLES.set(obj, { klass: Planner, ptr: ptr });
+        PlannerFinalization.register(obj, handle(obj, Planner), obj);
+        return obj;
+    }
     __destroy_into_raw() {
         const ptr = release(this, Planner);
         PlannerFinalization.unregister(this);
@@ -44,6 +50,21 @@ export class Planner {
         const ptr = release(this, Planner);
         PlannerFinalization.unregister(this);
         if (ptr !== 0) wasm.__wbg_planner_free(ptr, 0);
+    }
+    /**
+     * `decide` with the plans scored on `rollout(state, plans, horizons)`: `plans` an Array of
+     * `Float32Array`s of `horizon × actionDim` actions, `horizons` the steps to report; it
+     * returns a `Float32Array` of every plan's raw states at those steps, plan by plan.
+     * @param {Float32Array} state
+     * @param {(state: Float32Array, plans: Float32Array[], horizons: Uint32Array) => Float32Array} rollout
+     * @returns {Decision}
+     */
+    decideWith(state, rollout) {
+        const ret = wasm.planner_decideWith(handle(this, Planner), state, rollout);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
     }
     /**
      * The next `replan` actions from the raw state `[qpos, qvel]` (a `Float32Array`):
@@ -58,6 +79,22 @@ export class Planner {
             throw takeFromExternrefTable0(ret[1]);
         }
         return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * A planner for `task` (cheetah-run, hopper-hop, walker-run) over dynamics a JS function
+     * computes (`decideWith`), e.g. the true simulator's rollouts.
+     * @param {string} task
+     * @param {PlanSettings | undefined} settings
+     * @returns {Planner}
+     */
+    static forTask(task, settings) {
+        const ptr0 = passStringToWasm0(task, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.planner_forTask(ptr0, len0, settings);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return Planner.__wrap(ret[0]);
     }
     /**
      * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
@@ -338,6 +375,10 @@ function __wbg_get_imports() {
         __wbg___wbindgen_throw_4c88d8bf264fd984: function(arg0, arg1) {
             const m = getStringFromWasm0(arg0, arg1); throw new Error(RUNTIME_MESSAGES[m] ?? m);
         },
+        __wbg_call_275b78b3b6520b92: function() { return handleError(function (arg0, arg1, arg2, arg3, arg4) {
+            const ret = arg0.call(arg1, arg2, arg3, arg4);
+            return ret;
+        }, arguments); },
         __wbg_call_40b008ba32f73991: function() { return handleError(function (arg0, arg1) {
             const ret = arg0.call(arg1);
             return ret;
@@ -437,6 +478,10 @@ function __wbg_get_imports() {
             const ret = new Object();
             return ret;
         },
+        __wbg_new_from_slice_3512352010266e02: function(arg0, arg1) {
+            const ret = new Uint32Array(getArrayU32FromWasm0(arg0, arg1));
+            return ret;
+        },
         __wbg_new_from_slice_355c10c5d8f2addb: function(arg0, arg1) {
             const ret = new Float32Array(getArrayF32FromWasm0(arg0, arg1));
             return ret;
@@ -447,6 +492,10 @@ function __wbg_get_imports() {
         },
         __wbg_new_with_length_01b143a7e5dd5a3e: function(arg0) {
             const ret = new Uint8Array(arg0 >>> 0);
+            return ret;
+        },
+        __wbg_push_c9f4893fc209f768: function(arg0, arg1) {
+            const ret = arg0.push(arg1);
             return ret;
         },
         __wbg_set_2793479888329cb6: function() { return handleError(function (arg0, arg1, arg2) {
@@ -588,6 +637,11 @@ function getArrayF32FromWasm0(ptr, len) {
     return getFloat32ArrayMemory0().subarray(ptr / 4, ptr / 4 + len);
 }
 
+function getArrayU32FromWasm0(ptr, len) {
+    ptr = ptr >>> 0;
+    return getUint32ArrayMemory0().subarray(ptr / 4, ptr / 4 + len);
+}
+
 function getArrayU8FromWasm0(ptr, len) {
     ptr = ptr >>> 0;
     return getUint8ArrayMemory0().subarray(ptr / 1, ptr / 1 + len);
@@ -612,6 +666,14 @@ function getFloat32ArrayMemory0() {
 function getStringFromWasm0(ptr, len) {
     ptr = ptr >>> 0;
     return decodeText(getUint8ArrayMemory0().subarray(ptr, ptr + len));
+}
+
+let cachedUint32ArrayMemory0 = null;
+function getUint32ArrayMemory0() {
+    if (cachedUint32ArrayMemory0 === null || cachedUint32ArrayMemory0.byteLength === 0) {
+        cachedUint32ArrayMemory0 = new Uint32Array(wasm.memory.buffer);
+    }
+    return cachedUint32ArrayMemory0;
 }
 
 let cachedUint8ArrayMemory0 = null;
@@ -714,6 +776,7 @@ function __wbg_finalize_init(instance, module) {
     wasmModule = module;
     cachedDataViewMemory0 = null;
     cachedFloat32ArrayMemory0 = null;
+    cachedUint32ArrayMemory0 = null;
     cachedUint8ArrayMemory0 = null;
     wasm.__wbindgen_start();
     return wasm;

@@ -1,14 +1,46 @@
 // The planning page's control loop, the same module in the page and in Node
 // (tests/node/planning-page.test.mjs): an episode of cheetah-run in MuJoCo (physics.js), every
 // action chosen by MPC over a world model (the package's Planner, the same Rust code as
-// `dpwm plan`) or drawn at random; dm_control's reward (the package's taskReward) on each state.
+// `dpwm plan`), by the same MPPI over the true physics (MuJoCo rollouts of every plan), or drawn
+// at random; dm_control's reward (the package's taskReward) on each state.
 
 /** How actions are chosen: MPC over a learned model, or uniform at random. */
 export const MODES = {
   dpwm: "MPC over DPWM (cpu recipe, K_max 16)",
   "one-step": "MPC over the one-step MLP",
+  physics: "MPPI over the true physics (MuJoCo rollouts)",
   random: "uniform random actions",
 };
+
+/**
+ * The true physics as the planner's dynamics: each plan rolled out in MuJoCo (its own MjData)
+ * from the state, the states at `horizons` steps back to back, plan by plan.
+ */
+export function physicsRollout(cheetah) {
+  const { mujoco, model, nq, nv, nu } = cheetah;
+  const data = new mujoco.MjData(model);
+  const rollout = (state, plans, horizons) => {
+    const out = new Float32Array(plans.length * horizons.length * (nq + nv));
+    let o = 0;
+    for (const plan of plans) {
+      data.qpos.set(state.subarray(0, nq));
+      data.qvel.set(state.subarray(nq));
+      let t = 0;
+      for (const h of horizons) {
+        for (; t < h; t++) {
+          const ctrl = data.ctrl;
+          for (let i = 0; i < nu; i++) ctrl[i] = plan[t * nu + i];
+          mujoco.mj_step(model, data);
+        }
+        out.set(data.qpos, o);
+        out.set(data.qvel, o + nq);
+        o += nq + nv;
+      }
+    }
+    return out;
+  };
+  return { rollout, free: () => data.delete() };
+}
 
 /** A seeded uniform stream in [0, 1) (mulberry32): the same seed, the same episode. */
 function uniform(seed) {
@@ -30,7 +62,10 @@ export class Episode {
     if (!(mode in MODES)) throw new Error(`planning: unknown mode '${mode}' (${Object.keys(MODES).join(", ")})`);
     Object.assign(this, { cheetah, dpwm, model, mode });
     this.random = uniform(seed);
-    this.planner = mode === "random" ? null : new dpwm.Planner(model, { ...settings, seed });
+    const s = { ...settings, seed };
+    this.physics = mode === "physics" ? physicsRollout(cheetah) : null;
+    this.planner = mode === "random" ? null
+      : this.physics ? dpwm.Planner.forTask("cheetah-run", s) : new dpwm.Planner(model, s);
     this.reset();
   }
 
@@ -55,7 +90,7 @@ export class Episode {
     let action;
     if (this.planner) {
       const t0 = performance.now();
-      const d = this.planner.decide(this.model, state);
+      const d = this.physics ? this.planner.decideWith(state, this.physics.rollout) : this.planner.decide(this.model, state);
       this.planSeconds += (performance.now() - t0) / 1000;
       this.decisions += 1;
       this.plan = { state, actions: d.plan, predictedReturn: d.predictedReturn };
@@ -76,19 +111,22 @@ export class Episode {
   }
 
   /**
-   * The model's prediction of the plan in force at `horizons` (steps ahead): raw states back to
-   * back, for the page's ghosts.
+   * What the planner expects of the plan in force at `horizons` (steps ahead), for the page's
+   * ghosts: the model's predictions, or the true physics' rollout; raw states.
    */
   predicted(horizons) {
     if (!this.plan) return [];
     const nu = this.cheetah.nu;
     const seqs = horizons.map((h) => this.plan.actions.subarray(0, h * nu));
-    const out = this.model.predictBatch(this.plan.state, seqs);
+    const out = this.physics
+      ? this.physics.rollout(this.plan.state, [this.plan.actions], Uint32Array.from(horizons))
+      : this.model.predictBatch(this.plan.state, seqs);
     const n = out.length / horizons.length;
     return horizons.map((_, i) => out.subarray(i * n, (i + 1) * n));
   }
 
   free() {
     this.planner?.free();
+    this.physics?.free();
   }
 }

@@ -159,7 +159,7 @@ fn check_size(what: &str, n: usize, max: usize) -> Result<(), JsError> {
 }
 
 /// An exception's message, or what it was.
-fn message(e: &JsValue) -> String {
+pub fn message(e: &JsValue) -> String {
     match e.dyn_ref::<js_sys::Error>() {
         Some(_) => Reflect::get(e, &"message".into())
             .ok()

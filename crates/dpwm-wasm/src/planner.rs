@@ -1,7 +1,11 @@
 //! The planner in JavaScript (`new Planner(model, settings)`, `planner.decide(model, state)`):
-//! `dpwm::Planner`, MPPI over a state model with the task's reward, the same code as `dpwm plan`.
+//! `dpwm::Planner`, MPPI over a state model with the task's reward, the same code as `dpwm plan`;
+//! or over the true simulator (`Planner.forTask`, `planner.decideWith(state, rollout)`), whose
+//! rollouts a JS function computes.
 
-use js_sys::{Float32Array, Object, Reflect};
+use std::cell::RefCell;
+
+use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 use crate::{WorldModel, js, js_err};
@@ -23,18 +27,18 @@ impl Planner {
         model: &WorldModel,
         #[wasm_bindgen(unchecked_param_type = "PlanSettings | undefined")] settings: JsValue,
     ) -> Result<Planner, JsError> {
-        let settings: dpwm::PlanSettings = match settings.is_undefined() {
-            true => Default::default(),
-            // Through JSON, so that a misspelt name is refused (serde-wasm-bindgen reads only
-            // the names it knows).
-            false => js_sys::JSON::stringify(&settings)
-                .ok()
-                .and_then(|s| s.as_string())
-                .ok_or_else(|| "not a plain object".to_string())
-                .and_then(|s| serde_json::from_str(&s).map_err(|e| e.to_string()))
-                .map_err(|e| JsError::new(&format!("planner settings: {e}")))?,
-        };
-        let planner = dpwm::Planner::new(&model.model, settings).map_err(js_err)?;
+        let planner = dpwm::Planner::new(&model.model, parse(&settings)?).map_err(js_err)?;
+        Ok(Planner { planner })
+    }
+
+    /// A planner for `task` (cheetah-run, hopper-hop, walker-run) over dynamics a JS function
+    /// computes (`decideWith`), e.g. the true simulator's rollouts.
+    #[wasm_bindgen(js_name = forTask)]
+    pub fn for_task(
+        task: &str,
+        #[wasm_bindgen(unchecked_param_type = "PlanSettings | undefined")] settings: JsValue,
+    ) -> Result<Planner, JsError> {
+        let planner = dpwm::Planner::for_task(task, parse(&settings)?).map_err(js_err)?;
         Ok(Planner { planner })
     }
 
@@ -46,22 +50,45 @@ impl Planner {
         model: &WorldModel,
         #[wasm_bindgen(unchecked_param_type = "Float32Array")] state: JsValue,
     ) -> Result<JsValue, JsError> {
+        let state = self.state(&state)?;
+        let d = self.planner.decide(&model.model, &state).map_err(js_err)?;
+        decision(d)
+    }
+
+    /// `decide` with the plans scored on `rollout(state, plans, horizons)`: `plans` an Array of
+    /// `Float32Array`s of `horizon × actionDim` actions, `horizons` the steps to report; it
+    /// returns a `Float32Array` of every plan's raw states at those steps, plan by plan.
+    #[wasm_bindgen(js_name = decideWith, unchecked_return_type = "Decision")]
+    pub fn decide_with(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Float32Array")] state: JsValue,
+        #[wasm_bindgen(
+            unchecked_param_type = "(state: Float32Array, plans: Float32Array[], horizons: Uint32Array) => Float32Array"
+        )]
+        rollout: Function,
+    ) -> Result<JsValue, JsError> {
+        let state = self.state(&state)?;
+        let rollout = JsRollout {
+            f: rollout,
+            state_len: state.len(),
+            failure: RefCell::new(None),
+        };
+        let d = self.planner.decide(&rollout, &state);
+        match (d, rollout.failure.into_inner()) {
+            (_, Some(e)) => Err(e),
+            (d, None) => decision(d.map_err(js_err)?),
+        }
+    }
+
+    /// The raw state `[qpos, qvel]` the reward reads.
+    fn state(&self, state: &JsValue) -> Result<Vec<f32>, JsError> {
         let len = self.planner.reward().state_len();
-        let state = js::f32s(&state, "state", len)?.ok_or_else(|| {
+        js::f32s(state, "state", len)?.ok_or_else(|| {
             JsError::new(&format!(
                 "state: expected a Float32Array of {len} values, got {}",
-                js::describe(&state)
+                js::describe(state)
             ))
-        })?;
-        let d = self.planner.decide(&model.model, &state).map_err(js_err)?;
-        let out = Object::new();
-        let set = |k: &str, v: JsValue| Reflect::set(&out, &k.into(), &v).map(|_| ());
-        set("actions", Float32Array::from(d.actions.as_slice()).into())
-            .and(set("plan", Float32Array::from(d.plan.as_slice()).into()))
-            .and(set("predictedReturn", d.predicted_return.into()))
-            .and(set("evaluations", d.evaluations.into()))
-            .map_err(|_| JsError::new("decide: cannot build the result object"))?;
-        Ok(out.into())
+        })
     }
 
     /// A new episode: the plan back to zeros, the random stream back to its seed.
@@ -77,6 +104,75 @@ impl Planner {
             &serde_wasm_bindgen::Serializer::json_compatible(),
         );
         s.map_err(js_err)
+    }
+}
+
+/// Settings as JS gives them: `undefined` for the defaults, or an object read through JSON, so
+/// that a misspelt name is refused (serde-wasm-bindgen reads only the names it knows).
+fn parse(settings: &JsValue) -> Result<dpwm::PlanSettings, JsError> {
+    if settings.is_undefined() {
+        return Ok(Default::default());
+    }
+    js_sys::JSON::stringify(settings)
+        .ok()
+        .and_then(|s| s.as_string())
+        .ok_or_else(|| "not a plain object".to_string())
+        .and_then(|s| serde_json::from_str(&s).map_err(|e| e.to_string()))
+        .map_err(|e| JsError::new(&format!("planner settings: {e}")))
+}
+
+/// A decision as the JS object `Decision`.
+fn decision(d: dpwm::Decision) -> Result<JsValue, JsError> {
+    let out = Object::new();
+    let set = |k: &str, v: JsValue| Reflect::set(&out, &k.into(), &v).map(|_| ());
+    set("actions", Float32Array::from(d.actions.as_slice()).into())
+        .and(set("plan", Float32Array::from(d.plan.as_slice()).into()))
+        .and(set("predictedReturn", d.predicted_return.into()))
+        .and(set("evaluations", d.evaluations.into()))
+        .map_err(|_| JsError::new("decide: cannot build the result object"))?;
+    Ok(out.into())
+}
+
+/// A JS rollout function as the planner's [`dpwm::Dynamics`]. What it throws or returns wrong is
+/// kept in `failure` and becomes `decideWith`'s error.
+struct JsRollout {
+    f: Function,
+    state_len: usize,
+    failure: RefCell<Option<JsError>>,
+}
+
+impl dpwm::Dynamics for JsRollout {
+    fn predict_horizons(
+        &self,
+        obs: &[f32],
+        seqs: &[&[f32]],
+        horizons: &[usize],
+    ) -> dpwm::Result<Vec<f32>> {
+        let plans: Array = seqs.iter().map(|s| Float32Array::from(*s)).collect();
+        let steps: Vec<u32> = horizons.iter().map(|&h| h as u32).collect();
+        let n = seqs.len() * horizons.len() * self.state_len;
+        let out = self
+            .f
+            .call3(
+                &JsValue::NULL,
+                &Float32Array::from(obs),
+                &plans,
+                &Uint32Array::from(steps.as_slice()),
+            )
+            .map_err(|e| JsError::new(&format!("rollout threw {}", js::message(&e))))
+            .and_then(|v| {
+                let got = js::f32s(&v, "rollout's result", n)?;
+                got.filter(|s| s.len() == n).ok_or_else(|| {
+                    JsError::new(&format!(
+                        "rollout's result: expected a Float32Array of {n} values, got {}",
+                        js::describe(&v)
+                    ))
+                })
+            });
+        out.map_err(|e| {
+            self.failure.replace(Some(e));
+            dpwm::Error::Config("the rollout failed".into())
+        })
     }
 }
 

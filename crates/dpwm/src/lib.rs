@@ -49,7 +49,7 @@ pub use input::{ActionBatch, ActionValues, Normalizer};
 pub use model::{Encoded, MAX_HORIZON, Model};
 pub use network::Network;
 pub use observation::Observation;
-pub use planner::{Decision, PlanSettings, Planner};
+pub use planner::{Decision, Dynamics, PlanSettings, Planner};
 pub use reward::Reward;
 pub use weights::{Metadata, Provenance};
 pub use world_model::{Target, WorldModel};

@@ -3,7 +3,8 @@
 //!
 //! Each decision, from the current state `s_t` and a Gaussian over plans `N(μ, σ²)` of
 //! `horizon` actions: `iterations` times, draw `samples` plans (the first is `μ` itself), predict
-//! each one's states at every `stride`-th step with the model ([`Model::predict_horizons`]),
+//! each one's states at every `stride`-th step with the model ([`Dynamics`]: a world model's
+//! [`Model::predict_horizons`], or the true simulator),
 //! score it by the task's reward on them, `R = Σ_p (h_p − h_{p−1}) r(ŝ_{t+h_p})` ([`Reward`]), keep the
 //! `elites` best and refit `μ, σ` to them weighted by `exp((R − max R) / (temperature · sd R))`.
 //! The first `replan` actions of `μ` are executed; `μ` shifted by as many steps (its last action
@@ -13,7 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ActionSpace, ObsSpace};
+use crate::config::{ActionSpace, Env, ObsSpace};
 use crate::error::{Error, Result};
 use crate::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_HORIZON, Model};
 use crate::reward::Reward;
@@ -105,6 +106,30 @@ impl PlanSettings {
     }
 }
 
+/// What plans are scored on: the raw states after `horizons` steps of each action sequence
+/// from the raw state `obs`, `seqs.len() × horizons.len()` states back to back. A world model
+/// ([`Model::predict_horizons`]), or the true simulator (the planning page's MuJoCo rollouts, the
+/// reference a learned model is measured against).
+pub trait Dynamics {
+    fn predict_horizons(
+        &self,
+        obs: &[f32],
+        seqs: &[&[f32]],
+        horizons: &[usize],
+    ) -> Result<Vec<f32>>;
+}
+
+impl Dynamics for Model {
+    fn predict_horizons(
+        &self,
+        obs: &[f32],
+        seqs: &[&[f32]],
+        horizons: &[usize],
+    ) -> Result<Vec<f32>> {
+        Model::predict_horizons(self, obs, seqs, horizons)
+    }
+}
+
 /// What one decision chose.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Decision {
@@ -131,22 +156,30 @@ pub struct Planner {
 impl Planner {
     /// A planner for `model` (a state model of a task with a [`Reward`], continuous actions).
     pub fn new(model: &Model, settings: PlanSettings) -> Result<Self> {
-        settings.validate()?;
         let reward = Reward::for_env(&model.meta.env)?;
         let config = model.config();
-        let action_dim = match (config.obs(), config.actions()) {
-            (ObsSpace::State { dim }, ActionSpace::Continuous { dim: a })
+        match (config.obs(), config.actions()) {
+            (ObsSpace::State { dim }, ActionSpace::Continuous { .. })
                 if dim == reward.state_len() && config.frames() == 1 =>
             {
-                a
+                Self::for_task(&model.meta.env, settings)
             }
-            (obs, actions) => {
-                return Err(Error::Config(format!(
-                    "planner: {} needs a state model of {} values with continuous actions; this model has {obs:?} and {actions:?}",
-                    reward.env(),
-                    reward.state_len()
-                )));
-            }
+            (obs, actions) => Err(Error::Config(format!(
+                "planner: {} needs a state model of {} values with continuous actions; this model has {obs:?} and {actions:?}",
+                reward.env(),
+                reward.state_len()
+            ))),
+        }
+    }
+
+    /// A planner for task `env` (one with a [`Reward`]) over any [`Dynamics`] of its states.
+    pub fn for_task(env: &str, settings: PlanSettings) -> Result<Self> {
+        settings.validate()?;
+        let reward = Reward::for_env(env)?;
+        let ActionSpace::Continuous { dim: action_dim } = Env::named(env)?.actions else {
+            return Err(Error::Config(format!(
+                "planner: {env} has discrete actions"
+            )));
         };
         Ok(Self {
             mean: vec![0.0; settings.horizon * action_dim],
@@ -171,8 +204,8 @@ impl Planner {
         self.rng = Rng::new(self.settings.seed);
     }
 
-    /// Chooses the next `replan` actions from the raw state `obs`.
-    pub fn decide(&mut self, model: &Model, obs: &[f32]) -> Result<Decision> {
+    /// Chooses the next `replan` actions from the raw state `obs`, scoring plans on `model`.
+    pub fn decide(&mut self, model: &(impl Dynamics + ?Sized), obs: &[f32]) -> Result<Decision> {
         let s = self.settings.clone();
         let n = self.mean.len();
         let mut std = vec![s.noise as f32; n];
@@ -228,7 +261,12 @@ impl Planner {
     }
 
     /// `R` of each plan, the model's predictions asked for in as few calls as its limits allow.
-    fn returns(&self, model: &Model, obs: &[f32], plans: &[Vec<f32>]) -> Result<Vec<f32>> {
+    fn returns(
+        &self,
+        model: &(impl Dynamics + ?Sized),
+        obs: &[f32],
+        plans: &[Vec<f32>],
+    ) -> Result<Vec<f32>> {
         let horizons = self.settings.horizons();
         let per_call = (MAX_CALL_STEPS / self.settings.horizon)
             .min(MAX_CALL_QUERIES / horizons.len())
@@ -245,6 +283,19 @@ impl Planner {
         for chunk in plans.chunks(per_call) {
             let seqs: Vec<&[f32]> = chunk.iter().map(|p| p.as_slice()).collect();
             let pred = model.predict_horizons(obs, &seqs, &horizons)?;
+            if pred.len() != seqs.len() * horizons.len() * d {
+                return Err(Error::Shape {
+                    what: "predicted states".into(),
+                    expected: format!("{} × {} × {d} values", seqs.len(), horizons.len()),
+                    got: pred.len().to_string(),
+                });
+            }
+            if let Some(index) = pred.iter().position(|v| !v.is_finite()) {
+                return Err(Error::Diverged {
+                    index,
+                    value: pred[index],
+                });
+            }
             for states in pred.chunks(horizons.len() * d) {
                 let r = states
                     .chunks(d)
