@@ -245,3 +245,45 @@ fn horizons_agree_with_endpoint_predictions() {
         }
     }
 }
+
+/// The toy's dynamics written out, as the true simulator would be (`Planner::for_task`): the
+/// forward speed after `h` steps is `Σ 0.5 · silu(2 + a_0 − a_1 + 0.5 a_2)` over them.
+struct Analytic;
+
+impl dpwm::Dynamics for Analytic {
+    fn predict_horizons(
+        &self,
+        obs: &[f32],
+        seqs: &[&[f32]],
+        horizons: &[usize],
+    ) -> dpwm::Result<Vec<f32>> {
+        let silu = |x: f32| x / (1.0 + (-x).exp());
+        let mut out = vec![];
+        for seq in seqs {
+            for &h in horizons {
+                let mut s = obs.to_vec();
+                s[9] += (seq.chunks(6).take(h))
+                    .map(|a| 0.5 * silu(2.0 + a[0] - a[1] + 0.5 * a[2]))
+                    .sum::<f32>();
+                out.extend(s);
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[test]
+fn a_planner_for_a_task_plans_over_any_dynamics() {
+    let mut planner = Planner::for_task("cheetah-run", settings()).unwrap();
+    let mut a = vec![];
+    for _ in 0..5 {
+        a = planner.decide(&Analytic, &[0.0; 18]).unwrap().actions;
+    }
+    assert!(a[0] > 0.8 && a[1] < -0.8 && a[2] > 0.6, "{a:?}");
+    assert!(
+        Planner::for_task("pong", PlanSettings::default())
+            .unwrap_err()
+            .to_string()
+            .contains("pong")
+    );
+}
