@@ -84,7 +84,8 @@ www/pkg:
 # The planning page's models: the planning weights of docs/planning.md beside the page.
 www/assets/planning:
 	rm -rf $@.tmp && mkdir -p $@.tmp && cp docs/results/weights/cheetah-run/planning/dpwm.safetensors \
-	  docs/results/weights/cheetah-run/planning/one-step.safetensors $@.tmp && rm -rf $@ && mv $@.tmp $@
+	  docs/results/weights/cheetah-run/planning/one-step.safetensors \
+	  docs/results/weights/cheetah-run/planning/adm-k3.safetensors $@.tmp && rm -rf $@ && mv $@.tmp $@
 
 demo:
 	bash scripts/setup.sh demo

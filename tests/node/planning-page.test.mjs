@@ -59,6 +59,6 @@ test("a rollout that throws or returns the wrong thing ends the decision with a 
 
 test("an unknown mode is refused by name", () => {
   const cheetah = new Cheetah(mujoco, files);
-  assert.throws(() => new Episode({ cheetah, dpwm, model: null, mode: "greedy" }), /planning: unknown mode 'greedy' \(dpwm, one-step, physics, random\)/);
+  assert.throws(() => new Episode({ cheetah, dpwm, model: null, mode: "greedy" }), /planning: unknown mode 'greedy' \(dpwm, one-step, adm-k3, physics, random\)/);
   cheetah.free();
 });

@@ -8,6 +8,7 @@
 export const MODES = {
   dpwm: "MPC over DPWM (cpu recipe, K_max 16)",
   "one-step": "MPC over the one-step MLP",
+  "adm-k3": "MPC over ADM (K = 3)",
   physics: "MPPI over the true physics (MuJoCo rollouts)",
   random: "uniform random actions",
 };

@@ -79,6 +79,7 @@ async function main() {
   const models = {
     dpwm: pkg.WorldModel.fromBytes(await bytes("../assets/planning/dpwm.safetensors")),
     "one-step": pkg.WorldModel.fromBytes(await bytes("../assets/planning/one-step.safetensors")),
+    "adm-k3": pkg.WorldModel.fromBytes(await bytes("../assets/planning/adm-k3.safetensors")),
   };
   const cheetah = new Cheetah(mujoco, files);
   const ghostData = new mujoco.MjData(cheetah.model);
@@ -114,7 +115,7 @@ async function main() {
         : "";
       if (episode.t === STEPS) status(`${MODES[episode.mode]}: episode over, return ${episode.ret.toFixed(1)}`);
     }
-    drawScene(ctx, cheetah, episode.model ? episode.predicted(GHOSTS) : [], ghostData);
+    drawScene(ctx, cheetah, episode.planner ? episode.predicted(GHOSTS) : [], ghostData);
     setTimeout(tick, 0);
   };
   tick();
