@@ -54,7 +54,7 @@ done
 "$DPWM" plan-report --runs "${runs[@]}" \
   --eval "DPWM, last round's model (seeds 777)=$KEPT/eval/planning-dpwm" \
   "one-step, last round's model (seeds 777)=$KEPT/eval/planning-one-step" \
-  "ADM_{K=3}, last round's model (seeds 777)=$KEPT/eval/planning-adm-k3" \
+  "ADM (K up to 3), last round's model (seeds 777)=$KEPT/eval/planning-adm-k3" \
   "DPWM recipe, full random data (100 k)=$KEPT/eval/random-dpwm-recipe" \
   "one-step, full random data (100 k)=$KEPT/eval/random-one-step" \
   "DPWM recipe, intermix data=$KEPT/eval/intermix-dpwm-recipe" \
