@@ -185,6 +185,10 @@ export class Planner {
      */
     decide(model: WorldModel, state: Float32Array): Decision;
     /**
+     * The decision after the tells (`Decision`); the plan shifts for the next one.
+     */
+    finish(): Decision;
+    /**
      * A planner for `task` (cheetah-run, hopper-hop, walker-run) over dynamics a JS function
      * computes (`decideWith`), e.g. the true simulator's rollouts.
      */
@@ -197,9 +201,25 @@ export class Planner {
      */
     constructor(model: WorldModel, settings: PlanSettings | undefined);
     /**
+     * The next iteration's candidate plans (ask), `samples` `Float32Array`s of `horizon ×
+     * actionDim` actions: predict their states at `horizons` (e.g. over Web Workers, each with
+     * its own model: `model.predictHorizons`) and hand them to `tell`; after `iterations` tells,
+     * `finish` gives the decision. `decide` is the three in one call.
+     */
+    propose(): Float32Array[];
+    /**
      * A new episode: the plan back to zeros, the random stream back to its seed.
      */
     reset(): void;
+    /**
+     * The proposed plans' raw states at `horizons`, plan by plan (tell): refits the plan
+     * distribution to the best of them.
+     */
+    tell(states: Float32Array): void;
+    /**
+     * The steps ahead at which the planner reads a plan's states (`stride`-th, and the end).
+     */
+    readonly horizons: Uint32Array;
     /**
      * The settings in force, every one named.
      */
@@ -238,6 +258,12 @@ export class WorldModel {
      * values as `predict` / `predictBatch`, without running `E` again.
      */
     predictEncoded(encoded: EncodedObservation, actions: Actions | Array<Actions>): Prediction;
+    /**
+     * For one observation and `B` action sequences of one length `T`, the predictions after
+     * each of `horizons` steps (`1..=T`), `B × horizons.length` back to back, sequence by
+     * sequence: a plan's states as the planner scores them (`planner.propose` / `tell`).
+     */
+    predictHorizons(obs: Observation, sequences: Array<Actions>, horizons: Uint32Array | number[]): Prediction;
     /**
      * Predictions for every prefix `1..=T` of `actions`, each an independent query from `obs`,
      * back to back (`T` states, or `T` RGBA frames).
@@ -288,10 +314,14 @@ export interface InitOutput {
     readonly encodedobservation_length: (a: number) => number;
     readonly planner_decide: (a: number, b: number, c: unknown) => [number, number, number];
     readonly planner_decideWith: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly planner_finish: (a: number) => [number, number, number];
     readonly planner_forTask: (a: number, b: number, c: unknown) => [number, number, number];
+    readonly planner_horizons: (a: number) => [number, number];
     readonly planner_new: (a: number, b: unknown) => [number, number, number];
+    readonly planner_propose: (a: number) => any;
     readonly planner_reset: (a: number) => void;
     readonly planner_settings: (a: number) => [number, number, number];
+    readonly planner_tell: (a: number, b: unknown) => [number, number];
     readonly taskReward: (a: number, b: number, c: unknown) => [number, number, number];
     readonly worldmodel_encode: (a: number, b: unknown) => [number, number, number];
     readonly worldmodel_fromBytes: (a: unknown) => [number, number, number];
@@ -300,6 +330,7 @@ export interface InitOutput {
     readonly worldmodel_predict: (a: number, b: unknown, c: unknown) => [number, number, number];
     readonly worldmodel_predictBatch: (a: number, b: unknown, c: unknown) => [number, number, number];
     readonly worldmodel_predictEncoded: (a: number, b: number, c: unknown) => [number, number, number];
+    readonly worldmodel_predictHorizons: (a: number, b: unknown, c: unknown, d: number, e: number) => [number, number, number];
     readonly worldmodel_predictPrefixes: (a: number, b: unknown, c: unknown) => [number, number, number];
     readonly worldmodel_setNumerics: (a: number, b: unknown) => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;

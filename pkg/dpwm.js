@@ -81,6 +81,17 @@ export class Planner {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
+     * The decision after the tells (`Decision`); the plan shifts for the next one.
+     * @returns {Decision}
+     */
+    finish() {
+        const ret = wasm.planner_finish(handle(this, Planner));
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
      * A planner for `task` (cheetah-run, hopper-hop, walker-run) over dynamics a JS function
      * computes (`decideWith`), e.g. the true simulator's rollouts.
      * @param {string} task
@@ -95,6 +106,16 @@ export class Planner {
             throw takeFromExternrefTable0(ret[1]);
         }
         return Planner.__wrap(ret[0]);
+    }
+    /**
+     * The steps ahead at which the planner reads a plan's states (`stride`-th, and the end).
+     * @returns {Uint32Array}
+     */
+    get horizons() {
+        const ret = wasm.planner_horizons(handle(this, Planner));
+        var v1 = getArrayU32FromWasm0(ret[0], ret[1]).slice();
+        wasm.__wbindgen_free(ret[0], ret[1] * 4, 4);
+        return v1;
     }
     /**
      * A planner for `model` (a state model of cheetah-run, hopper-hop or walker-run).
@@ -114,6 +135,17 @@ export class Planner {
         return this;
     }
     /**
+     * The next iteration's candidate plans (ask), `samples` `Float32Array`s of `horizon ×
+     * actionDim` actions: predict their states at `horizons` (e.g. over Web Workers, each with
+     * its own model: `model.predictHorizons`) and hand them to `tell`; after `iterations` tells,
+     * `finish` gives the decision. `decide` is the three in one call.
+     * @returns {Float32Array[]}
+     */
+    propose() {
+        const ret = wasm.planner_propose(handle(this, Planner));
+        return ret;
+    }
+    /**
      * A new episode: the plan back to zeros, the random stream back to its seed.
      */
     reset() {
@@ -129,6 +161,17 @@ export class Planner {
             throw takeFromExternrefTable0(ret[1]);
         }
         return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * The proposed plans' raw states at `horizons`, plan by plan (tell): refits the plan
+     * distribution to the best of them.
+     * @param {Float32Array} states
+     */
+    tell(states) {
+        const ret = wasm.planner_tell(handle(this, Planner), states);
+        if (ret[1]) {
+            throw takeFromExternrefTable0(ret[0]);
+        }
     }
 }
 if (Symbol.dispose) Planner.prototype[Symbol.dispose] = Planner.prototype.free;
@@ -236,6 +279,24 @@ export class WorldModel {
      */
     predictEncoded(encoded, actions) {
         const ret = wasm.worldmodel_predictEncoded(handle(this, WorldModel), handle(encoded, EncodedObservation), actions);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * For one observation and `B` action sequences of one length `T`, the predictions after
+     * each of `horizons` steps (`1..=T`), `B × horizons.length` back to back, sequence by
+     * sequence: a plan's states as the planner scores them (`planner.propose` / `tell`).
+     * @param {Observation} obs
+     * @param {Array<Actions>} sequences
+     * @param {Uint32Array | number[]} horizons
+     * @returns {Prediction}
+     */
+    predictHorizons(obs, sequences, horizons) {
+        const ptr0 = passArray32ToWasm0(horizons, wasm.__wbindgen_malloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.worldmodel_predictHorizons(handle(this, WorldModel), obs, sequences, ptr0, len0);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -695,6 +756,13 @@ function handleError(f, args) {
 
 function isLikeNone(x) {
     return x === undefined || x === null;
+}
+
+function passArray32ToWasm0(arg, malloc) {
+    const ptr = malloc(arg.length * 4, 4) >>> 0;
+    getUint32ArrayMemory0().set(arg, ptr / 4);
+    WASM_VECTOR_LEN = arg.length;
+    return ptr;
 }
 
 function passStringToWasm0(arg, malloc, realloc) {

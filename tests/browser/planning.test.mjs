@@ -30,6 +30,33 @@ after(async () => {
   server?.kill();
 });
 
+/** The page at `query`, its state after `steps` steps: time, return, decisions/s, torso x. */
+async function stateAfter(query, steps) {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(e.message));
+  await page.goto(url + query);
+  await page.waitForSelector("body[data-ready]", { timeout: 120_000 });
+  await page.waitForFunction((n) => window.planning.episode().t >= n, steps, { timeout: 240_000 });
+  const s = await page.evaluate(() => {
+    const e = window.planning.episode();
+    return { t: e.t, ret: e.ret, rate: e.decisionsPerSecond, x: window.planning.cheetah.state()[0], workers: window.planning.workers() };
+  });
+  await page.close();
+  assert.deepEqual(errors, []);
+  return s;
+}
+
+test("plans predicted on 2 Web Workers give the page's one-thread decisions, bit for bit", async (t) => {
+  const one = await stateAfter("?workers=0&steps=20", 20);
+  const two = await stateAfter("?workers=2&steps=20", 20);
+  t.diagnostic(`20 steps: ${one.rate.toFixed(2)} decisions/s on the page's thread, ${two.rate.toFixed(2)} on 2 workers`);
+  assert.equal(two.workers, 2);
+  assert.deepEqual([one.t, two.t], [20, 20]);
+  assert.equal(two.ret, one.ret);
+  assert.equal(two.x, one.x);
+});
+
 test("MPC over DPWM drives MuJoCo's cheetah forward in the page, and the page says how fast", async (t) => {
   const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
   const errors = [];

@@ -88,17 +88,29 @@ export class Episode {
   /** One control step: choose the action, step the physics, score the new state. */
   step() {
     const state = Float32Array.from(this.cheetah.state());
-    let action;
-    if (this.planner) {
-      const t0 = performance.now();
-      const d = this.physics ? this.planner.decideWith(state, this.physics.rollout) : this.planner.decide(this.model, state);
-      this.planSeconds += (performance.now() - t0) / 1000;
-      this.decisions += 1;
-      this.plan = { state, actions: d.plan, predictedReturn: d.predictedReturn };
-      action = d.actions;
-    } else {
-      action = Float64Array.from({ length: this.cheetah.nu }, () => 2 * this.random() - 1);
-    }
+    if (!this.planner) return this.act(Float64Array.from({ length: this.cheetah.nu }, () => 2 * this.random() - 1));
+    const t0 = performance.now();
+    const d = this.physics ? this.planner.decideWith(state, this.physics.rollout) : this.planner.decide(this.model, state);
+    return this.act(this.decided(state, d, t0));
+  }
+
+  /** `step` with the decision's plans predicted by `pool` (pool.js: Web Workers), the same actions. */
+  async stepPooled(pool, decideWithPool) {
+    if (!this.planner || this.physics) return this.step();
+    const state = Float32Array.from(this.cheetah.state());
+    const t0 = performance.now();
+    const d = await decideWithPool(this.planner, pool, state);
+    return this.act(this.decided(state, d, t0));
+  }
+
+  decided(state, d, t0) {
+    this.planSeconds += (performance.now() - t0) / 1000;
+    this.decisions += 1;
+    this.plan = { state, actions: d.plan, predictedReturn: d.predictedReturn };
+    return d.actions;
+  }
+
+  act(action) {
     this.cheetah.step(action);
     const reward = this.dpwm.taskReward("cheetah-run", Float32Array.from(this.cheetah.state()));
     this.t += 1;

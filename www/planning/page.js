@@ -5,11 +5,16 @@ import init, * as pkg from "../pkg/dpwm.js";
 import loadMujoco from "./node_modules/@mujoco/mujoco/mujoco.js";
 import { Cheetah, CHEETAH_FILES } from "./physics.js";
 import { Episode, MODES } from "./loop.js";
+import { Pool, decideWithPool } from "./pool.js";
 
 const $ = (id) => document.getElementById(id);
 const status = (text, error = false) => Object.assign($("status"), { textContent: text, className: error ? "error" : "" });
-const STEPS = 1000;
+const query = new URLSearchParams(location.search);
+// An episode's steps: cheetah-run's 1000, or `?steps=N`.
+const STEPS = Number(query.get("steps") ?? 1000);
 const GHOSTS = [5, 15];
+// Plans predicted on one Web Worker per core (at most 4), or on `?workers=N` (0: the page's thread).
+const WORKERS = Number(query.get("workers") ?? Math.min(4, navigator.hardwareConcurrency || 1));
 
 async function bytes(url) {
   const r = await fetch(url);
@@ -86,26 +91,46 @@ async function main() {
   const ctx = $("view").getContext("2d");
   ctx.font = "12px system-ui";
   for (const [key, label] of Object.entries(MODES)) $("mode").append(new Option(label, key));
-  let episode = null, running = true, seed = 0;
-  const start = () => {
+  $("steps").textContent = STEPS;
+  for (const n of [0, 1, 2, 4]) $("workers").append(new Option(n ? `${n} Web Worker${n > 1 ? "s" : ""}` : "the page's thread", n));
+  $("workers").value = String(WORKERS);
+  let episode = null, pool = null, running = true, seed = 0, starting = null, stepping = null;
+  const start = async () => {
+    const mode = $("mode").value, workers = Number($("workers").value);
+    running = false;
+    await stepping?.catch(() => {});
     episode?.free();
-    const mode = $("mode").value;
+    pool?.terminate();
+    pool = null;
     episode = new Episode({ cheetah, dpwm: pkg, model: models[mode] ?? null, mode, seed: seed++ });
-    status(`${MODES[mode]}: running`);
+    if (workers > 0 && mode in models) {
+      status(`${MODES[mode]}: starting ${workers} Web Worker${workers > 1 ? "s" : ""}…`);
+      pool = await Pool.create(workers, `../assets/planning/${mode}.safetensors`);
+    }
+    status(`${MODES[mode]}${pool ? `, plans predicted on ${workers} Web Worker${workers > 1 ? "s" : ""}` : ""}: running`);
+    running = $("run").textContent === "Pause";
   };
-  $("mode").onchange = start;
-  $("restart").onclick = start;
+  $("mode").onchange = () => (starting = start());
+  $("workers").onchange = () => (starting = start());
+  $("restart").onclick = () => (starting = start());
   $("run").onclick = () => {
     running = !running;
     $("run").textContent = running ? "Pause" : "Run";
   };
-  start();
+  starting = start();
+  await starting;
   // For tests/browser/planning.test.mjs.
-  window.planning = { episode: () => episode, cheetah };
+  window.planning = { episode: () => episode, cheetah, workers: () => pool?.workers.length ?? 0 };
   document.body.dataset.ready = "true";
-  const tick = () => {
+  const tick = async () => {
     if (running && episode.t < STEPS) {
-      episode.step();
+      stepping = (async () => (pool ? episode.stepPooled(pool, decideWithPool) : episode.step()))();
+      try {
+        await stepping;
+      } catch (e) {
+        running = false;
+        status(`error: ${e.message}`, true);
+      }
       const rate = episode.decisionsPerSecond;
       $("step").textContent = episode.t;
       $("return").textContent = episode.ret.toFixed(1);

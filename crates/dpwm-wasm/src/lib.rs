@@ -290,6 +290,32 @@ impl WorldModel {
         self.output(pred)
     }
 
+    /// For one observation and `B` action sequences of one length `T`, the predictions after
+    /// each of `horizons` steps (`1..=T`), `B × horizons.length` back to back, sequence by
+    /// sequence: a plan's states as the planner scores them (`planner.propose` / `tell`).
+    #[wasm_bindgen(js_name = predictHorizons, unchecked_return_type = "Prediction")]
+    pub fn predict_horizons(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Observation")] obs: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Array<Actions>")] sequences: JsValue,
+        horizons: Vec<u32>,
+    ) -> Result<JsValue, JsError> {
+        let seqs = self.sequences(&sequences)?.ok_or_else(|| {
+            JsError::new(&format!(
+                "sequences: expected an Array of action sequences, got {}",
+                js::describe(&sequences)
+            ))
+        })?;
+        let obs = self.input(&obs)?;
+        let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
+        let horizons: Vec<usize> = horizons.iter().map(|&h| h as usize).collect();
+        let pred = self
+            .model
+            .predict_horizons(&obs, &refs, &horizons)
+            .map_err(js_err)?;
+        self.output(pred)
+    }
+
     /// An Array of action sequences (`None` for anything else), each read as it comes, their
     /// values together within what one call may ask for.
     fn sequences(&self, list: &JsValue) -> Result<Option<Vec<Vec<f32>>>, JsError> {

@@ -80,6 +80,48 @@ impl Planner {
         }
     }
 
+    /// The next iteration's candidate plans (ask), `samples` `Float32Array`s of `horizon ×
+    /// actionDim` actions: predict their states at `horizons` (e.g. over Web Workers, each with
+    /// its own model: `model.predictHorizons`) and hand them to `tell`; after `iterations` tells,
+    /// `finish` gives the decision. `decide` is the three in one call.
+    #[wasm_bindgen(unchecked_return_type = "Float32Array[]")]
+    pub fn propose(&mut self) -> Array {
+        (self.planner.propose().iter())
+            .map(|p| Float32Array::from(p.as_slice()))
+            .collect()
+    }
+
+    /// The proposed plans' raw states at `horizons`, plan by plan (tell): refits the plan
+    /// distribution to the best of them.
+    pub fn tell(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Float32Array")] states: JsValue,
+    ) -> Result<(), JsError> {
+        let s = self.planner.settings();
+        let n = s.samples * s.horizons().len() * self.planner.reward().state_len();
+        let states = js::f32s(&states, "states", n)?.ok_or_else(|| {
+            JsError::new(&format!(
+                "states: expected a Float32Array of {n} values, got {}",
+                js::describe(&states)
+            ))
+        })?;
+        self.planner.tell(&states).map_err(js_err)
+    }
+
+    /// The decision after the tells (`Decision`); the plan shifts for the next one.
+    #[wasm_bindgen(unchecked_return_type = "Decision")]
+    pub fn finish(&mut self) -> Result<JsValue, JsError> {
+        decision(self.planner.finish())
+    }
+
+    /// The steps ahead at which the planner reads a plan's states (`stride`-th, and the end).
+    #[wasm_bindgen(getter)]
+    pub fn horizons(&self) -> Vec<u32> {
+        (self.planner.settings().horizons().iter())
+            .map(|&h| h as u32)
+            .collect()
+    }
+
     /// The raw state `[qpos, qvel]` the reward reads.
     fn state(&self, state: &JsValue) -> Result<Vec<f32>, JsError> {
         let len = self.planner.reward().state_len();

@@ -149,8 +149,14 @@ pub struct Planner {
     settings: PlanSettings,
     reward: Reward,
     action_dim: usize,
+    /// `μ` and `σ` of the plan distribution.
     mean: Vec<f32>,
+    std: Vec<f32>,
     rng: Rng,
+    /// The decision in progress: the last proposed plans, iterations told, the best return.
+    plans: Vec<Vec<f32>>,
+    told: usize,
+    best: f32,
 }
 
 impl Planner {
@@ -183,7 +189,11 @@ impl Planner {
         };
         Ok(Self {
             mean: vec![0.0; settings.horizon * action_dim],
+            std: vec![],
             rng: Rng::new(settings.seed),
+            plans: vec![],
+            told: 0,
+            best: f32::NEG_INFINITY,
             settings,
             reward,
             action_dim,
@@ -202,76 +212,124 @@ impl Planner {
     pub fn reset(&mut self) {
         self.mean.fill(0.0);
         self.rng = Rng::new(self.settings.seed);
+        (self.plans, self.told, self.best) = (vec![], 0, f32::NEG_INFINITY);
     }
 
-    /// Chooses the next `replan` actions from the raw state `obs`, scoring plans on `model`.
+    /// Chooses the next `replan` actions from the raw state `obs`, scoring plans on `model`:
+    /// `iterations` rounds of [`Self::propose`] and [`Self::tell`], then [`Self::finish`].
     pub fn decide(&mut self, model: &(impl Dynamics + ?Sized), obs: &[f32]) -> Result<Decision> {
-        let s = self.settings.clone();
-        let n = self.mean.len();
-        let mut std = vec![s.noise as f32; n];
-        let mut best = f32::NEG_INFINITY;
-        for _ in 0..s.iterations {
-            let plans = self.draw(&std);
-            let returns = self.returns(model, obs, &plans)?;
-            let mut order: Vec<usize> = (0..s.samples).collect();
-            order.sort_by(|&a, &b| returns[b].total_cmp(&returns[a]).then(a.cmp(&b)));
-            let elites = &order[..s.elites];
-            best = returns[elites[0]];
-            let values: Vec<f64> = elites.iter().map(|&i| returns[i] as f64).collect();
-            let spread = sd(&values).max(1e-6);
-            let w: Vec<f64> = (values.iter())
-                .map(|v| libm::exp((v - values[0]) / (s.temperature * spread)))
-                .collect();
-            let total: f64 = w.iter().sum();
-            for j in 0..n {
-                let at = |e: usize| plans[elites[e]][j] as f64;
-                let m = (0..elites.len()).map(|e| w[e] * at(e)).sum::<f64>() / total;
-                let v = (0..elites.len())
-                    .map(|e| w[e] * (at(e) - m).powi(2))
-                    .sum::<f64>();
-                self.mean[j] = m as f32;
-                std[j] = ((v / total).sqrt() as f32).clamp(s.min_noise as f32, s.noise as f32);
-            }
+        for _ in 0..self.settings.iterations {
+            self.propose();
+            let states = self.predict(model, obs)?;
+            self.tell(&states)?;
         }
-        let (a, k) = (self.action_dim, s.replan);
+        Ok(self.finish())
+    }
+
+    /// The next iteration's candidates (ask): `samples` plans, `μ` itself then `μ + σ ε` clipped
+    /// to `[−1, 1]`, `σ` back to `noise` at a decision's first iteration. Their states at
+    /// [`PlanSettings::horizons`] go to [`Self::tell`]; whoever predicts them (another thread, a
+    /// Web Worker) only needs the plans.
+    pub fn propose(&mut self) -> &[Vec<f32>] {
+        if self.told == 0 {
+            self.std = vec![self.settings.noise as f32; self.mean.len()];
+        }
+        let mut plans = vec![self.mean.clone()];
+        for _ in 1..self.settings.samples {
+            let plan = (self.mean.iter().zip(&self.std))
+                .map(|(m, s)| (m + s * normal(&mut self.rng) as f32).clamp(-1.0, 1.0))
+                .collect();
+            plans.push(plan);
+        }
+        self.plans = plans;
+        &self.plans
+    }
+
+    /// The proposed plans' raw states at the horizons, plan by plan (tell): scores each,
+    /// `R = Σ_p (h_p − h_{p−1}) r(ŝ_{t+h_p})`, and refits `μ, σ` to the `elites` best weighted by
+    /// `exp((R − max R) / (temperature · sd R))`.
+    pub fn tell(&mut self, states: &[f32]) -> Result<()> {
+        let s = self.settings.clone();
+        let returns = self.returns(states)?;
+        let mut order: Vec<usize> = (0..s.samples).collect();
+        order.sort_by(|&a, &b| returns[b].total_cmp(&returns[a]).then(a.cmp(&b)));
+        let elites = &order[..s.elites];
+        self.best = returns[elites[0]];
+        let values: Vec<f64> = elites.iter().map(|&i| returns[i] as f64).collect();
+        let spread = sd(&values).max(1e-6);
+        let w: Vec<f64> = (values.iter())
+            .map(|v| libm::exp((v - values[0]) / (s.temperature * spread)))
+            .collect();
+        let total: f64 = w.iter().sum();
+        for j in 0..self.mean.len() {
+            let at = |e: usize| self.plans[elites[e]][j] as f64;
+            let m = (0..elites.len()).map(|e| w[e] * at(e)).sum::<f64>() / total;
+            let v = (0..elites.len())
+                .map(|e| w[e] * (at(e) - m).powi(2))
+                .sum::<f64>();
+            self.mean[j] = m as f32;
+            self.std[j] = ((v / total).sqrt() as f32).clamp(s.min_noise as f32, s.noise as f32);
+        }
+        self.told += 1;
+        Ok(())
+    }
+
+    /// The decision after the tells: the first `replan` actions of `μ`; `μ` shifted by as many
+    /// steps (its last action repeated) starts the next one.
+    pub fn finish(&mut self) -> Decision {
+        let (a, k, n) = (self.action_dim, self.settings.replan, self.mean.len());
         let decision = Decision {
             actions: self.mean[..k * a].to_vec(),
             plan: self.mean.clone(),
-            predicted_return: best,
-            evaluations: s.samples * s.iterations,
+            predicted_return: self.best,
+            evaluations: self.settings.samples * self.told,
         };
         let last = self.mean[n - a..].to_vec();
         self.mean.rotate_left(k * a);
         for step in self.mean[n - k * a..].chunks_mut(a) {
             step.copy_from_slice(&last);
         }
-        Ok(decision)
+        self.told = 0;
+        decision
     }
 
-    /// `samples` plans: `μ` itself, then `μ + σ ε` clipped to `[−1, 1]`.
-    fn draw(&mut self, std: &[f32]) -> Vec<Vec<f32>> {
-        let mut plans = vec![self.mean.clone()];
-        for _ in 1..self.settings.samples {
-            let plan = (self.mean.iter().zip(std))
-                .map(|(m, s)| (m + s * normal(&mut self.rng) as f32).clamp(-1.0, 1.0))
-                .collect();
-            plans.push(plan);
-        }
-        plans
-    }
-
-    /// `R` of each plan, the model's predictions asked for in as few calls as its limits allow.
-    fn returns(
-        &self,
-        model: &(impl Dynamics + ?Sized),
-        obs: &[f32],
-        plans: &[Vec<f32>],
-    ) -> Result<Vec<f32>> {
+    /// The proposed plans' states at the horizons from `model`, in as few calls as its limits
+    /// allow.
+    fn predict(&self, model: &(impl Dynamics + ?Sized), obs: &[f32]) -> Result<Vec<f32>> {
         let horizons = self.settings.horizons();
         let per_call = (MAX_CALL_STEPS / self.settings.horizon)
             .min(MAX_CALL_QUERIES / horizons.len())
             .max(1);
+        let mut states = Vec::new();
+        for chunk in self.plans.chunks(per_call) {
+            let seqs: Vec<&[f32]> = chunk.iter().map(|p| p.as_slice()).collect();
+            states.extend(model.predict_horizons(obs, &seqs, &horizons)?);
+        }
+        Ok(states)
+    }
+
+    /// `R` of each proposed plan from its states.
+    fn returns(&self, states: &[f32]) -> Result<Vec<f32>> {
+        let horizons = self.settings.horizons();
         let d = self.reward.state_len();
+        let want = self.plans.len() * horizons.len() * d;
+        if self.plans.is_empty() || states.len() != want {
+            return Err(Error::Shape {
+                what: "the plans' predicted states".into(),
+                expected: format!(
+                    "{} plans × {} horizons × {d} values (propose first)",
+                    self.plans.len(),
+                    horizons.len()
+                ),
+                got: states.len().to_string(),
+            });
+        }
+        if let Some(index) = states.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Diverged {
+                index,
+                value: states[index],
+            });
+        }
         // Each scored state stands for the steps since the one before it.
         let weight: Vec<f32> = (horizons.iter().scan(0, |prev, &h| {
             let w = h - *prev;
@@ -279,32 +337,13 @@ impl Planner {
             Some(w as f32)
         }))
         .collect();
-        let mut returns = Vec::with_capacity(plans.len());
-        for chunk in plans.chunks(per_call) {
-            let seqs: Vec<&[f32]> = chunk.iter().map(|p| p.as_slice()).collect();
-            let pred = model.predict_horizons(obs, &seqs, &horizons)?;
-            if pred.len() != seqs.len() * horizons.len() * d {
-                return Err(Error::Shape {
-                    what: "predicted states".into(),
-                    expected: format!("{} × {} × {d} values", seqs.len(), horizons.len()),
-                    got: pred.len().to_string(),
-                });
-            }
-            if let Some(index) = pred.iter().position(|v| !v.is_finite()) {
-                return Err(Error::Diverged {
-                    index,
-                    value: pred[index],
-                });
-            }
-            for states in pred.chunks(horizons.len() * d) {
-                let r = states
-                    .chunks(d)
-                    .zip(&weight)
-                    .map(|(s, w)| w * self.reward.of(s));
-                returns.push(r.sum());
-            }
-        }
-        Ok(returns)
+        let returns = states.chunks(horizons.len() * d).map(|plan| {
+            plan.chunks(d)
+                .zip(&weight)
+                .map(|(s, w)| w * self.reward.of(s))
+                .sum()
+        });
+        Ok(returns.collect())
     }
 }
 
