@@ -318,7 +318,7 @@ export interface InitOutput {
     readonly planner_forTask: (a: number, b: number, c: unknown) => [number, number, number];
     readonly planner_horizons: (a: number) => [number, number];
     readonly planner_new: (a: number, b: unknown) => [number, number, number];
-    readonly planner_propose: (a: number) => any;
+    readonly planner_propose: (a: number) => unknown;
     readonly planner_reset: (a: number) => void;
     readonly planner_settings: (a: number) => [number, number, number];
     readonly planner_tell: (a: number, b: unknown) => [number, number];

@@ -60,7 +60,7 @@ node scripts/pkg-handles.mjs pkg/dpwm.js
 node --input-type=module -e '
 import { readFileSync, writeFileSync, renameSync } from "node:fs";
 const path = "pkg/dpwm.d.ts";
-const ts = readFileSync(path, "utf8").replace(/\b(\w+): any\b/g, "$1: unknown");
+const ts = readFileSync(path, "utf8").replace(/\b(\w+): any\b/g, "$1: unknown").replace(/=> any\b/g, "=> unknown");
 writeFileSync(path + ".tmp", ts);
 renameSync(path + ".tmp", path);
 '
