@@ -1,0 +1,30 @@
+// Decisions per second of MPC over DPWM in the planning page (www/planning/) on the page's
+// thread and on 1, 2 and 4 Web Workers, in headless Chromium, rounds alternating; the episodes
+// must agree (the pooled decisions are the one-thread ones). docs/planning.md's numbers:
+//   cd tests/browser && CHROMIUM=$(bash ../../scripts/setup.sh browser) node bench-workers.mjs [STEPS] [ROUNDS]
+import { spawn } from "node:child_process";
+import { chromium } from "playwright-core";
+
+const [steps = 60, rounds = 2] = process.argv.slice(2).map(Number);
+const port = 8185;
+const www = new URL("../../www/", import.meta.url).pathname;
+const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", www], { stdio: "ignore" });
+await new Promise((r) => setTimeout(r, 1000));
+const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium", args: ["--no-sandbox"] });
+console.log("| round | workers | decisions/s | return after STEPS steps | torso x |\n|---:|---:|---:|---:|---:|".replace("STEPS", steps));
+for (let round = 1; round <= rounds; round++) {
+  for (const workers of [0, 1, 2, 4]) {
+    const page = await browser.newPage();
+    await page.goto(`http://127.0.0.1:${port}/planning/?workers=${workers}&steps=${steps}`);
+    await page.waitForSelector("body[data-ready]", { timeout: 120_000 });
+    await page.waitForFunction((n) => window.planning.episode().t >= n, steps, { timeout: 600_000 });
+    const r = await page.evaluate(() => {
+      const e = window.planning.episode();
+      return { rate: e.decisionsPerSecond, ret: e.ret, x: window.planning.cheetah.state()[0] };
+    });
+    console.log(`| ${round} | ${workers} | ${r.rate.toFixed(2)} | ${r.ret.toFixed(3)} | ${r.x.toFixed(4)} |`);
+    await page.close();
+  }
+}
+await browser.close();
+server.kill();
