@@ -24,12 +24,14 @@ done
 
 # The planning models (the last round of each model-based RL run) and the DMC study's models
 # trained on the full random (100 k steps) and intermix datasets, at the planner's defaults.
-plan() { # name weights
-  "$DPWM" plan --weights "$2" --task "$TASK" --episodes "$EPISODES" --seed "$SEED" --out "$OUT/$1" | tail -1
+plan() { # name weights [planner flags]
+  "$DPWM" plan --weights "$2" --task "$TASK" --episodes "$EPISODES" --seed "$SEED" --out "$OUT/$1" "${@:3}" | tail -1
 }
 plan planning-dpwm "$W/planning/dpwm.safetensors"
 plan planning-one-step "$W/planning/one-step.safetensors"
 plan planning-adm-k3 "$W/planning/adm-k3.safetensors"
+# At about DPWM's wall-clock per decision: the one-step model with 4× the plans (256 × 2).
+plan planning-one-step-s256 "$W/planning/one-step.safetensors" --samples 256
 plan random-dpwm-recipe "$W/random/dpwm-recipe.safetensors"
 plan random-one-step "$W/random/one-step.safetensors"
 plan intermix-dpwm-recipe "$W/intermix/dpwm-recipe.safetensors"
@@ -47,7 +49,7 @@ for kind in dpwm one_step adm3; do
   done
   runs+=("$KEPT/rounds/$kind")
 done
-for name in planning-dpwm planning-one-step planning-adm-k3 random-dpwm-recipe random-one-step intermix-dpwm-recipe; do
+for name in planning-dpwm planning-one-step planning-adm-k3 planning-one-step-s256 random-dpwm-recipe random-one-step intermix-dpwm-recipe; do
   mkdir -p "$KEPT/eval/$name"
   cp "$OUT/$name/plan.json" "$KEPT/eval/$name/plan.json"
 done
@@ -55,6 +57,7 @@ done
   --eval "DPWM, last round's model (seeds 777)=$KEPT/eval/planning-dpwm" \
   "one-step, last round's model (seeds 777)=$KEPT/eval/planning-one-step" \
   "ADM (K up to 3), last round's model (seeds 777)=$KEPT/eval/planning-adm-k3" \
+  "one-step with 256 plans (about DPWM's time per decision)=$KEPT/eval/planning-one-step-s256" \
   "DPWM recipe, full random data (100 k)=$KEPT/eval/random-dpwm-recipe" \
   "one-step, full random data (100 k)=$KEPT/eval/random-one-step" \
   "DPWM recipe, intermix data=$KEPT/eval/intermix-dpwm-recipe" \
