@@ -2,20 +2,15 @@
 // thread and on 1, 2 and 4 Web Workers, in headless Chromium, rounds alternating; the episodes
 // must agree (the pooled decisions are the one-thread ones). docs/planning.md's numbers:
 //   cd tests/browser && CHROMIUM=$(bash ../../scripts/setup.sh browser) node bench-workers.mjs [STEPS] [ROUNDS]
-import { spawn } from "node:child_process";
-import { chromium } from "playwright-core";
+import { open } from "./serve.mjs";
 
 const [steps = 60, rounds = 2] = process.argv.slice(2).map(Number);
-const port = 8185;
-const www = new URL("../../www/", import.meta.url).pathname;
-const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", www], { stdio: "ignore" });
-await new Promise((r) => setTimeout(r, 1000));
-const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium", args: ["--no-sandbox"] });
+const { browser, url, close } = await open(8185, "planning/");
 console.log("| round | workers | decisions/s | return after STEPS steps | torso x |\n|---:|---:|---:|---:|---:|".replace("STEPS", steps));
 for (let round = 1; round <= rounds; round++) {
   for (const workers of [0, 1, 2, 4]) {
     const page = await browser.newPage();
-    await page.goto(`http://127.0.0.1:${port}/planning/?workers=${workers}&steps=${steps}`);
+    await page.goto(`${url}?workers=${workers}&steps=${steps}`);
     await page.waitForSelector("body[data-ready]", { timeout: 120_000 });
     await page.waitForFunction((n) => window.planning.episode().t >= n, steps, { timeout: 600_000 });
     const r = await page.evaluate(() => {
@@ -26,5 +21,4 @@ for (let round = 1; round <= rounds; round++) {
     await page.close();
   }
 }
-await browser.close();
-server.kill();
+await close();

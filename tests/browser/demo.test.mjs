@@ -8,9 +8,8 @@
 // Needs Debian's /usr/bin/chromium (or $CHROMIUM) and www/pkg (`make www/pkg`).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { spawn } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
-import { chromium } from "playwright-core";
+import { open as serve } from "./serve.mjs";
 import { NAMES } from "../node/fixtures.mjs";
 
 const root = new URL("../../", import.meta.url);
@@ -20,28 +19,9 @@ const url = `http://127.0.0.1:${port}/`;
 const episode = JSON.parse(readFileSync(new URL("assets/episode.json", www), "utf8"));
 const shots = new URL("target/browser/", root);
 
-let server, browser;
-before(async () => {
-  server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", www.pathname], {
-    stdio: "ignore",
-  });
-  // Fresh profile (playwright's default), no sandbox (CI runs as root).
-  browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
-    args: ["--no-sandbox"],
-  });
-  for (let i = 0; i < 50; i++) {
-    try {
-      if ((await fetch(url)).ok) return;
-    } catch {}
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`no server on ${url}`);
-});
-after(async () => {
-  await browser?.close();
-  server?.kill();
-});
+let browser, close;
+before(async () => ({ browser, close } = await serve(port)));
+after(async () => close?.());
 
 async function open(page) {
   const errors = [];

@@ -4,31 +4,17 @@
 // Needs www/pkg, www/assets/planning and www/planning/node_modules (`make demo` makes them).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { spawn } from "node:child_process";
 import { mkdirSync } from "node:fs";
-import { chromium } from "playwright-core";
+import { open as serve } from "./serve.mjs";
 
 const root = new URL("../../", import.meta.url);
 const port = Number(process.env.PLANNING_TEST_PORT ?? 8182);
 const url = `http://127.0.0.1:${port}/planning/`;
 const shots = new URL("target/browser/", root);
 
-let server, browser;
-before(async () => {
-  server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", new URL("www/", root).pathname], { stdio: "ignore" });
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium", args: ["--no-sandbox"] });
-  for (let i = 0; i < 50; i++) {
-    try {
-      if ((await fetch(url)).ok) return;
-    } catch {}
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`no server on ${url}`);
-});
-after(async () => {
-  await browser?.close();
-  server?.kill();
-});
+let browser, close;
+before(async () => ({ browser, close } = await serve(port, "planning/")));
+after(async () => close?.());
 
 /** The page at `query`, its state after `steps` steps: time, return, decisions/s, torso x. */
 async function stateAfter(query, steps) {

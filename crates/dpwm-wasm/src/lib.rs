@@ -274,12 +274,7 @@ impl WorldModel {
         #[wasm_bindgen(unchecked_param_type = "Observation")] obs: JsValue,
         #[wasm_bindgen(unchecked_param_type = "Array<Actions>")] sequences: JsValue,
     ) -> Result<JsValue, JsError> {
-        let seqs = self.sequences(&sequences)?.ok_or_else(|| {
-            JsError::new(&format!(
-                "sequences: expected an Array of action sequences, got {}",
-                js::describe(&sequences)
-            ))
-        })?;
+        let seqs = self.sequence_list(&sequences)?;
         let obs = self.input(&obs)?;
         let encoded = self.model.encode(&obs).map_err(js_err)?;
         let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
@@ -300,12 +295,7 @@ impl WorldModel {
         #[wasm_bindgen(unchecked_param_type = "Array<Actions>")] sequences: JsValue,
         horizons: Vec<u32>,
     ) -> Result<JsValue, JsError> {
-        let seqs = self.sequences(&sequences)?.ok_or_else(|| {
-            JsError::new(&format!(
-                "sequences: expected an Array of action sequences, got {}",
-                js::describe(&sequences)
-            ))
-        })?;
+        let seqs = self.sequence_list(&sequences)?;
         let obs = self.input(&obs)?;
         let refs: Vec<&[f32]> = seqs.iter().map(Vec::as_slice).collect();
         let horizons: Vec<usize> = horizons.iter().map(|&h| h as usize).collect();
@@ -314,6 +304,16 @@ impl WorldModel {
             .predict_horizons(&obs, &refs, &horizons)
             .map_err(js_err)?;
         self.output(pred)
+    }
+
+    /// [`Self::sequences`], refusing anything but an Array by name.
+    fn sequence_list(&self, list: &JsValue) -> Result<Vec<Vec<f32>>, JsError> {
+        self.sequences(list)?.ok_or_else(|| {
+            JsError::new(&format!(
+                "sequences: expected an Array of action sequences, got {}",
+                js::describe(list)
+            ))
+        })
     }
 
     /// An Array of action sequences (`None` for anything else), each read as it comes, their
