@@ -122,8 +122,11 @@ async function main() {
   // For tests/browser/planning.test.mjs.
   window.planning = { episode: () => episode, cheetah, workers: () => pool?.workers.length ?? 0 };
   document.body.dataset.ready = "true";
+  // Drawn once per step (the ghosts cost a prediction); idle, the loop only looks every 100 ms.
+  let drawn = null;
   const tick = async () => {
-    if (running && episode.t < STEPS) {
+    const stepped = running && episode.t < STEPS;
+    if (stepped) {
       stepping = (async () => (pool ? episode.stepPooled(pool, decideWithPool) : episode.step()))();
       try {
         await stepping;
@@ -140,8 +143,11 @@ async function main() {
         : "";
       if (episode.t === STEPS) status(`${MODES[episode.mode]}: episode over, return ${episode.ret.toFixed(1)}`);
     }
-    drawScene(ctx, cheetah, episode.planner ? episode.predicted(GHOSTS) : [], ghostData);
-    setTimeout(tick, 0);
+    if (drawn?.episode !== episode || drawn.t !== episode.t) {
+      drawScene(ctx, cheetah, episode.planner ? episode.predicted(GHOSTS) : [], ghostData);
+      drawn = { episode, t: episode.t };
+    }
+    setTimeout(tick, stepped ? 0 : 100);
   };
   tick();
 }
