@@ -69,6 +69,7 @@ lint:
 	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets -- -D warnings
 	python3 scripts/module-graph.py crates/dpwm/src
 	python3 scripts/module-graph.py trainer/src
+	python3 scripts/results-tables.py --check
 
 # The npm package `dpwm` in pkg/ (wasm-pack, release, simd128), committed so that the demo needs
 # no Rust build.

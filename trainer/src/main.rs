@@ -45,6 +45,10 @@ enum Command {
         /// Compute backend: flex (default), or ndarray / wgpu / cuda when built with that feature.
         #[arg(long, default_value = "flex")]
         backend: String,
+        /// Training seed instead of the config's `[train] seed` (init, windows, K, dropout); the
+        /// run's name gets `-seedN`.
+        #[arg(long)]
+        seed: Option<u64>,
     },
     /// Endpoint MSE of a weights file on a dataset's evaluation split.
     Eval {
@@ -247,8 +251,13 @@ fn run(command: Command) -> Result<()> {
             out,
             resume,
             backend: name,
+            seed,
         } => {
-            let c = RunConfig::from_file(&config)?;
+            let mut c = RunConfig::from_file(&config)?;
+            if let Some(seed) = seed {
+                c.train.seed = seed;
+                c.name = format!("{}-seed{seed}", c.name);
+            }
             let data = Dataset::load(&c.data)?;
             let dir = out.unwrap_or_else(|| Path::new("runs").join(&c.name));
             let run = train::train_and_evaluate(&c, &data, &dir, &backend::device(&name)?, resume)?;

@@ -1,0 +1,211 @@
+"""The results tables of docs/results.md and docs/planning.md, built from the committed JSON.
+
+Each generated table sits between `<!-- table NAME: written by scripts/results-tables.py -->` and
+`<!-- end NAME -->`; this script rewrites what is between them. `--check` rewrites nothing and
+fails, naming the tables, where the files differ from what the JSON gives (`make lint` runs it).
+    python3 scripts/results-tables.py [--check]
+"""
+
+import json
+import math
+import pathlib
+import re
+import statistics
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DMC = ROOT / "docs" / "results" / "dmc"
+TASKS = {"cheetah-run": "cheetah", "humanoid-walk": "humanoid", "hopper-hop": "hopper", "walker-run": "walker"}
+# Paper Tab. 1, random-action halves, raw MSE at K = 16 and 200 (None: N/A).
+PAPER = {
+    "cheetah-run": {"dpwm": (0.0920, 0.5110), "adm3": (1.8550, 1.7875), "mosim": (0.2331, 0.3190)},
+    "humanoid-walk": {"dpwm": (0.9172, 3.2823), "adm3": (10.8206, 18.2562), "mosim": (3.0627, 5.2478)},
+    "hopper-hop": {"dpwm": (0.4050, 0.5975), "adm3": (0.6727, 1.1014), "mosim": (0.1887, 0.5982)},
+    "walker-run": {"dpwm": (1.7475, 1.6793), "adm3": (2.4299, 3.8563), "mosim": (1.7650, None)},
+}
+
+
+def fmt(v):
+    """Three significant digits; integers from 100 up; powers of ten from 10^4 up."""
+    if v is None:
+        return "N/A"
+    if abs(v) >= 1e4:
+        return f"{v:.1e}".replace("e+0", "e").replace("e+", "e")
+    if abs(v) >= 100:
+        return f"{v:.0f}"
+    return f"{v:#.3g}"
+
+
+def result(path):
+    return json.loads((DMC / path).read_text())
+
+
+def mse(r, k, field="mse_raw"):
+    s = next((s for s in r["scores"] if s["k"] == k), None)
+    if s is None:
+        raise SystemExit(f"results-tables.py: {r['model']} has no score at K = {k}")
+    return None if s["non_finite"] > 0 else s[field]
+
+
+def bold(cells, values):
+    """`cells` with the smallest of `values` (None: not compared) in bold."""
+    best = min((v for v in values if v is not None), default=None)
+    return [f"**{c}**" if v is not None and v == best else c for c, v in zip(cells, values)]
+
+
+def rows(head, align, body):
+    return "\n".join([f"| {' | '.join(head)} |", "|" + "|".join(align) + "|", *(f"| {' | '.join(r)} |" for r in body)])
+
+
+def tab1():
+    """Raw MSE at K = 16 and 200, random train and eval, every model kind and the paper's."""
+    models = ["dpwm", "one_step", "adm3", "adm100", "mosim"]
+    head = ["task", "K", "DPWM_{K=100}", "one-step", "ADM_{K=3}", "ADM_{K=100}", "MoSim", "copy `o_t`",
+            "paper DPWM", "paper ADM_{K=3}", "paper MoSim"]
+    body = []
+    for task, name in TASKS.items():
+        rs = [result(f"{task}/random/{m}.json") for m in models]
+        for i, k in enumerate([16, 200]):
+            vals = [mse(r, k) for r in rs]
+            paper = [PAPER[task][m][i] for m in ["dpwm", "adm3", "mosim"]]
+            body.append([name, str(k), *bold(map(fmt, vals), vals), fmt(mse(rs[0], k, "copy_mse_raw")), *map(fmt, paper)])
+    return rows(head, ["---", "---:"] + ["---:"] * 9, body)
+
+
+def quad(vals, ks):
+    return " / ".join(vals[k] for k in ks)
+
+
+def kmax():
+    """The K_max study's normalized MSE, in distribution and on random actions."""
+    ks = [1, 16, 50, 100, 200]
+    sets = {d: {m: result(f"cheetah-run/{d}/{m}.json") for m in ["dpwm_k50", "dpwm", "dpwm_k400"]}
+            for d in ["kmax-intermix", "kmax-on-random"]}
+    cells = {}
+    for d, rs in sets.items():
+        for k in ks:
+            vals = [mse(r, k, "mse_normalized") for r in rs.values()]
+            for m, c in zip(rs, bold([f"{v:.3f}" for v in vals], vals)):
+                cells[d, m, k] = c
+    body = [[str(n), *(" / ".join(cells[d, m, k] for k in ks) for d in sets)]
+            for m, n in [("dpwm_k50", 50), ("dpwm", 100), ("dpwm_k400", 400)]]
+    return rows(["K_max", "intermix eval", "random-action eval"], ["---:", "---", "---"], body)
+
+
+def budget():
+    """cheetah-run random at the study's budget and at 4× its steps."""
+    ks = [1, 16, 100, 200]
+    names = {"dpwm": "DPWM_{K=100}", "adm3": "ADM_{K=3}"}
+    rs = {(m, b): result(f"cheetah-run/random/{m}{s}.json") for m in names for b, s in [("5", ""), ("20", "_20min")]}
+    best = {k: min(mse(r, k) for r in rs.values()) for k in ks}
+    cell = lambda r, k: f"**{fmt(mse(r, k))}**" if mse(r, k) == best[k] else fmt(mse(r, k))
+    body = [[n, *(" / ".join(cell(rs[m, b], k) for k in ks) for b in ["5", "20"])] for m, n in names.items()]
+    return rows(["model", "5 min", "20 min"], ["---", "---", "---"], body)
+
+
+DATASETS = [("cheetah-run", "random", "cheetah random"), ("hopper-hop", "random", "hopper random"),
+            ("walker-run", "random", "walker random"), ("humanoid-walk", "random", "humanoid random"),
+            ("cheetah-run", "intermix", "cheetah intermix"), ("humanoid-walk", "intermix", "humanoid intermix")]
+
+
+def recipe_study():
+    """Raw MSE at K = 100 / 200 of the study rerun with the CPU recipe, every dataset."""
+    models = ["dpwm_5min", "dpwm_recipe", "one_step", "adm3", "adm100", "mosim"]
+    head = ["dataset", "DPWM (paper), 5 min", "DPWM (cpu recipe)", "one-step", "ADM_{K=3}", "ADM_{K=100}", "MoSim"]
+    body = []
+    for task, data, name in DATASETS:
+        rs = [result(f"{task}/{data}/{m}.json") for m in models]
+        per_k = [bold(map(fmt, v), v) for v in ([mse(r, k) for r in rs] for k in [100, 200])]
+        body.append([name, *(f"{a} / {b}" for a, b in zip(*per_k))])
+    return rows(head, ["---"] * 7, body)
+
+
+def recipe():
+    """The recipe against the paper's DPWM at the same ~5 minutes and the baselines, K = 1 / 16 / 100 / 200."""
+    ks = [1, 16, 100, 200]
+    models = ["dpwm_5min", "dpwm_recipe", "one_step", "adm3", "adm100"]
+    head = ["dataset", "DPWM (paper), 800 × 64", "DPWM (cpu recipe)", "recipe / paper", "one-step", "ADM_{K=3}",
+            "ADM_{K=100}", "copy `o_t`"]
+    body = []
+    for task in ["cheetah-run", "hopper-hop", "walker-run", "humanoid-walk"]:
+        rs = {m: result(f"{task}/random/{m}.json") for m in models}
+        cells = {m: [] for m in models}
+        for k in ks:
+            vals = [mse(r, k) for r in rs.values()]
+            for m, c in zip(rs, bold(map(fmt, vals), vals)):
+                cells[m].append(c)
+        ratio = " / ".join(f"{mse(rs['dpwm_recipe'], k) / mse(rs['dpwm_5min'], k):.2f}" for k in ks)
+        copy = " / ".join(fmt(mse(rs["dpwm_recipe"], k, "copy_mse_raw")) for k in ks)
+        c = {m: " / ".join(v) for m, v in cells.items()}
+        body.append([task, c["dpwm_5min"], c["dpwm_recipe"], ratio, c["one_step"], c["adm3"], c["adm100"], copy])
+    return rows(head, ["---"] * 8, body)
+
+
+SEED_MODELS = {"dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step", "adm3": "ADM_{K=3}"}
+
+
+def seeds():
+    """Three training seeds per model: mean ± sd of the raw MSE on the held-out episodes, and the
+    model that wins beyond both spreads (its mean + sd below the runner-up's mean − sd)."""
+    body = []
+    for task, data, name in DATASETS:
+        found = {m: sorted((DMC / "seeds" / task / data).glob(f"{m}-seed[0-9].json")) for m in SEED_MODELS}
+        if not all(len(f) == 3 for f in found.values()):
+            continue
+        rs = {m: [json.loads(p.read_text()) for p in f] for m, f in found.items()}
+        for k in [16, 100, 200]:
+            stats = {}
+            for m, runs in rs.items():
+                v = [mse(r, k) for r in runs]
+                stats[m] = (math.inf, 0.0) if None in v else (statistics.mean(v), statistics.stdev(v))
+            order = sorted(stats, key=lambda m: stats[m][0])
+            (m1, (a, sa)), (m2, (b, sb)) = (order[0], stats[order[0]]), (order[1], stats[order[1]])
+            win = SEED_MODELS[m1] if a + sa < b - sb else f"none ({SEED_MODELS[m1]} ahead within the spread)"
+            cells = [f"{fmt(mu)} ± {fmt(sd)}" if mu != math.inf else "N/A" for mu, sd in stats.values()]
+            body.append([name, str(k), *cells, win])
+    if not body:
+        return "(no dataset has all three seeds of every model yet)"
+    return rows(["dataset", "K", *SEED_MODELS.values(), "wins beyond the seed spread"], ["---", "---:", "---:", "---:", "---:", "---"], body)
+
+
+def planning():
+    """docs/results/planning/cheetah-run/report.md's table (`dpwm plan-report`)."""
+    text = (ROOT / "docs" / "results" / "planning" / "cheetah-run" / "report.md").read_text()
+    return "\n".join(l for l in text.splitlines() if l.startswith("|"))
+
+
+TABLES = {
+    "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
+                        "dmc-recipe": recipe, "dmc-seeds": seeds},
+    "docs/planning.md": {"planning-cheetah-run": planning},
+}
+
+
+def main(check):
+    stale = []
+    for doc, tables in TABLES.items():
+        path = ROOT / doc
+        text = path.read_text()
+        for name, build in tables.items():
+            start = f"<!-- table {name}: written by scripts/results-tables.py -->\n"
+            pattern = re.compile(re.escape(start) + r"(.*?)" + re.escape(f"<!-- end {name} -->"), re.S)
+            found = pattern.findall(text)
+            if len(found) != 1:
+                raise SystemExit(f"results-tables.py: {doc} has {len(found)} blocks of table {name} (1 expected)")
+            new = build() + "\n"
+            if found[0] != new:
+                stale.append(f"{doc}: {name}")
+                text = pattern.sub(lambda _: start + new + f"<!-- end {name} -->", text)
+        if not check:
+            tmp = path.with_suffix(".md.tmp")
+            tmp.write_text(text)
+            tmp.replace(path)
+    if check and stale:
+        raise SystemExit("results-tables.py: tables that differ from the committed JSON (run "
+                         "`python3 scripts/results-tables.py`): " + ", ".join(stale))
+    print(("checked " if check else "wrote ") + ", ".join(f"{d} ({len(t)} tables)" for d, t in TABLES.items())
+          + (f"; rewrote {', '.join(stale)}" if stale and not check else ""))
+
+
+if __name__ == "__main__":
+    main("--check" in sys.argv[1:])
