@@ -24,7 +24,8 @@ test:
 	cargo test --workspace --release
 	$(MAKE) --no-print-directory test-exact
 	wasm-pack test --node --release crates/dpwm-wasm
-	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test
+	cd tests/node && npm install --no-audit --no-fund --no-package-lock --silent && node --test && \
+	  node --experimental-wasm-relaxed-simd --test golden.test.mjs planner.test.mjs
 	cd tests/browser && npm install --no-audit --no-fund --no-package-lock --silent && \
 	  CHROMIUM="$$(bash ../../scripts/setup.sh browser)" node --test
 	$(MAKE) --no-print-directory test-wgpu
@@ -67,6 +68,7 @@ lint:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets -- -D warnings
+	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets --features relaxed-simd -- -D warnings
 	python3 scripts/module-graph.py crates/dpwm/src
 	python3 scripts/module-graph.py trainer/src
 	python3 scripts/results-tables.py --check

@@ -298,6 +298,13 @@ export class WorldModel {
 export function compareObjects(pred: Uint8Array | Uint8ClampedArray, truth: Uint8Array | Uint8ClampedArray, height: number, width: number): ObjectScores;
 
 /**
+ * Whether this module is the relaxed-SIMD build (`dpwm_relaxed_bg.wasm`, which `wasmFile()`
+ * picks where the engine has relaxed SIMD): fast numerics then multiply-add in one instruction,
+ * fused where the CPU has FMA. Exact numerics never use it.
+ */
+export function relaxedSimd(): boolean;
+
+/**
  * dm_control's reward of one raw state `[qpos, qvel]` of `task` (cheetah-run, hopper-hop,
  * walker-run): what the planner scores predicted states by.
  */
@@ -322,6 +329,7 @@ export interface InitOutput {
     readonly planner_reset: (a: number) => void;
     readonly planner_settings: (a: number) => [number, number, number];
     readonly planner_tell: (a: number, b: unknown) => [number, number];
+    readonly relaxedSimd: () => number;
     readonly taskReward: (a: number, b: number, c: unknown) => [number, number, number];
     readonly worldmodel_encode: (a: number, b: unknown) => [number, number, number];
     readonly worldmodel_fromBytes: (a: unknown) => [number, number, number];
@@ -364,3 +372,10 @@ export function initSync(module: { module: SyncInitInput } | SyncInitInput): Ini
  * @returns {Promise<InitOutput>}
  */
 export default function __wbg_init (module_or_path?: { module_or_path: InitInput | Promise<InitInput> } | InitInput | Promise<InitInput>): Promise<InitOutput>;
+
+/**
+ * The module for this engine: `dpwm_relaxed_bg.wasm` where it validates wasm's relaxed SIMD
+ * (fast numerics then multiply-add in one instruction), `dpwm_bg.wasm` elsewhere. `init()`
+ * fetches it; hand its bytes to `init` where there is no fetch (Node).
+ */
+export function wasmFile(): "dpwm_bg.wasm" | "dpwm_relaxed_bg.wasm";

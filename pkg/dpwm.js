@@ -362,6 +362,17 @@ export function compareObjects(pred, truth, height, width) {
 }
 
 /**
+ * Whether this module is the relaxed-SIMD build (`dpwm_relaxed_bg.wasm`, which `wasmFile()`
+ * picks where the engine has relaxed SIMD): fast numerics then multiply-add in one instruction,
+ * fused where the CPU has FMA. Exact numerics never use it.
+ * @returns {boolean}
+ */
+export function relaxedSimd() {
+    const ret = wasm.relaxedSimd();
+    return ret !== 0;
+}
+
+/**
  * dm_control's reward of one raw state `[qpos, qvel]` of `task` (cheetah-run, hopper-hop,
  * walker-run): what the planner scores predicted states by.
  * @param {string} task
@@ -930,7 +941,7 @@ async function __wbg_init_once(module_or_path) {
     }
 
     if (module_or_path === undefined) {
-        module_or_path = new URL('dpwm_bg.wasm', import.meta.url);
+        module_or_path = new URL(wasmFile(), import.meta.url);
     }
     const imports = __wbg_get_imports();
 
@@ -950,6 +961,18 @@ const RUNTIME_MESSAGES = {
     "recursive use of an object detected which would lead to unsafe aliasing in rust": "this object is in use by a call that has not returned",
     "attempted to take ownership of Rust value while it was borrowed": "this object is in use by a call that has not returned: free() it afterwards",
 };
+
+const RELAXED_SIMD_PROBE = new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0, 1, 8, 1, 96, 3, 123, 123, 123, 1, 123, 3, 2, 1, 0, 10, 13, 1, 11, 0, 32, 0, 32, 1, 32, 2, 253, 133, 2, 11]);
+
+/**
+ * The module for this engine: `dpwm_relaxed_bg.wasm` where it validates wasm's relaxed SIMD
+ * (fast numerics then multiply-add in one instruction), `dpwm_bg.wasm` elsewhere. `init()`
+ * fetches it; hand its bytes to `init` where there is no fetch (Node).
+ * @returns {"dpwm_bg.wasm" | "dpwm_relaxed_bg.wasm"}
+ */
+export function wasmFile() {
+    return WebAssembly.validate(RELAXED_SIMD_PROBE) ? "dpwm_relaxed_bg.wasm" : "dpwm_bg.wasm";
+}
 
 /** Each object's pointer into wasm memory (scripts/pkg-handles.mjs): out of user code's reach. */
 const HANDLES = new WeakMap();

@@ -16,6 +16,7 @@ export const planner_propose: (a: number) => any;
 export const planner_reset: (a: number) => void;
 export const planner_settings: (a: number) => [number, number, number];
 export const planner_tell: (a: number, b: any) => [number, number];
+export const relaxedSimd: () => number;
 export const taskReward: (a: number, b: number, c: any) => [number, number, number];
 export const worldmodel_encode: (a: number, b: any) => [number, number, number];
 export const worldmodel_fromBytes: (a: any) => [number, number, number];

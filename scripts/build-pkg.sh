@@ -7,14 +7,24 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -n "${CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS:-}" ] || { echo "build-pkg.sh: run it as make pkg" >&2; exit 1; }
 wasm-pack build crates/dpwm-wasm --release --target web --out-dir ../../pkg --out-name dpwm
+# The same crate with relaxed SIMD as well (feature relaxed-simd: fast numerics' products as
+# multiply-adds; only the two workspace crates rebuild); init() loads it where the engine
+# validates it. Its JS glue must be the one above, byte for byte.
+wasm-pack build crates/dpwm-wasm --release --target web --out-dir ../../target/pkg-relaxed --out-name dpwm \
+  -- --features relaxed-simd
+cmp pkg/dpwm.js target/pkg-relaxed/dpwm.js || { echo "build-pkg.sh: the relaxed-SIMD build's glue differs" >&2; exit 1; }
 # The name section (function names for stack traces: 8 % of the module, 9 % gzipped) stripped by
 # binaryen's wasm-opt from npm, pinned in scripts/wasm-opt (Debian's wasm-opt 108 breaks the
 # module). No optimization passes: measured, -O2/-O3 make the gzipped module larger and no faster,
 # and so does LTO (docs/benchmarks.md).
-scripts/wasm-opt/node_modules/.bin/wasm-opt --strip-debug --strip-producers --enable-simd \
-  --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-  --enable-mutable-globals --enable-multivalue pkg/dpwm_bg.wasm -o pkg/dpwm_bg.wasm.tmp
-mv pkg/dpwm_bg.wasm.tmp pkg/dpwm_bg.wasm
+strip() { # in out
+  scripts/wasm-opt/node_modules/.bin/wasm-opt --strip-debug --strip-producers --enable-simd \
+    --enable-relaxed-simd --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
+    --enable-sign-ext --enable-mutable-globals --enable-multivalue "$1" -o "$2.tmp"
+  mv "$2.tmp" "$2"
+}
+strip pkg/dpwm_bg.wasm pkg/dpwm_bg.wasm
+strip target/pkg-relaxed/dpwm_bg.wasm pkg/dpwm_relaxed_bg.wasm
 node --input-type=module -e '
 import { readFileSync, writeFileSync, renameSync } from "node:fs";
 const path = "pkg/package.json";
@@ -23,13 +33,14 @@ p.name = "dpwm";
 p.exports = {
   ".": { types: "./dpwm.d.ts", default: "./dpwm.js" },
   "./dpwm_bg.wasm": "./dpwm_bg.wasm",
+  "./dpwm_relaxed_bg.wasm": "./dpwm_relaxed_bg.wasm",
   "./package.json": "./package.json",
 };
 // import.meta.resolve, which the README example uses, is unflagged from Node 20.6.
 p.engines = { node: ">=20.6" };
 p.keywords = ["world-model", "dpwm", "webassembly", "model-predictive-control", "reinforcement-learning", "mujoco"];
 // The licence texts wasm-pack copied beside the module ship in the tarball too.
-p.files = [...new Set([...p.files, "LICENSE-MIT", "LICENSE-APACHE"])];
+p.files = [...new Set([...p.files, "dpwm_relaxed_bg.wasm", "LICENSE-MIT", "LICENSE-APACHE"])];
 writeFileSync(path + ".tmp", JSON.stringify(p, null, 2) + "\n");
 renameSync(path + ".tmp", path);
 '
@@ -52,6 +63,8 @@ const out = js.replace(from, "const m = getStringFromWasm0(arg0, arg1); throw ne
 writeFileSync(path + ".tmp", out);
 renameSync(path + ".tmp", path);
 '
+# `wasmFile()`: the relaxed-SIMD module where the engine validates it, which init() then fetches.
+node scripts/pkg-wasm-file.mjs pkg/dpwm.js pkg/dpwm.d.ts
 # Handles that cannot be forged: each object's pointer in a module-private WeakMap, not on the
 # object (tests/node/handles.test.mjs).
 node scripts/pkg-handles.mjs pkg/dpwm.js
@@ -66,4 +79,4 @@ renameSync(path + ".tmp", path);
 '
 # wasm-pack's pkg/.gitignore ignores everything: pkg/ is committed.
 rm -f pkg/.gitignore
-ls -l pkg/dpwm_bg.wasm
+ls -l pkg/dpwm_bg.wasm pkg/dpwm_relaxed_bg.wasm

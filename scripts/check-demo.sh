@@ -14,7 +14,7 @@ for _ in $(seq 300); do
   kill -0 $pid 2>/dev/null || { cat "$log"; echo "check-demo: make demo exited" >&2; exit 1; }
   sleep 0.2
 done
-for path in index.html app.js pkg/dpwm.js pkg/dpwm_bg.wasm assets/pong.safetensors assets/episode.json \
+for path in index.html app.js pkg/dpwm.js pkg/dpwm_bg.wasm pkg/dpwm_relaxed_bg.wasm assets/pong.safetensors assets/episode.json \
   planning/index.html planning/page.js planning/loop.js planning/physics.js assets/cheetah/cheetah.xml \
   assets/planning/dpwm.safetensors planning/node_modules/@mujoco/mujoco/mujoco.wasm; do
   url="$base/$path"

@@ -1,6 +1,8 @@
 // Two builds of the npm package side by side in one Node process, calls alternating, so a noisy
 // machine slows both alike (docs/benchmarks.md):
-//   node benches/node/ab.mjs [--reps N] [--warmup-ms MS] PKG_A PKG_B [PONG.safetensors]
+//   node benches/node/ab.mjs [--reps N] [--warmup-ms MS] [--numerics fast|exact] PKG_A PKG_B [PONG.safetensors]
+// A package is a directory, or DIR:FILE for another module of it (`pkg:dpwm_relaxed_bg.wasm`, which
+// needs an engine with relaxed SIMD: Node ≥ 22, or Node 20 with --experimental-wasm-relaxed-simd).
 // Prints, per call, the median ms of each package and B / A: for a Pong model (the default) one
 // frame and a prefix trajectory, for a state model (e.g. target/bench/state-paper.safetensors)
 // `predict` at K = 1, 16, 100, 200, 400, and for a model of a planning task (e.g.
@@ -17,16 +19,21 @@ const option = (name, fallback) => {
 };
 const reps = option("--reps", 41);
 const warmupMs = option("--warmup-ms", 3000);
+const at = args.indexOf("--numerics");
+const numerics = at >= 0 ? args.splice(at, 2)[1] : "exact";
 const [pkgA, pkgB, weights = new URL("../../www/assets/pong.safetensors", import.meta.url).pathname] = args;
 const bytes = await readFile(weights);
-const load = async (pkg) => {
-  const m = await import(pathToFileURL(resolve(pkg, "dpwm.js")));
-  await m.default({ module_or_path: await readFile(resolve(pkg, "dpwm_bg.wasm")) });
+const load = async (pkg, which) => {
+  const [dir, file = "dpwm_bg.wasm"] = pkg.split(":");
+  // Its own instance of the module for each side, even for one directory.
+  const m = await import(`${pathToFileURL(resolve(dir, "dpwm.js"))}?${which}`);
+  await m.default({ module_or_path: await readFile(resolve(dir, file)) });
   const model = m.WorldModel.fromBytes(bytes);
+  model.setNumerics(numerics);
   model.Planner = m.Planner;
   return model;
 };
-const [A, B] = [await load(pkgA), await load(pkgB)];
+const [A, B] = [await load(pkgA, "a"), await load(pkgB, "b")];
 const { obsSpace, actionSpace } = A.info;
 const cases = {};
 let [sA, sB] = [];
@@ -51,7 +58,7 @@ if (obsSpace.type === "pixels") {
   }
 }
 const median = (x) => x.sort((p, q) => p - q)[x.length >> 1];
-console.log(`| call | A ms (${pkgA}) | B ms (${pkgB}) | B / A |\n|---|---:|---:|---:|`);
+console.log(`${numerics} numerics\n| call | A ms (${pkgA}) | B ms (${pkgB}) | B / A |\n|---|---:|---:|---:|`);
 for (const [name, f] of Object.entries(cases)) {
   const n = name.includes("Prefixes") ? Math.min(reps, 9) : reps;
   const until = performance.now() + warmupMs;

@@ -1,13 +1,22 @@
 // The native golden outputs, recomputed by the npm package in Node.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { WorldModel } from "./setup.mjs";
-import { HORIZONS, NAMES, actionsFor, checkFixture, fixture, scaledDiff } from "./fixtures.mjs";
+import { WorldModel, relaxedSimd, wasmFile } from "./setup.mjs";
+import { HORIZONS, NAMES, actionsFor, checkFixture, fixture, scaledDiff, tolerance } from "./fixtures.mjs";
 import { exactOutputs, firstBitDifference } from "./exact.mjs";
+
+// The relaxed-SIMD module's fast mode rounds a multiply-add once where native's gemm and the
+// simd128 module round in their own orders: twice the tolerance (make test runs this file with
+// each module). Exact mode keeps its bits in both.
+const fastTolerance = relaxedSimd() ? (name, steps) => 2 * tolerance(name, steps) : tolerance;
+
+test("the module running is the one wasmFile() names for this engine", () => {
+  assert.equal(relaxedSimd(), wasmFile() === "dpwm_relaxed_bg.wasm");
+});
 
 for (const name of NAMES) {
   test(`golden ${name}: Node matches native`, async (t) => {
-    const { worst, flips } = checkFixture(WorldModel, name, await fixture(name));
+    const { worst, flips } = checkFixture(WorldModel, name, await fixture(name), fastTolerance);
     t.diagnostic(`${name}: max scaled |Δ| ${worst.toExponential(2)}, frame bytes flipped at a rounding edge ${flips}`);
   });
 }

@@ -22,7 +22,7 @@ function example(heading, lang) {
 test("npm pack ships the module, its types, the README and both licences", () => {
   const [packed] = JSON.parse(npm(["pack", join(here, "../../pkg"), "--json", "--pack-destination", dir], dir));
   const files = packed.files.map((f) => f.path).sort();
-  assert.deepEqual(files, ["LICENSE-APACHE", "LICENSE-MIT", "README.md", "dpwm.d.ts", "dpwm.js", "dpwm_bg.wasm", "package.json"]);
+  assert.deepEqual(files, ["LICENSE-APACHE", "LICENSE-MIT", "README.md", "dpwm.d.ts", "dpwm.js", "dpwm_bg.wasm", "dpwm_relaxed_bg.wasm", "package.json"]);
   writeFileSync(join(dir, "package.json"), JSON.stringify({ name: "fresh", private: true, type: "module" }));
   npm(["install", "--no-audit", "--no-fund", "--offline", join(dir, packed.filename)], dir);
   copyFileSync(join(here, "../golden/state-dpwm.safetensors"), join(dir, "cheetah.safetensors"));

@@ -387,3 +387,11 @@ pub fn compare_objects(
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(js_err)
 }
+
+/// Whether this module is the relaxed-SIMD build (`dpwm_relaxed_bg.wasm`, which `wasmFile()`
+/// picks where the engine has relaxed SIMD): fast numerics then multiply-add in one instruction,
+/// fused where the CPU has FMA. Exact numerics never use it.
+#[wasm_bindgen(js_name = relaxedSimd)]
+pub fn relaxed_simd() -> bool {
+    cfg!(feature = "relaxed-simd")
+}

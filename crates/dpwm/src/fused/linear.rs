@@ -14,7 +14,9 @@ use burn::backend::{Backend, DType, Dispatch, backend_extension};
 use burn::nn::Linear;
 use burn::tensor::{Tensor, TensorData};
 
-use super::kernel::{contiguous, exact, on_cpu_inference, wide};
+#[cfg(not(target_arch = "wasm32"))]
+use super::kernel::wide;
+use super::kernel::{contiguous, exact, on_cpu_inference};
 
 /// At most this many rows take the kernel; gemm's blocked products win on more (natively on
 /// more than a few: AVX-512 with FMA).
@@ -24,7 +26,7 @@ const MAX_ROWS: usize = 4;
 const MAX_ROWS: usize = 32;
 
 /// Rows of `W` per pass over the outputs (docs/benchmarks.md: 16 gained nothing over 8).
-const ROWS_OF_W: usize = 8;
+pub(super) const ROWS_OF_W: usize = 8;
 
 /// `x·W` as a backend operation: flex computes it here; the default body is burn's.
 #[backend_extension(Flex)]
@@ -78,15 +80,10 @@ pub fn matmul<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> Tensor<D> {
     let host = |t: Tensor<D>| -> Vec<f32> { t.into_data().try_into_vec().expect("f32 tensors") };
     let (a, b) = (host(a), host(b));
     let mut y = vec![0.0f32; a.len() / k * n];
-    wide(
-        #[inline(always)]
-        || {
-            let pairs = a.chunks_exact(m * k).zip(b.chunks_exact(k * n));
-            for ((a, b), y) in pairs.zip(y.chunks_exact_mut(m * n)) {
-                few_rows(a, b, [k, n], y);
-            }
-        },
-    );
+    let pairs = a.chunks_exact(m * k).zip(b.chunks_exact(k * n));
+    for ((a, b), y) in pairs.zip(y.chunks_exact_mut(m * n)) {
+        product(a, b, [k, n], y);
+    }
     let mut shape = da;
     shape[D - 1] = n;
     Tensor::from_data(TensorData::new(y, shape), &device)
@@ -100,17 +97,28 @@ impl LinearOps for Flex {
         let xs = &x.storage::<f32>()[..rows * n_in];
         let ws = &w.storage::<f32>()[..n_in * n_out];
         let mut y = vec![0.0f32; rows * n_out];
-        wide(
-            #[inline(always)]
-            || few_rows(xs, ws, [n_in, n_out], &mut y),
-        );
+        product(xs, ws, [n_in, n_out], &mut y);
         FlexTensor::from_data(TensorData::new(y, [rows, n_out]))
     }
+}
+
+/// `y += x·W`: [`few_rows`] (compiled for AVX-512 where the CPU has it), or in wasm its
+/// explicit-SIMD form (`rows_simd`: the same sums in the same order, or multiply-adds in fast mode
+/// in the relaxed-SIMD build).
+fn product(x: &[f32], w: &[f32], dims: [usize; 2], y: &mut [f32]) {
+    #[cfg(target_arch = "wasm32")]
+    super::rows_simd::few_rows(x, w, dims, y, !exact());
+    #[cfg(not(target_arch = "wasm32"))]
+    wide(
+        #[inline(always)]
+        || few_rows(x, w, dims, y),
+    );
 }
 
 /// `y += x·W` for the rows of `x` (`n_in` values each): `ROWS_OF_W` rows of `W` per pass over
 /// each output row, each output adding its products in order of `k`, then the remainder rows of
 /// `W` one at a time.
+#[cfg(not(target_arch = "wasm32"))]
 #[inline(always)]
 fn few_rows(x: &[f32], w: &[f32], [n_in, n_out]: [usize; 2], y: &mut [f32]) {
     let blocks = w.chunks_exact(ROWS_OF_W * n_out);

@@ -27,6 +27,8 @@ mod group_norm;
 mod kernel;
 mod layer_norm;
 mod linear;
+#[cfg(target_arch = "wasm32")]
+mod rows_simd;
 pub use activation::{SigmoidKernels, SigmoidOps, sigmoid, silu, tanh};
 pub use attention::local_attention;
 pub use attention_train::{AttentionKernels, AttentionOps, Window, local_attention_train};
