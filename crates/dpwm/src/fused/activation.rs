@@ -84,41 +84,23 @@ impl SigmoidKernels for Flex {
 #[cfg(feature = "autodiff")]
 mod autodiff {
     use burn::backend::Autodiff;
-    use burn::backend::autodiff::checkpoint::base::Checkpointer;
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
-    use burn::backend::autodiff::grads::Gradients;
-    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind, unary};
     use burn::backend::tensor::FloatTensor;
 
+    use super::super::backward::{Grads, record};
     use super::{SigmoidKernels, SigmoidOps};
-
-    /// The backward node: keeps the output.
-    #[derive(Debug)]
-    struct SigmoidBackward;
-
-    impl<B: SigmoidKernels> Backward<B, 1> for SigmoidBackward {
-        type State = FloatTensor<B>;
-
-        fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let y = ops.state;
-            unary::<B, _>(ops.parents, ops.node, grads, |grad| {
-                B::one_pass_sigmoid_backward(y, grad)
-            });
-        }
-    }
 
     impl<B: SigmoidKernels, C: CheckpointStrategy> SigmoidOps for Autodiff<B, C> {
         fn one_pass_sigmoid(x: FloatTensor<Self>) -> FloatTensor<Self> {
             let (x, node) = x.into_parts();
-            let y = B::one_pass_sigmoid(x);
-            match SigmoidBackward
-                .prepare::<C>([node])
-                .compute_bound()
-                .stateful()
-            {
-                OpsKind::Tracked(prep) => prep.finish(y.clone(), y),
-                OpsKind::UnTracked(prep) => prep.finish(y),
-            }
+            // Keeps the output.
+            let grads: Grads<B, _, _, 1> =
+                |(), y, grad, _| [Some(B::one_pass_sigmoid_backward(y, grad))];
+            let tracked = |x| {
+                let y = B::one_pass_sigmoid(x);
+                (y.clone(), y)
+            };
+            record::<B, C, _, _, _, 1>([node], x, ((), grads), tracked, B::one_pass_sigmoid)
         }
     }
 }

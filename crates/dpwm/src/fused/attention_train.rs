@@ -261,31 +261,11 @@ fn attend_backward(
 #[cfg(feature = "autodiff")]
 mod autodiff {
     use burn::backend::Autodiff;
-    use burn::backend::autodiff::checkpoint::base::Checkpointer;
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
-    use burn::backend::autodiff::grads::Gradients;
-    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
     use burn::backend::tensor::FloatTensor;
 
+    use super::super::backward::{Grads, record};
     use super::{AttentionKernels, AttentionOps, Window};
-
-    /// The backward node: keeps `[q̃, k̃, v, P, M]`; gives `q`, `k` and `v` their gradients.
-    #[derive(Debug)]
-    struct AttentionBackward(Window);
-
-    impl<B: AttentionKernels> Backward<B, 3> for AttentionBackward {
-        type State = [FloatTensor<B>; 5];
-
-        fn backward(self, ops: Ops<Self::State, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let grad = grads.consume::<B>(&ops.node);
-            let inputs = B::attention_backward(ops.state, grad, &self.0);
-            for (parent, grad) in ops.parents.into_iter().zip(inputs) {
-                if let Some(node) = parent {
-                    grads.register::<B>(node.id, grad);
-                }
-            }
-        }
-    }
 
     impl<B: AttentionKernels, C: CheckpointStrategy> AttentionOps for Autodiff<B, C> {
         fn windowed_attention(
@@ -300,9 +280,8 @@ mod autodiff {
             theta: f32,
             drop: f64,
         ) -> FloatTensor<Self> {
-            let (q, q_node) = q.into_parts();
-            let (k, k_node) = k.into_parts();
-            let (v, v_node) = v.into_parts();
+            let ((q, q_node), (k, k_node), (v, v_node)) =
+                (q.into_parts(), k.into_parts(), v.into_parts());
             let window = Window {
                 lengths,
                 starts,
@@ -312,15 +291,17 @@ mod autodiff {
                 theta,
             };
             let (y, saved) = B::attention_forward(q, k, v, &window, drop);
-            let backward = AttentionBackward(window);
-            match backward
-                .prepare::<C>([q_node, k_node, v_node])
-                .compute_bound()
-                .stateful()
-            {
-                OpsKind::Tracked(prep) => prep.finish(saved, y),
-                OpsKind::UnTracked(prep) => prep.finish(y),
-            }
+            // Keeps `[q̃, k̃, v, P, M]`; gives `q`, `k` and `v` their gradients.
+            let grads: Grads<B, _, _, 3> = |window: Window, saved, grad, _| {
+                B::attention_backward(saved, grad, &window).map(Some)
+            };
+            record::<B, C, _, _, _, 3>(
+                [q_node, k_node, v_node],
+                (y, saved),
+                (window, grads),
+                |(y, saved)| (y, saved),
+                |(y, _)| y,
+            )
         }
     }
 }

@@ -282,12 +282,10 @@ fn dims<const D: usize>(t: &FlexTensor) -> [usize; D] {
 #[cfg(feature = "autodiff")]
 mod autodiff {
     use burn::backend::Autodiff;
-    use burn::backend::autodiff::checkpoint::base::Checkpointer;
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
-    use burn::backend::autodiff::grads::Gradients;
-    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
     use burn::backend::tensor::FloatTensor;
 
+    use super::super::backward::{Grads, record};
     use super::{ConvKernels, ConvOps};
 
     /// Which convolution a backward node differentiates.
@@ -297,63 +295,41 @@ mod autodiff {
         Transposed,
     }
 
-    /// The backward node: keeps `x` and `W`; gives `x` (where it needs one), `W` and `b`
-    /// their gradients.
-    #[derive(Debug)]
-    struct ConvBackward(Conv);
-
-    impl<B: ConvKernels> Backward<B, 3> for ConvBackward {
-        type State = [FloatTensor<B>; 2];
-
-        fn backward(self, ops: Ops<Self::State, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let [x, weight] = ops.state;
-            let grad = grads.consume::<B>(&ops.node);
-            let input_grad = ops.parents[0].is_some();
-            let (dx, dw, db) = match self.0 {
-                Conv::Unfolded { stride, padding } => {
-                    B::unfolded_conv2d_backward(x, weight, grad, stride, padding, input_grad)
-                }
-                Conv::Transposed => {
-                    B::gathered_conv_transpose2d_backward(x, weight, grad, input_grad)
-                }
-            };
-            let [px, pw, pb] = ops.parents;
-            for (parent, grad) in [(px, dx), (pw, Some(dw)), (pb, Some(db))] {
-                if let (Some(node), Some(grad)) = (parent, grad) {
-                    grads.register::<B>(node.id, grad);
-                }
-            }
-        }
-    }
-
-    /// The forward of `conv` on the inner backend, recorded with its backward node.
-    fn record<B: ConvKernels, C: CheckpointStrategy>(
+    /// The forward of `conv` on the inner backend, recorded with its backward: it keeps `x` and
+    /// `W`, and gives `x` (where it needs one), `W` and `b` their gradients.
+    fn conv<B: ConvKernels, C: CheckpointStrategy>(
         conv: Conv,
         x: FloatTensor<Autodiff<B, C>>,
         weight: FloatTensor<Autodiff<B, C>>,
         bias: FloatTensor<Autodiff<B, C>>,
     ) -> FloatTensor<Autodiff<B, C>> {
-        let (x, x_node) = x.into_parts();
-        let (weight, weight_node) = weight.into_parts();
+        let ((x, x_node), (weight, weight_node)) = (x.into_parts(), weight.into_parts());
         let (bias, bias_node) = bias.into_parts();
-        let forward = |x, weight| match conv {
+        let forward = move |x, weight| match conv {
             Conv::Unfolded { stride, padding } => {
                 B::unfolded_conv2d(x, weight, bias, stride, padding)
             }
             Conv::Transposed => B::gathered_conv_transpose2d(x, weight, bias),
         };
-        let nodes = [x_node, weight_node, bias_node];
-        match ConvBackward(conv)
-            .prepare::<C>(nodes)
-            .compute_bound()
-            .stateful()
-        {
-            OpsKind::Tracked(prep) => {
-                let y = forward(x.clone(), weight.clone());
-                prep.finish([x, weight], y)
-            }
-            OpsKind::UnTracked(prep) => prep.finish(forward(x, weight)),
-        }
+        let grads: Grads<B, Conv, [FloatTensor<B>; 2], 3> =
+            |conv, [x, weight], grad, [input, ..]| {
+                let (dx, dw, db) = match conv {
+                    Conv::Unfolded { stride, padding } => {
+                        B::unfolded_conv2d_backward(x, weight, grad, stride, padding, input)
+                    }
+                    Conv::Transposed => {
+                        B::gathered_conv_transpose2d_backward(x, weight, grad, input)
+                    }
+                };
+                [dx, Some(dw), Some(db)]
+            };
+        record::<B, C, _, _, _, 3>(
+            [x_node, weight_node, bias_node],
+            (x, weight, forward),
+            (conv, grads),
+            |(x, weight, forward)| (forward(x.clone(), weight.clone()), [x, weight]),
+            |(x, weight, forward)| forward(x, weight),
+        )
     }
 
     impl<B: ConvKernels, C: CheckpointStrategy> ConvOps for Autodiff<B, C> {
@@ -364,7 +340,7 @@ mod autodiff {
             stride: usize,
             padding: usize,
         ) -> FloatTensor<Self> {
-            record::<B, C>(Conv::Unfolded { stride, padding }, x, weight, bias)
+            conv::<B, C>(Conv::Unfolded { stride, padding }, x, weight, bias)
         }
 
         fn gathered_conv_transpose2d(
@@ -372,7 +348,7 @@ mod autodiff {
             weight: FloatTensor<Self>,
             bias: FloatTensor<Self>,
         ) -> FloatTensor<Self> {
-            record::<B, C>(Conv::Transposed, x, weight, bias)
+            conv::<B, C>(Conv::Transposed, x, weight, bias)
         }
     }
 }

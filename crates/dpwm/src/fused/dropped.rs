@@ -195,12 +195,10 @@ impl DroppedKernels for Flex {
 #[cfg(feature = "autodiff")]
 mod autodiff {
     use burn::backend::Autodiff;
-    use burn::backend::autodiff::checkpoint::base::Checkpointer;
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
-    use burn::backend::autodiff::grads::Gradients;
-    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
     use burn::backend::tensor::FloatTensor;
 
+    use super::super::backward::{Grads, record};
     use super::{DroppedKernels, DroppedOps};
     use crate::rng::Rng;
 
@@ -208,53 +206,24 @@ mod autodiff {
     #[derive(Debug)]
     struct Mask(f64, Rng);
 
-    #[derive(Debug)]
-    struct GeluBackward(Mask);
-
-    impl<B: DroppedKernels> Backward<B, 1> for GeluBackward {
-        /// `x` and `Φ(x)`.
-        type State = [FloatTensor<B>; 2];
-
-        fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let grad = grads.consume::<B>(&ops.node);
-            let (Mask(prob, mask), [x, cdf]) = (self.0, ops.state);
-            if let [Some(node)] = ops.parents {
-                let dx = B::dropped_gelu_backward(x, cdf, grad, prob, &mask);
-                grads.register::<B>(node.id, dx);
-            }
-        }
-    }
-
-    #[derive(Debug)]
-    struct AddBackward(Mask);
-
-    impl<B: DroppedKernels> Backward<B, 2> for AddBackward {
-        type State = ();
-
-        fn backward(self, ops: Ops<Self::State, 2>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let grad = grads.consume::<B>(&ops.node);
-            let Mask(prob, mask) = self.0;
-            let [x, h] = ops.parents;
-            if let Some(node) = h {
-                grads.register::<B>(node.id, B::dropped_backward(grad.clone(), prob, &mask));
-            }
-            if let Some(node) = x {
-                grads.register::<B>(node.id, grad);
-            }
-        }
-    }
-
     impl<B: DroppedKernels, C: CheckpointStrategy> DroppedOps for Autodiff<B, C> {
         fn dropped_gelu(x: FloatTensor<Self>, prob: f64, mask: Rng) -> FloatTensor<Self> {
             let (x, node) = x.into_parts();
-            let backward = GeluBackward(Mask(prob, mask.clone()));
-            match backward.prepare::<C>([node]).compute_bound().stateful() {
-                OpsKind::Tracked(prep) => {
+            // Keeps `x` and `Φ(x)`.
+            let grads: Grads<B, Mask, [FloatTensor<B>; 2], 1> =
+                |Mask(prob, mask), [x, cdf], grad, _| {
+                    [Some(B::dropped_gelu_backward(x, cdf, grad, prob, &mask))]
+                };
+            record::<B, C, _, _, _, 1>(
+                [node],
+                x,
+                (Mask(prob, mask.clone()), grads),
+                |x| {
                     let [y, cdf] = B::dropped_gelu_forward(x.clone(), prob, &mask);
-                    prep.finish([x, cdf], y)
-                }
-                OpsKind::UnTracked(prep) => prep.finish(B::dropped_gelu(x, prob, mask)),
-            }
+                    (y, [x, cdf])
+                },
+                |x| B::dropped_gelu(x, prob, mask.clone()),
+            )
         }
 
         fn dropped_add(
@@ -263,17 +232,20 @@ mod autodiff {
             prob: f64,
             mask: Rng,
         ) -> FloatTensor<Self> {
-            let (x, x_node) = x.into_parts();
-            let (h, h_node) = h.into_parts();
-            let backward = AddBackward(Mask(prob, mask.clone()));
-            match backward
-                .prepare::<C>([x_node, h_node])
-                .compute_bound()
-                .stateful()
-            {
-                OpsKind::Tracked(prep) => prep.finish((), B::dropped_add(x, h, prob, mask)),
-                OpsKind::UnTracked(prep) => prep.finish(B::dropped_add(x, h, prob, mask)),
-            }
+            let ((x, x_node), (h, h_node)) = (x.into_parts(), h.into_parts());
+            // `x`'s gradient is the output's; `h`'s the output's through the mask.
+            let grads: Grads<B, _, _, 2> = |Mask(prob, mask), (), grad, [_, h]| {
+                let dh = h.then(|| B::dropped_backward(grad.clone(), prob, &mask));
+                [Some(grad), dh]
+            };
+            let add = |(x, h)| B::dropped_add(x, h, prob, mask.clone());
+            record::<B, C, _, _, _, 2>(
+                [x_node, h_node],
+                (x, h),
+                (Mask(prob, mask.clone()), grads),
+                |xh| (add(xh), ()),
+                add,
+            )
         }
     }
 }

@@ -237,32 +237,11 @@ fn forward(
 #[cfg(feature = "autodiff")]
 mod autodiff {
     use burn::backend::Autodiff;
-    use burn::backend::autodiff::checkpoint::base::Checkpointer;
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
-    use burn::backend::autodiff::grads::Gradients;
-    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
     use burn::backend::tensor::FloatTensor;
 
+    use super::super::backward::{Grads, record};
     use super::{GroupNormKernels, GroupNormOps};
-
-    /// The backward node: keeps `x̂`, `1/σ`, `γ` and `β`; gives `x`, `γ` and `β` their gradients.
-    #[derive(Debug)]
-    struct GroupNormSiluBackward;
-
-    impl<B: GroupNormKernels> Backward<B, 3> for GroupNormSiluBackward {
-        type State = [FloatTensor<B>; 4];
-
-        fn backward(self, ops: Ops<Self::State, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let [xhat, rstd, gamma, beta] = ops.state;
-            let grad = grads.consume::<B>(&ops.node);
-            let inputs = B::group_norm_silu_backward(xhat, rstd, gamma, beta, grad);
-            for (parent, grad) in ops.parents.into_iter().zip(inputs) {
-                if let Some(node) = parent {
-                    grads.register::<B>(node.id, grad);
-                }
-            }
-        }
-    }
 
     impl<B: GroupNormKernels, C: CheckpointStrategy> GroupNormOps for Autodiff<B, C> {
         fn group_norm_silu(
@@ -272,24 +251,24 @@ mod autodiff {
             groups: usize,
             epsilon: f64,
         ) -> FloatTensor<Self> {
-            let (x, x_node) = x.into_parts();
-            let (gamma, gamma_node) = gamma.into_parts();
+            let ((x, x_node), (gamma, gamma_node)) = (x.into_parts(), gamma.into_parts());
             let (beta, beta_node) = beta.into_parts();
-            let nodes = [x_node, gamma_node, beta_node];
-            match GroupNormSiluBackward
-                .prepare::<C>(nodes)
-                .compute_bound()
-                .stateful()
-            {
-                OpsKind::Tracked(prep) => {
+            // Keeps `x̂`, `1/σ`, `γ` and `β`; gives `x`, `γ` and `β` their gradients.
+            let grads: Grads<B, (), [FloatTensor<B>; 4], 3> =
+                |(), [xhat, rstd, gamma, beta], grad, _| {
+                    B::group_norm_silu_backward(xhat, rstd, gamma, beta, grad).map(Some)
+                };
+            record::<B, C, _, _, _, 3>(
+                [x_node, gamma_node, beta_node],
+                (x, gamma, beta),
+                ((), grads),
+                |(x, gamma, beta)| {
                     let [z, xhat, rstd] =
                         B::group_norm_silu_forward(x, gamma.clone(), beta.clone(), groups, epsilon);
-                    prep.finish([xhat, rstd, gamma, beta], z)
-                }
-                OpsKind::UnTracked(prep) => {
-                    prep.finish(B::group_norm_silu(x, gamma, beta, groups, epsilon))
-                }
-            }
+                    (z, [xhat, rstd, gamma, beta])
+                },
+                |(x, gamma, beta)| B::group_norm_silu(x, gamma, beta, groups, epsilon),
+            )
         }
     }
 }

@@ -212,32 +212,11 @@ fn row_sums(a: &[f32], b: &[f32], c: &[f32]) -> (f64, f64) {
 #[cfg(feature = "autodiff")]
 mod autodiff {
     use burn::backend::Autodiff;
-    use burn::backend::autodiff::checkpoint::base::Checkpointer;
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
-    use burn::backend::autodiff::grads::Gradients;
-    use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
     use burn::backend::tensor::FloatTensor;
 
+    use super::super::backward::{Grads, record};
     use super::{LayerNormKernels, LayerNormOps};
-
-    /// The backward node: keeps `x̂`, `1/σ` and `γ`; gives `x`, `γ` and `β` their gradients.
-    #[derive(Debug)]
-    struct LayerNormBackward;
-
-    impl<B: LayerNormKernels> Backward<B, 3> for LayerNormBackward {
-        type State = [FloatTensor<B>; 3];
-
-        fn backward(self, ops: Ops<Self::State, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-            let [xhat, rstd, gamma] = ops.state;
-            let grad = grads.consume::<B>(&ops.node);
-            let inputs = B::layer_norm_backward(xhat, rstd, gamma, grad);
-            for (parent, grad) in ops.parents.into_iter().zip(inputs) {
-                if let Some(node) = parent {
-                    grads.register::<B>(node.id, grad);
-                }
-            }
-        }
-    }
 
     impl<B: LayerNormKernels, C: CheckpointStrategy> LayerNormOps for Autodiff<B, C> {
         fn fused_layer_norm(
@@ -246,23 +225,22 @@ mod autodiff {
             beta: FloatTensor<Self>,
             epsilon: f64,
         ) -> FloatTensor<Self> {
-            let (x, x_node) = x.into_parts();
-            let (gamma, gamma_node) = gamma.into_parts();
+            let ((x, x_node), (gamma, gamma_node)) = (x.into_parts(), gamma.into_parts());
             let (beta, beta_node) = beta.into_parts();
-            let nodes = [x_node, gamma_node, beta_node];
-            match LayerNormBackward
-                .prepare::<C>(nodes)
-                .compute_bound()
-                .stateful()
-            {
-                OpsKind::Tracked(prep) => {
+            // Keeps `x̂`, `1/σ` and `γ`; gives `x`, `γ` and `β` their gradients.
+            let grads: Grads<B, (), [FloatTensor<B>; 3], 3> = |(), [xhat, rstd, gamma], grad, _| {
+                B::layer_norm_backward(xhat, rstd, gamma, grad).map(Some)
+            };
+            record::<B, C, _, _, _, 3>(
+                [x_node, gamma_node, beta_node],
+                (x, gamma, beta),
+                ((), grads),
+                |(x, gamma, beta)| {
                     let [y, xhat, rstd] = B::layer_norm_forward(x, gamma.clone(), beta, epsilon);
-                    prep.finish([xhat, rstd, gamma], y)
-                }
-                OpsKind::UnTracked(prep) => {
-                    prep.finish(B::layer_norm(x, gamma, Some(beta), epsilon))
-                }
-            }
+                    (y, [xhat, rstd, gamma])
+                },
+                |(x, gamma, beta)| B::layer_norm(x, gamma, Some(beta), epsilon),
+            )
         }
     }
 }

@@ -18,6 +18,8 @@
 mod activation;
 mod attention;
 mod attention_train;
+#[cfg(feature = "autodiff")]
+mod backward;
 mod columns;
 mod conv;
 mod conv_train;
