@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The file-level dependency graph of a crate's `src/`, from its `use crate::…`, `use super::…`
-and `pub use …` lines, and its cycles. Exit status 1 if there is a cycle.
+and `pub use …` lines and the `crate::…` / `super::…` paths written in its code (outside
+comments), and its cycles. Exit status 1 if there is a cycle.
 
     python3 scripts/module-graph.py crates/dpwm/src            # cycles only
     python3 scripts/module-graph.py crates/dpwm/src --graph    # and every file's imports
@@ -15,6 +16,9 @@ import sys
 from pathlib import Path
 
 USE = re.compile(r"^([ \t]*)(?:pub(?:\([a-z]+\))?\s+)?use\s+([^;]+);", re.M)
+# A path in code: `crate::a::b(…)`, `super::a::B`, not preceded by another path segment.
+INLINE = re.compile(r"(?<![\w:])((?:crate|super)(?:::\w+)+)")
+COMMENT = re.compile(r"//.*$", re.M)
 
 
 def module_of(src: Path, f: Path) -> list[str]:
@@ -61,8 +65,11 @@ def graph(src: Path) -> dict[Path, set[Path]]:
         is_mod = f.name in ("mod.rs", "lib.rs")
         deps = set()
         text = re.sub(r"#\[cfg\(test\)\]\s*mod tests \{.*", "", f.read_text(), flags=re.S)
-        for indent, tree in USE.findall(text):
-            for p in paths(tree):
+        code = USE.sub("", COMMENT.sub("", text))
+        found = [(indent, p) for indent, tree in USE.findall(text) for p in paths(tree)]
+        found += [("", p) for p in INLINE.findall(code)]
+        for indent, p in found:
+            if True:
                 segs = [s for s in p.split("::") if s and s != "self"]
                 if indent and segs[:1] == ["super"]:
                     segs = segs[1:]  # in an inline `mod`: its `super` is this file

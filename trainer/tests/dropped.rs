@@ -45,10 +45,12 @@ fn fused_dropout_matches_the_separate_ops() {
     for prob in [0.1, 0.5] {
         let (d, none) = (Dropout::new(prob), Dropout::new(0.0));
         let cases: [(&str, Op, Op); 2] = [
-            ("gelu", &|x, h| fused::gelu_dropout(x * h, &d), &|x, h| {
-                d.forward(fused::gelu_dropout(x * h, &none))
-            }),
-            ("add", &|x, h| fused::add_dropout(x, h, &d), &|x, h| {
+            (
+                "gelu",
+                &|x, h| fused::gelu_dropout(x * h, d.prob),
+                &|x, h| d.forward(fused::gelu_dropout(x * h, none.prob)),
+            ),
+            ("add", &|x, h| fused::add_dropout(x, h, d.prob), &|x, h| {
                 x + d.forward(h)
             }),
         ];

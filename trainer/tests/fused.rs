@@ -74,12 +74,12 @@ fn gelu_backward_matches_burn() {
         .collect();
     let x = Tensor::<4>::from_data(TensorData::new(v, [2, 8, 30, 31]), &device);
     let cases: [(Op, Op); 3] = [
-        (&|x| fused::gelu_dropout(x, &none), &gelu),
+        (&|x| fused::gelu_dropout(x, none.prob), &gelu),
         (
-            &|x| fused::gelu_dropout(x.swap_dims(2, 3), &none).swap_dims(2, 3),
+            &|x| fused::gelu_dropout(x.swap_dims(2, 3), none.prob).swap_dims(2, 3),
             &|x| gelu(x.swap_dims(2, 3)).swap_dims(2, 3),
         ),
-        (&|x| fused::gelu_dropout(x.clone(), &none) + x, &|x| {
+        (&|x| fused::gelu_dropout(x.clone(), none.prob) + x, &|x| {
             gelu(x.clone()) + x
         }),
     ];

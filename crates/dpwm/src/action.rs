@@ -213,10 +213,10 @@ impl EncoderLayer {
         let h = self
             .attn
             .forward(fused::layer_norm(&self.norm1, x.clone()), span);
-        let x = fused::add_dropout(x, h, &self.dropout);
+        let x = fused::add_dropout(x, h, self.dropout.prob);
         let h = fused::layer_norm(&self.norm2, x.clone());
-        let h = fused::gelu_dropout(fused::linear(&self.ffn.fc1, h), &self.ffn.dropout);
-        fused::add_dropout(x, fused::linear(&self.ffn.fc2, h), &self.dropout)
+        let h = fused::gelu_dropout(fused::linear(&self.ffn.fc1, h), self.ffn.dropout.prob);
+        fused::add_dropout(x, fused::linear(&self.ffn.fc2, h), self.dropout.prob)
     }
 }
 

@@ -39,6 +39,7 @@ pub mod skip;
 pub mod weights;
 pub mod world_model;
 
+pub use config::MAX_HORIZON;
 pub use config::{
     ActionSpace, AdmConfig, DpwmConfig, ModelConfig, ObsSpace, OneStepConfig, env_spaces,
 };
@@ -46,7 +47,7 @@ pub use dpwm::Dpwm;
 pub use error::{Error, Result};
 pub use fused::Numerics;
 pub use input::{ActionBatch, ActionValues, Normalizer};
-pub use model::{Encoded, MAX_HORIZON, Model};
+pub use model::{Encoded, Model};
 pub use network::Network;
 pub use observation::Observation;
 pub use planner::{Decision, Dynamics, PlanSettings, Planner};

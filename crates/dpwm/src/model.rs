@@ -5,6 +5,7 @@ use std::sync::OnceLock;
 
 use burn::tensor::{Device, Tensor, TensorData};
 
+use crate::config::MAX_HORIZON;
 use crate::config::{ModelConfig, ObsSpace};
 use crate::error::{Error, Result, check_finite, check_len, check_values};
 use crate::fused::{Numerics, with_numerics};
@@ -13,10 +14,6 @@ use crate::network::Network;
 use crate::observation::{Observation, frames_rgba, to_layout};
 use crate::weights::{self, Metadata, Provenance};
 use crate::world_model::WorldModel;
-
-/// Longest action sequence a prediction accepts: 10× the paper's `K_max`. (Attention is banded,
-/// so cost grows linearly in `T`; the limit bounds the work one call can ask for.)
-pub const MAX_HORIZON: usize = 1000;
 
 /// Most action steps one call may ask for: sequences × their padded length (`B × max K`), or for
 /// [`Model::predict_prefixes`] the prefixes' lengths summed (`T (T + 1) / 2`, so `T ≤ 180`).

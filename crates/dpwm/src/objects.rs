@@ -196,12 +196,12 @@ pub fn compare_bytes(
     truth: &[u8],
     height: usize,
     width: usize,
-) -> crate::Result<Scores> {
+) -> crate::error::Result<Scores> {
     let plane = height.checked_mul(width).filter(|&p| p > 0);
     let rgb = |what: &str, v: &[u8]| match plane.map(|p| (v.len() / p, v.len() % p)) {
         Some((3, 0)) => Ok(v.to_vec()),
         Some((4, 0)) => Ok(v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()),
-        _ => Err(crate::Error::Shape {
+        _ => Err(crate::error::Error::Shape {
             what: what.into(),
             expected: format!("a {height}×{width} RGB or RGBA frame"),
             got: format!("{} values", v.len()),

@@ -14,9 +14,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::MAX_HORIZON;
 use crate::config::{ActionSpace, Env, ObsSpace};
 use crate::error::{Error, Result};
-use crate::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, MAX_HORIZON, Model};
+use crate::model::{MAX_CALL_QUERIES, MAX_CALL_STEPS, Model};
 use crate::reward::Reward;
 use crate::rng::Rng;
 

@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{bad, check_dropout, check_state, depth, unknown_preset, width, within};
+use super::check::{
+    MAX_HORIZON, bad, check_dropout, check_state, depth, unknown_preset, width, within,
+};
 use super::env::{ActionSpace, Env, ObsSpace};
 use crate::error::Result;
 
@@ -117,7 +119,7 @@ impl AdmConfig {
         depth("gru_layers", self.gru_layers, 1)?;
         depth("res_blocks", self.res_blocks, 0)?;
         // The paper's long-horizon ADM has m = 100: any horizon a prediction takes is allowed.
-        within("m (backtracking length)", self.m, 1, crate::MAX_HORIZON)?;
+        within("m (backtracking length)", self.m, 1, MAX_HORIZON)?;
         check_dropout(self.dropout)
     }
 }
@@ -172,7 +174,7 @@ impl MoSimConfig {
         }
         let Some(p) = env.physics else {
             let tasks = "cheetah-run, hopper-hop, walker-run, humanoid-walk";
-            return Err(crate::Error::Config(format!(
+            return Err(crate::error::Error::Config(format!(
                 "MoSim needs a physics task ({tasks}), not '{}'",
                 env.name
             )));

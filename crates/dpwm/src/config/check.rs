@@ -7,6 +7,10 @@ use crate::error::{Error, Result};
 
 /// Largest width of any layer (hidden sizes, `d_model`, latent, channels).
 pub const MAX_WIDTH: usize = 4096;
+
+/// Longest action sequence a prediction accepts: 10× the paper's `K_max`. (Attention is banded,
+/// so cost grows linearly in `T`; the limit bounds the work one call can ask for.)
+pub const MAX_HORIZON: usize = 1000;
 /// Largest depth of any stack (layers, blocks, heads, conv blocks).
 pub const MAX_DEPTH: usize = 64;
 

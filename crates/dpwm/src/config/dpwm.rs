@@ -3,7 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::check::{
-    bad, check_dropout, depth, is_false, is_one, is_zero, unknown_preset, width, within,
+    MAX_HORIZON, bad, check_dropout, depth, is_false, is_one, is_zero, unknown_preset, width,
+    within,
 };
 use super::env::{ActionSpace, ObsSpace};
 use crate::error::Result;
@@ -228,7 +229,7 @@ impl DpwmConfig {
         depth("action_encoder.layers", a.layers, 1)?;
         depth("action_encoder.heads", a.heads, 1)?;
         within("action_encoder.ffn_mult", a.ffn_mult, 1, 16)?;
-        within("action_encoder.window", a.window, 0, 2 * crate::MAX_HORIZON)?;
+        within("action_encoder.window", a.window, 0, 2 * MAX_HORIZON)?;
         within("action_encoder.rope_theta", a.rope_theta, 1.0, 1e9)?;
         width("dynamics.hidden", c.dynamics.hidden)?;
         depth("dynamics.blocks", c.dynamics.blocks, 1)?;

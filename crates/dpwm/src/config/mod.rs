@@ -16,7 +16,7 @@ mod dpwm;
 mod env;
 
 pub use baselines::{AdmConfig, MoSimConfig, OneStepConfig, ResMlpConfig};
-pub use check::{MAX_DEPTH, MAX_WIDTH};
+pub use check::{MAX_DEPTH, MAX_HORIZON, MAX_WIDTH};
 pub use dpwm::{
     ActionEncoderConfig, DpwmConfig, DynamicsConfig, PixelCodecConfig, StateEncoderConfig,
 };

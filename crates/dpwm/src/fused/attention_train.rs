@@ -18,7 +18,7 @@ use burn::tensor::Tensor;
 
 use super::attention::{Block, Blocks, Heads, Rows, Samples, attend, rotate, weigh};
 use super::kernel::{contiguous, tensor, values, wide};
-use crate::dropout::keep_mask;
+use super::mask::keep_mask;
 use crate::rope::rope_tables;
 
 /// The training attention as a backend operation (flex, and autodiff with feature `autodiff`).

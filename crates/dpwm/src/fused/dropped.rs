@@ -17,14 +17,14 @@ use burn::tensor::Tensor;
 
 use super::gelu::{cdf, gelu, slope_at};
 use super::kernel::{contiguous, on_cpu_training, tensor, values, wide};
-use crate::dropout::{Dropout, factors, reserve};
+use super::mask::{dropout, factors, reserve};
 use crate::rng::Rng;
 
 /// Values whose factors are drawn at once (even: a chunk starts on a draw).
 const CHUNK: usize = 2048;
 
 /// The two ops (flex, and autodiff with feature `autodiff`); `mask` is where the mask starts in
-/// the dropout stream (`dropout::reserve`).
+/// the dropout stream (`mask::reserve`).
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
 pub trait DroppedOps: Backend {
     /// `GELU(x) ⊙ m`.
@@ -40,34 +40,29 @@ pub trait DroppedOps: Backend {
 
 /// `dropout(GELU(x))`: one op on burn-flex training (also without dropout: GELU's own backward),
 /// the two ops elsewhere.
-pub fn gelu_dropout<const D: usize>(x: Tensor<D>, dropout: &Dropout) -> Tensor<D> {
+pub fn gelu_dropout<const D: usize>(x: Tensor<D>, prob: f64) -> Tensor<D> {
     if !on_cpu_training(&x.device()) {
-        return dropout.forward(gelu(x));
+        return dropout(gelu(x), prob);
     }
-    let mask = match dropout.prob > 0.0 {
+    let mask = match prob > 0.0 {
         true => reserve(x.shape().num_elements()),
         false => Rng::new(0), // never drawn
     };
     Tensor::from_dispatch(<Dispatch as DroppedOps>::dropped_gelu(
         x.into_dispatch(),
-        dropout.prob,
+        prob,
         mask,
     ))
 }
 
 /// `x + dropout(h)`: one op on burn-flex training, the two ops elsewhere.
-pub fn add_dropout<const D: usize>(x: Tensor<D>, h: Tensor<D>, dropout: &Dropout) -> Tensor<D> {
-    if dropout.prob == 0.0 || !on_cpu_training(&x.device()) {
-        return x + dropout.forward(h);
+pub fn add_dropout<const D: usize>(x: Tensor<D>, h: Tensor<D>, prob: f64) -> Tensor<D> {
+    if prob == 0.0 || !on_cpu_training(&x.device()) {
+        return x + dropout(h, prob);
     }
     let mask = reserve(h.shape().num_elements());
     let (x, h) = (x.into_dispatch(), h.into_dispatch());
-    Tensor::from_dispatch(<Dispatch as DroppedOps>::dropped_add(
-        x,
-        h,
-        dropout.prob,
-        mask,
-    ))
+    Tensor::from_dispatch(<Dispatch as DroppedOps>::dropped_add(x, h, prob, mask))
 }
 
 /// `f(range, m)` for the values `0..n` a chunk at a time, `m` the mask's factors of `range` (all 1

@@ -26,7 +26,7 @@ const MAX_ROWS: usize = 4;
 const MAX_ROWS: usize = 32;
 
 /// Rows of `W` per pass over the outputs (docs/benchmarks.md: 16 gained nothing over 8).
-pub(super) const ROWS_OF_W: usize = 8;
+const ROWS_OF_W: usize = 8;
 
 /// `x·W` as a backend operation: flex computes it here; the default body is burn's.
 #[backend_extension(Flex)]
@@ -107,7 +107,7 @@ impl LinearOps for Flex {
 /// in the relaxed-SIMD build).
 fn product(x: &[f32], w: &[f32], dims: [usize; 2], y: &mut [f32]) {
     #[cfg(target_arch = "wasm32")]
-    super::rows_simd::few_rows(x, w, dims, y, !exact());
+    super::rows_simd::few_rows::<ROWS_OF_W>(x, w, dims, y, !exact());
     #[cfg(not(target_arch = "wasm32"))]
     wide(
         #[inline(always)]

@@ -29,6 +29,7 @@ mod group_norm;
 mod kernel;
 mod layer_norm;
 mod linear;
+mod mask;
 #[cfg(target_arch = "wasm32")]
 mod rows_simd;
 pub use activation::{SigmoidKernels, SigmoidOps, sigmoid, silu, tanh};
@@ -40,6 +41,7 @@ pub use dropped::{DroppedKernels, DroppedOps, add_dropout, gelu_dropout};
 pub use gelu::{GeluOps, gelu};
 pub use group_norm::{GroupNormKernels, GroupNormOps, group_norm_silu};
 pub use kernel::{Numerics, with_numerics};
-pub(crate) use kernel::{on_cpu_inference, on_cpu_training, wide};
+pub(crate) use kernel::{on_cpu_inference, on_cpu_training};
 pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
 pub use linear::{LinearOps, linear, matmul};
+pub use mask::{dropout, with_seed};

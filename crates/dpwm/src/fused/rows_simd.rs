@@ -7,33 +7,37 @@
 
 use core::arch::wasm32::{f32x4_add, f32x4_mul, f32x4_splat, v128, v128_load, v128_store};
 
-use super::linear::ROWS_OF_W;
-
 /// Outputs per step: four vectors of four.
 const LANES: usize = 16;
 
-/// `y += x·W` (`x`: rows of `n_in`, `W`: `[n_in, n_out]` row-major); multiply-adds where `fused`
-/// and the module has relaxed SIMD, a product then a sum otherwise.
-pub(super) fn few_rows(x: &[f32], w: &[f32], dims: [usize; 2], y: &mut [f32], fused: bool) {
+/// `y += x·W` (`x`: rows of `n_in`, `W`: `[n_in, n_out]` row-major), `R` rows of `W` per pass;
+/// multiply-adds where `fused` and the module has relaxed SIMD, a product then a sum otherwise.
+pub(super) fn few_rows<const R: usize>(
+    x: &[f32],
+    w: &[f32],
+    dims: [usize; 2],
+    y: &mut [f32],
+    fused: bool,
+) {
     #[cfg(feature = "relaxed-simd")]
     if fused {
-        return few_rows_relaxed(x, w, dims, y);
+        return few_rows_relaxed::<R>(x, w, dims, y);
     }
     let _ = fused;
-    rows(x, w, dims, y, |x, w, acc| f32x4_add(acc, f32x4_mul(x, w)));
+    rows::<R>(x, w, dims, y, |x, w, acc| f32x4_add(acc, f32x4_mul(x, w)));
 }
 
 #[cfg(feature = "relaxed-simd")]
 #[target_feature(enable = "relaxed-simd")]
-fn few_rows_relaxed(x: &[f32], w: &[f32], dims: [usize; 2], y: &mut [f32]) {
+fn few_rows_relaxed<const R: usize>(x: &[f32], w: &[f32], dims: [usize; 2], y: &mut [f32]) {
     use core::arch::wasm32::f32x4_relaxed_madd;
-    rows(x, w, dims, y, |x, w, acc| f32x4_relaxed_madd(x, w, acc));
+    rows::<R>(x, w, dims, y, |x, w, acc| f32x4_relaxed_madd(x, w, acc));
 }
 
-/// The loops, `step(x, w, acc)` being `acc + x·w` lane by lane: `ROWS_OF_W` rows of `W` per pass
-/// over each output row, as `linear::few_rows`.
+/// The loops, `step(x, w, acc)` being `acc + x·w` lane by lane: `R` rows of `W` per pass over each
+/// output row, as `linear::few_rows`.
 #[inline(always)]
-fn rows(
+fn rows<const R: usize>(
     x: &[f32],
     w: &[f32],
     [n_in, n_out]: [usize; 2],
@@ -41,12 +45,12 @@ fn rows(
     step: impl Fn(v128, v128, v128) -> v128,
 ) {
     let wide = n_out / LANES * LANES;
-    for k in (0..n_in).step_by(ROWS_OF_W) {
-        let rows = (n_in - k).min(ROWS_OF_W);
+    for k in (0..n_in).step_by(R) {
+        let rows = (n_in - k).min(R);
         let wb = &w[k * n_out..][..rows * n_out];
         for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
             let xr = &xr[k..][..rows];
-            let xs: [v128; ROWS_OF_W] = std::array::from_fn(|i| f32x4_splat(xr[i.min(rows - 1)]));
+            let xs: [v128; R] = std::array::from_fn(|i| f32x4_splat(xr[i.min(rows - 1)]));
             for o in (0..wide).step_by(LANES) {
                 // SAFETY: `o + 16 ≤ n_out`: 16 values of `yr` and of each of `wb`'s `rows` rows.
                 unsafe {
