@@ -55,8 +55,8 @@ pub struct Span {
     lengths: Vec<usize>,
     starts: Vec<usize>,
     reach: (usize, usize),
-    /// `None` on burn-flex, where [`fused::local_attention`] does all of it at inference and
-    /// [`fused::local_attention_train`] in training, on the packed rows.
+    /// `None` on burn-flex, where [`fused::windowed_attention`] does all of it on the packed rows
+    /// (the inference kernel, or in training the op with its own backward).
     tensors: Option<(usize, Band, Rope)>,
 }
 
@@ -91,12 +91,9 @@ impl LocalAttention {
         let v = fused::linear(&self.v_proj, x);
         let samples = (&span.lengths[..], &span.starts[..]);
         let (heads, theta, reach) = (self.heads, self.rope_theta, span.reach);
+        let drop = self.dropout.prob;
         let y = match &span.tensors {
-            None if q.device().is_autodiff() => {
-                let drop = self.dropout.prob;
-                fused::local_attention_train(q, k, v, samples, heads, reach, theta, drop)
-            }
-            None => fused::local_attention(q, k, v, samples, heads, reach, theta),
+            None => fused::windowed_attention(q, k, v, samples, heads, reach, theta, drop),
             Some((steps, band, rope)) => {
                 let [rows, d] = q.dims();
                 let padded = |x: Tensor<2>| x.reshape([rows / steps, *steps, d]);

@@ -17,7 +17,7 @@ use burn::backend::{Backend, Dispatch, backend_extension};
 use burn::tensor::Tensor;
 
 use super::attention::{Block, Blocks, Heads, Rows, Samples, attend, rotate, weigh};
-use super::kernel::{contiguous, tensor, values, wide};
+use super::kernel::{contiguous, on_cpu_training, tensor, values, wide};
 use super::mask::keep_mask;
 use crate::rope::rope_tables;
 
@@ -38,6 +38,26 @@ pub trait AttentionOps: Backend {
         theta: f32,
         drop: f64,
     ) -> FloatTensor<Self>;
+}
+
+/// `φ`'s local attention on burn-flex's packed rows ([`super::local_attention`]'s arguments):
+/// [`local_attention_train`] (its own backward, dropout `drop` on the probabilities) on an
+/// autodiff device, the inference kernel otherwise.
+#[allow(clippy::too_many_arguments)]
+pub fn windowed_attention(
+    q: Tensor<2>,
+    k: Tensor<2>,
+    v: Tensor<2>,
+    samples: (&[usize], &[usize]),
+    heads: usize,
+    reach: (usize, usize),
+    theta: f32,
+    drop: f64,
+) -> Tensor<2> {
+    match on_cpu_training(&q.device()) {
+        true => local_attention_train(q, k, v, samples, heads, reach, theta, drop),
+        false => super::local_attention(q, k, v, samples, heads, reach, theta),
+    }
 }
 
 /// The attention of one training pass of `φ` (the caller checks for a flex autodiff device).

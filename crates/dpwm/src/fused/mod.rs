@@ -34,7 +34,9 @@ mod mask;
 mod rows_simd;
 pub use activation::{SigmoidKernels, SigmoidOps, sigmoid, silu, tanh};
 pub use attention::local_attention;
-pub use attention_train::{AttentionKernels, AttentionOps, Window, local_attention_train};
+pub use attention_train::{
+    AttentionKernels, AttentionOps, Window, local_attention_train, windowed_attention,
+};
 pub use conv::{conv_transpose2d, conv2d};
 pub use conv_train::{ConvKernels, ConvOps};
 pub use dropped::{DroppedKernels, DroppedOps, add_dropout, gelu_dropout};
