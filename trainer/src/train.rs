@@ -15,9 +15,7 @@ use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use dpwm::input::repeat_rows;
 use dpwm::rng::Rng;
-use dpwm::{
-    ActionBatch, Metadata, Model, ModelConfig, Network, Normalizer, Provenance, Target, WorldModel,
-};
+use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, Target, WorldModel};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -344,49 +342,29 @@ fn initial(config: &RunConfig, meta: &Metadata, device: &Device) -> Result<(Netw
     };
     let model =
         Model::load(path, device).with_context(|| format!("train.init {}", path.display()))?;
-    // A one-frame DPWM may start a run that reads more frames (`ObsEncoder::reading_frames`),
-    // one without a skip path a run with one (`Dpwm::with_skip`).
-    let mut read_as = model.meta.config.clone();
-    let (mut widen, mut skip) = (None, None);
-    if let (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) = (&mut read_as, &meta.config) {
-        if a.frames == 1 && b.frames > 1 {
-            a.frames = b.frames;
-            widen = Some(b.frames);
-        }
-        if a.skip == 0 && b.skip > 0 {
-            a.skip = b.skip;
-            skip = Some(b.clone());
-        }
-    }
-    if read_as != meta.config {
+    let (steps, held) = (model.meta.provenance.steps, model.meta.config.clone());
+    let normalizer = model.meta.normalizer;
+    // The same model, or a DPWM the run grows (more frames read, a skip path): `Network::grown_to`.
+    let Some(network) = model
+        .network
+        .grown_to(&held, &meta.config, config.train.seed)
+    else {
         anyhow::bail!(
             "train.init {} holds a different model ({} {:?}) than this run's config ({} {:?})",
             path.display(),
             model.meta.kind,
-            model.meta.config,
+            held,
             meta.kind,
             meta.config
         );
-    }
-    if model.meta.normalizer != meta.normalizer {
+    };
+    if normalizer != meta.normalizer {
         anyhow::bail!(
             "train.init {} was trained with another dataset's normalization",
             path.display()
         );
     }
-    let steps = model.meta.provenance.steps;
-    Ok(match model.network {
-        Network::Dpwm(mut d) => {
-            if let Some(frames) = widen {
-                d.obs_encoder = d.obs_encoder.reading_frames(frames);
-            }
-            if let Some(c) = skip {
-                d = d.with_skip(&c, config.train.seed);
-            }
-            (Network::Dpwm(d), steps)
-        }
-        network => (network, steps),
-    })
+    Ok((network, steps))
 }
 
 /// Trains `config` into `dir`, evaluates the result on the dataset's evaluation split at the

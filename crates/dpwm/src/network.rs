@@ -32,6 +32,41 @@ impl Network {
         Ok(reinit(Self::build(config, device)?, seed))
     }
 
+    /// This network of `from` as one of `to` (a warm start: the trainer's `train.init`): the same
+    /// config, or a DPWM grown to `to` — a one-frame one reading more frames
+    /// ([`crate::obs::ObsEncoder::reading_frames`]: it starts where it was), one without a skip
+    /// path given `to`'s, closed ([`Dpwm::with_skip`], drawn from `seed`). `None` where `to` is
+    /// another model.
+    pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
+        let mut read_as = from.clone();
+        let (mut widen, mut skip) = (None, None);
+        if let (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) = (&mut read_as, to) {
+            if a.frames == 1 && b.frames > 1 {
+                a.frames = b.frames;
+                widen = Some(b.frames);
+            }
+            if a.skip == 0 && b.skip > 0 {
+                a.skip = b.skip;
+                skip = Some(b);
+            }
+        }
+        if &read_as != to {
+            return None;
+        }
+        Some(match self {
+            Network::Dpwm(mut d) => {
+                if let Some(frames) = widen {
+                    d.obs_encoder = d.obs_encoder.reading_frames(frames);
+                }
+                if let Some(c) = skip {
+                    d = d.with_skip(c, seed);
+                }
+                Network::Dpwm(d)
+            }
+            network => network,
+        })
+    }
+
     /// The network for `config` with its parameters still uninitialized (burn's lazy `Param`s):
     /// a loader fills them in without drawing initial values first.
     /// Refuses a network of more than [`MAX_PARAMETERS`] before allocating any of them.
