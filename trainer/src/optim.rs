@@ -7,8 +7,9 @@
 
 use std::collections::BTreeMap;
 
-use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::module::{Module, Param};
 use burn::tensor::{Device, Gradients, Tensor, TensorData};
+use dpwm::param_path::{self, ParamMapper, ParamPath, ParamVisitor};
 
 /// `lr_min + ½ (lr − lr_min)(1 + cos(π · step / total))`; with `warmup > 0` (beyond the
 /// paper), first `lr · (step + 1) / warmup`, then the cosine over the remaining steps.
@@ -51,20 +52,13 @@ pub struct Grads(BTreeMap<String, Tensor<1>>);
 struct Collect<'a> {
     grads: &'a Gradients,
     out: &'a mut Grads,
-    path: Vec<String>,
 }
 
-impl ModuleVisitor for Collect<'_> {
-    fn enter_module(&mut self, name: &str, _: &str) {
-        self.path.push(name.to_string());
-    }
-    fn exit_module(&mut self, _: &str, _: &str) {
-        self.path.pop();
-    }
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+impl ParamVisitor for Collect<'_> {
+    fn param<const D: usize>(&mut self, at: &ParamPath, param: &Param<Tensor<D>>) {
         if let Some(g) = param.val().grad(self.grads) {
             let n: usize = g.dims().iter().product();
-            self.out.0.insert(self.path.join("."), g.reshape([n]));
+            self.out.0.insert(at.dotted(), g.reshape([n]));
         }
     }
 }
@@ -73,11 +67,13 @@ impl Grads {
     /// The gradients `grads` holds for `module`'s parameters.
     pub fn of<M: Module>(module: &M, grads: &Gradients) -> Self {
         let mut out = Grads::default();
-        module.visit(&mut Collect {
-            grads,
-            out: &mut out,
-            path: vec![],
-        });
+        param_path::visit(
+            module,
+            &mut Collect {
+                grads,
+                out: &mut out,
+            },
+        );
         out
     }
 
@@ -112,19 +108,16 @@ struct Update<'a> {
     grads: &'a Grads,
     lr: f64,
     scale: f64,
-    path: Vec<String>,
 }
 
-impl ModuleMapper for Update<'_> {
-    fn enter_module(&mut self, name: &str, _: &str) {
-        self.path.push(name.to_string());
-    }
-    fn exit_module(&mut self, _: &str, _: &str) {
-        self.path.pop();
-    }
-    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+impl ParamMapper for Update<'_> {
+    fn param<const D: usize>(
+        &mut self,
+        at: &ParamPath,
+        param: Param<Tensor<D>>,
+    ) -> Param<Tensor<D>> {
         let (id, tensor, mapper) = param.consume();
-        let key = self.path.join(".");
+        let key = at.dotted();
         let Some(grad) = self.grads.0.get(&key) else {
             return Param::from_mapped_value(id, tensor, mapper);
         };
@@ -240,13 +233,15 @@ impl Adam {
         // PyTorch's clip_grad_norm_: scale by clip / (norm + 1e-6) when that is below 1.
         let scale = (clip / (norm + 1e-6)).min(1.0);
         self.t += 1;
-        let module = module.map(&mut Update {
-            adam: self,
-            grads,
-            lr,
-            scale,
-            path: vec![],
-        });
+        let module = param_path::map(
+            module,
+            &mut Update {
+                adam: self,
+                grads,
+                lr,
+                scale,
+            },
+        );
         (module, norm)
     }
 }

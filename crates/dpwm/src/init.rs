@@ -6,9 +6,10 @@
 //! biases `U(-1/√fan_in, 1/√fan_in)` (`fan_in` as PyTorch computes it from the weight), Embedding
 //! `N(0, 1)`, norms ones and zeros. The same seed gives the same weights on every target.
 
-use burn::module::{Module, ModuleMapper, Param};
+use burn::module::{Module, Param};
 use burn::tensor::{Tensor, TensorData};
 
+use crate::param_path::{self, ParamMapper, ParamPath};
 use crate::rng::Rng;
 
 /// FNV-1a, to turn a parameter path into a stream seed.
@@ -20,31 +21,21 @@ fn hash(seed: u64, path: &str) -> u64 {
 
 struct Reinit {
     seed: u64,
-    path: Vec<String>,
-    containers: Vec<String>,
     /// `fan_in` of the enclosing layer, found from its weight (visited before its bias).
     fan_in: usize,
 }
 
-impl ModuleMapper for Reinit {
-    fn enter_module(&mut self, name: &str, container_type: &str) {
-        self.path.push(name.to_string());
-        self.containers.push(container_type.to_string());
-    }
-
-    fn exit_module(&mut self, _name: &str, _container_type: &str) {
-        self.path.pop();
-        self.containers.pop();
-    }
-
-    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+impl ParamMapper for Reinit {
+    fn param<const D: usize>(
+        &mut self,
+        at: &ParamPath,
+        param: Param<Tensor<D>>,
+    ) -> Param<Tensor<D>> {
         // `lazy_shape`: burn's own (ChaCha) initialization never runs; these values replace it.
         let dims = param.lazy_shape().dims::<D>();
         let n: usize = dims.iter().product();
-        let name = self.path.last().map(String::as_str).unwrap_or("");
-        // `containers[i]` is the type holding field `path[i]`: the layer owning this parameter.
-        let layer = self.containers.last().map(String::as_str).unwrap_or("");
-        let mut rng = Rng::new(hash(self.seed, &self.path.join(".")));
+        let (layer, name) = (at.layer(), at.name());
+        let mut rng = Rng::new(hash(self.seed, &at.dotted()));
         let values: Vec<f32> = match (layer, name) {
             ("Struct:Embedding", _) => (0..n).map(|_| rng.normal() as f32).collect(),
             ("Struct:LayerNorm" | "Struct:GroupNorm", "gamma") => vec![1.0; n],
@@ -78,10 +69,5 @@ fn uniform(rng: &mut Rng, n: usize, fan_in: usize) -> Vec<f32> {
 
 /// Redraws every float parameter of `module` from `seed` (see the module docs).
 pub fn reinit<M: Module>(module: M, seed: u64) -> M {
-    module.map(&mut Reinit {
-        seed,
-        path: vec![],
-        containers: vec![],
-        fan_in: 1,
-    })
+    param_path::map(module, &mut Reinit { seed, fan_in: 1 })
 }

@@ -30,6 +30,7 @@ pub mod network;
 pub mod objects;
 pub mod obs;
 pub mod observation;
+pub mod param_path;
 pub mod planner;
 pub mod reward;
 pub mod rng;

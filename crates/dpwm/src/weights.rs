@@ -6,7 +6,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::module::{Module, Param};
 use burn::tensor::{Device, Tensor, TensorData};
 use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 use serde::{Deserialize, Serialize};
@@ -15,6 +15,7 @@ use crate::config::{ActionSpace, ModelConfig, ObsSpace};
 use crate::error::{Error, Result};
 use crate::input::Normalizer;
 use crate::network::Network;
+use crate::param_path::{self, ParamMapper, ParamPath, ParamVisitor};
 
 /// Version of this layout; files of another version are refused.
 pub const FORMAT_VERSION: u32 = 1;
@@ -98,11 +99,9 @@ impl Metadata {
     }
 }
 
-/// The stored name of the parameter at `path` and whether it is stored transposed.
-/// (`containers[i]` is the type that holds field `path[i]`.)
-fn tensor_name(path: &[String], containers: &[String]) -> (String, bool) {
-    let layer = containers.last().map(String::as_str).unwrap_or("");
-    let last = path.last().map(String::as_str).unwrap_or("");
+/// The stored name of the parameter at `at` and whether it is stored transposed.
+fn tensor_name(at: &ParamPath) -> (String, bool) {
+    let (layer, last, path) = (at.layer(), at.name(), at.fields());
     let is_norm = matches!(layer, "Struct:LayerNorm" | "Struct:GroupNorm");
     let renamed = match (is_norm, last) {
         (true, "gamma") => "weight",
@@ -119,22 +118,12 @@ fn tensor_name(path: &[String], containers: &[String]) -> (String, bool) {
 
 #[derive(Default)]
 struct Collect {
-    path: Vec<String>,
-    containers: Vec<String>,
     tensors: Vec<(String, Vec<usize>, Vec<u8>)>,
 }
 
-impl ModuleVisitor for Collect {
-    fn enter_module(&mut self, name: &str, container_type: &str) {
-        self.path.push(name.to_string());
-        self.containers.push(container_type.to_string());
-    }
-    fn exit_module(&mut self, _: &str, _: &str) {
-        self.path.pop();
-        self.containers.pop();
-    }
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let (name, transposed) = tensor_name(&self.path, &self.containers);
+impl ParamVisitor for Collect {
+    fn param<const D: usize>(&mut self, at: &ParamPath, param: &Param<Tensor<D>>) {
+        let (name, transposed) = tensor_name(at);
         let mut tensor = param.val();
         if transposed {
             tensor = tensor.swap_dims(0, 1);
@@ -154,23 +143,17 @@ impl ModuleVisitor for Collect {
 
 struct Load<'a> {
     file: &'a SafeTensors<'a>,
-    path: Vec<String>,
-    containers: Vec<String>,
     used: HashSet<String>,
     errors: Vec<String>,
 }
 
-impl ModuleMapper for Load<'_> {
-    fn enter_module(&mut self, name: &str, container_type: &str) {
-        self.path.push(name.to_string());
-        self.containers.push(container_type.to_string());
-    }
-    fn exit_module(&mut self, _: &str, _: &str) {
-        self.path.pop();
-        self.containers.pop();
-    }
-    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
-        let (name, transposed) = tensor_name(&self.path, &self.containers);
+impl ParamMapper for Load<'_> {
+    fn param<const D: usize>(
+        &mut self,
+        at: &ParamPath,
+        param: Param<Tensor<D>>,
+    ) -> Param<Tensor<D>> {
+        let (name, transposed) = tensor_name(at);
         // Shapes from `lazy_shape`: the loaded values replace the initial ones unseen.
         let dims = param.lazy_shape().dims::<D>();
         let mut expected = dims;
@@ -244,12 +227,10 @@ fn transpose(values: &[f32], rows: usize, cols: usize) -> Vec<f32> {
 fn load_module<M: Module>(module: M, file: &SafeTensors) -> Result<M> {
     let mut load = Load {
         file,
-        path: vec![],
-        containers: vec![],
         used: HashSet::new(),
         errors: vec![],
     };
-    let module = module.map(&mut load);
+    let module = param_path::map(module, &mut load);
     if let Some(first) = load.errors.first() {
         let more = load.errors.len() - 1;
         return Err(Error::Weights(if more > 0 {
@@ -276,10 +257,10 @@ fn load_module<M: Module>(module: M, file: &SafeTensors) -> Result<M> {
 fn collect(network: &Network) -> Collect {
     let mut collect = Collect::default();
     match network {
-        Network::Dpwm(m) => m.visit(&mut collect),
-        Network::OneStep(m) => m.visit(&mut collect),
-        Network::Adm(m) => m.visit(&mut collect),
-        Network::MoSim(m) => m.visit(&mut collect),
+        Network::Dpwm(m) => param_path::visit(m, &mut collect),
+        Network::OneStep(m) => param_path::visit(m, &mut collect),
+        Network::Adm(m) => param_path::visit(m, &mut collect),
+        Network::MoSim(m) => param_path::visit(m, &mut collect),
     }
     collect
 }

@@ -56,7 +56,7 @@ pub fn windowed_attention(
 ) -> Tensor<2> {
     match on_cpu_training(&q.device()) {
         true => local_attention_train(q, k, v, samples, heads, reach, theta, drop),
-        false => super::local_attention(q, k, v, samples, heads, reach, theta),
+        false => super::attention::local_attention(q, k, v, samples, heads, reach, theta),
     }
 }
 
