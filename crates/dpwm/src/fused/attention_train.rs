@@ -24,18 +24,13 @@ use crate::rope::rope_tables;
 /// The training attention as a backend operation (flex, and autodiff with feature `autodiff`).
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
 pub trait AttentionOps: Backend {
-    /// [`super::local_attention`] with dropout `drop` on the probabilities: `q, k, v: [R, D]`.
-    #[allow(clippy::too_many_arguments)]
+    /// [`super::local_attention`] over `window` with dropout `drop` on the probabilities:
+    /// `q, k, v: [R, D]`.
     fn windowed_attention(
         q: FloatTensor<Self>,
         k: FloatTensor<Self>,
         v: FloatTensor<Self>,
-        lengths: Vec<usize>,
-        starts: Vec<usize>,
-        heads: usize,
-        back: usize,
-        ahead: usize,
-        theta: f32,
+        window: Window,
         drop: f64,
     ) -> FloatTensor<Self>;
 }
@@ -72,16 +67,19 @@ pub fn local_attention_train(
     theta: f32,
     drop: f64,
 ) -> Tensor<2> {
-    Tensor::from_dispatch(<Dispatch as AttentionOps>::windowed_attention(
-        q.into_dispatch(),
-        k.into_dispatch(),
-        v.into_dispatch(),
-        lengths.to_vec(),
-        starts.to_vec(),
+    let window = Window {
+        lengths: lengths.to_vec(),
+        starts: starts.to_vec(),
         heads,
         back,
         ahead,
         theta,
+    };
+    Tensor::from_dispatch(<Dispatch as AttentionOps>::windowed_attention(
+        q.into_dispatch(),
+        k.into_dispatch(),
+        v.into_dispatch(),
+        window,
         drop,
     ))
 }
@@ -135,22 +133,9 @@ impl AttentionOps for Flex {
         q: FlexTensor,
         k: FlexTensor,
         v: FlexTensor,
-        lengths: Vec<usize>,
-        starts: Vec<usize>,
-        heads: usize,
-        back: usize,
-        ahead: usize,
-        theta: f32,
+        window: Window,
         drop: f64,
     ) -> FlexTensor {
-        let window = Window {
-            lengths,
-            starts,
-            heads,
-            back,
-            ahead,
-            theta,
-        };
         Flex::attention_forward(q, k, v, &window, drop).0
     }
 }
@@ -292,24 +277,11 @@ mod autodiff {
             q: FloatTensor<Self>,
             k: FloatTensor<Self>,
             v: FloatTensor<Self>,
-            lengths: Vec<usize>,
-            starts: Vec<usize>,
-            heads: usize,
-            back: usize,
-            ahead: usize,
-            theta: f32,
+            window: Window,
             drop: f64,
         ) -> FloatTensor<Self> {
             let ((q, q_node), (k, k_node), (v, v_node)) =
                 (q.into_parts(), k.into_parts(), v.into_parts());
-            let window = Window {
-                lengths,
-                starts,
-                heads,
-                back,
-                ahead,
-                theta,
-            };
             let (y, saved) = B::attention_forward(q, k, v, &window, drop);
             // Keeps `[q̃, k̃, v, P, M]`; gives `q`, `k` and `v` their gradients.
             let grads: Grads<B, _, _, 3> = |window: Window, saved, grad, _| {
