@@ -161,7 +161,7 @@ def seeds():
             order = sorted(stats, key=lambda m: stats[m][0])
             (m1, (a, sa)), (m2, (b, sb)) = (order[0], stats[order[0]]), (order[1], stats[order[1]])
             win = SEED_MODELS[m1] if a + sa < b - sb else f"none ({SEED_MODELS[m1]} ahead within the spread)"
-            cells = [f"{fmt(mu)} ± {fmt(sd)}" if mu != math.inf else "N/A" for mu, sd in stats.values()]
+            cells = [f"{fmt(mu)} ± {sd:.2g}" if mu != math.inf else "N/A" for mu, sd in stats.values()]
             body.append([name, str(k), *cells, win])
     if not body:
         return "(no dataset has all three seeds of every model yet)"
