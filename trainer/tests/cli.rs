@@ -63,6 +63,29 @@ fn train_eval_report() {
             assert!(run.join(f).exists(), "{kind}: {f}");
         }
     }
+    // `--seed`: the same seed, the same weights; another seed, others; the name says which.
+    let config = root.join("one_step.toml");
+    let seeded = |seed: &str, out: &str| {
+        let run = root.join(out);
+        let args = [
+            "train",
+            "--config",
+            config.to_str().unwrap(),
+            "--seed",
+            seed,
+        ];
+        let (ok, text) = dpwm(&[&args[..], &["--out", run.to_str().unwrap()]].concat());
+        assert!(ok, "{text}");
+        let eval = std::fs::read_to_string(run.join("eval.json")).unwrap();
+        assert!(eval.contains(&format!("\"one_step-seed{seed}\"")), "{eval}");
+        std::fs::read(run.join("model.safetensors")).unwrap()
+    };
+    let (a, b) = (seeded("7", "seed7"), seeded("7", "seed7-again"));
+    assert!(a == b, "one seed, one set of weights");
+    assert!(
+        a != seeded("8", "seed8"),
+        "another seed draws other weights"
+    );
     let weights = root.join("adm/model.safetensors");
     let (ok, out) = dpwm(&[
         "eval",
