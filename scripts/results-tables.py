@@ -141,6 +141,44 @@ def recipe():
     return rows(head, ["---"] * 8, body)
 
 
+def ablation_ratio(task, variant, base, k):
+    path = f"{task}/random/ablation/{{}}.json"
+    return mse(result(path.format(variant)), k) / mse(result(path.format(base)), k)
+
+
+ALONE = [("dpwm_b16", "batch 16 × 2200 (4× the updates, same samples)"), ("dpwm_residual", "residual output"),
+         ("dpwm_gate", "gated residual output"), ("dpwm_hcode", "horizon code (16)"), ("dpwm_nodrop", "no dropout"),
+         ("dpwm_mix", "K mix"), ("dpwm_warmup", "100 warm-up steps")]
+
+
+def ablation_alone():
+    """Each option alone on the paper's DPWM, raw MSE as a ratio to it (the study's 400 × 64),
+    K = 1 / 16 / 100 / 200; the best of each task and K in bold."""
+    tasks, ks = ["cheetah-run", "hopper-hop"], [1, 16, 100, 200]
+    ratio = {(t, v, k): ablation_ratio(t, v, "dpwm", k) for t in tasks for v, _ in ALONE for k in ks}
+    best = {(t, k): min(ratio[t, v, k] for v, _ in ALONE) for t in tasks for k in ks}
+    cell = lambda t, v, k: f"**{ratio[t, v, k]:.2f}**" if ratio[t, v, k] == best[t, k] else f"{ratio[t, v, k]:.2f}"
+    body = [[label, *(" / ".join(cell(t, v, k) for k in ks) for t in tasks)] for v, label in ALONE]
+    return rows(["option alone", *tasks], ["---"] * 3, body)
+
+
+SECOND = [("dpwm_recipe1", "first recipe (b16 × 1800, no dropout, gated residual, horizon code, K ≤ 200)"),
+          ("dpwm_recipe_last", "+ last-token readout"), ("dpwm_recipe_last_mix", "+ K mix"),
+          ("dpwm_causal", "+ causal window"), ("dpwm_recipe", "+ 8 horizons per window (**the CPU recipe**)"),
+          ("dpwm_prefix32", "the same, 32 horizons per window (16–31 % more time)")]
+
+
+def ablation_second():
+    """The second round, each line adding to the one above, as ratios to the paper's DPWM at the
+    recipe's ~5 minutes (800 × 64); the recipe's line in bold."""
+    tasks, ks = ["cheetah-run", "hopper-hop"], [1, 16, 100, 200]
+    body = []
+    for v, label in SECOND:
+        cells = [" / ".join(f"{ablation_ratio(t, v, 'dpwm_5min', k):.2f}" for k in ks) for t in tasks]
+        body.append([label, *(f"**{c}**" if v == "dpwm_recipe" else c for c in cells)])
+    return rows(["variant (each adds to the line above, from the first recipe)", *tasks], ["---"] * 3, body)
+
+
 SEED_MODELS = {"dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step", "adm3": "ADM_{K=3}"}
 
 
@@ -176,7 +214,8 @@ def planning():
 
 TABLES = {
     "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
-                        "dmc-recipe": recipe, "dmc-seeds": seeds},
+                        "dmc-recipe": recipe, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
+                        "dmc-ablation-second": ablation_second},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }
 
