@@ -70,6 +70,7 @@ lint:
 	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets -- -D warnings
 	cargo clippy -p dpwm-wasm --release --target wasm32-unknown-unknown --all-targets --features relaxed-simd -- -D warnings
 	python3 scripts/module-graph.py crates/dpwm/src
+	python3 scripts/module-graph.py crates/dpwm-wasm/src
 	python3 scripts/module-graph.py trainer/src
 	python3 scripts/results-tables.py --check
 

@@ -169,3 +169,8 @@ pub fn message(e: &JsValue) -> String {
         None => describe(e),
     }
 }
+
+/// A JS `Error` with `e`'s message.
+pub(crate) fn js_err(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}

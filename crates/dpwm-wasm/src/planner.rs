@@ -8,7 +8,8 @@ use std::cell::RefCell;
 use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
-use crate::{WorldModel, js, js_err};
+use crate::js::{self, js_err};
+use crate::world_model::WorldModel;
 
 /// MPC over one world model for one episode at a time.
 #[wasm_bindgen]
