@@ -9,7 +9,7 @@
 use std::process::Command;
 
 mod common;
-use common::{collect, tmp};
+use common::{collect_random, tmp};
 
 fn mse(eval: &serde_json::Value, k: u64) -> f64 {
     let scores = eval["scores"].as_array().expect("scores");
@@ -21,20 +21,8 @@ fn mse(eval: &serde_json::Value, k: u64) -> f64 {
 fn the_published_weights_reproduce_their_committed_evaluations() {
     let root = tmp("published");
     let data = root.join("data");
-    let split = [
-        "dmc",
-        "--task",
-        "cheetah-run",
-        "--policy",
-        "random",
-        "--episodes",
-        "1",
-        "--eval-episodes",
-        "10",
-        "--seed",
-        "0",
-    ];
-    collect(&split, &data);
+    // One training episode and seed 0's ten evaluation episodes, 1000 steps each.
+    collect_random("cheetah-run", 1, 10, 1000, &data);
     let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let runs = [
         ("dpwm", "dpwm"),
