@@ -1,17 +1,16 @@
-//! `φ`'s local attention on burn-flex — the inference kernel (`fused::local_attention`) and the
-//! training op with its own backward (`fused::local_attention_train`) — against the tensor path
-//! every other device runs (`LocalAttention::attend_band`: dense score matrices up to 128 steps,
-//! chunks of 32 queries beyond), and the training op's dropout against finite differences.
+//! `φ`'s RoPE and local attention on burn-flex — the inference kernels and the training ops
+//! with their own backward (`fused::rope`, `fused::local_attention` on packed rows) — against the
+//! plain bodies every other device runs (padded rows: dense score matrices up to 128 steps, chunks
+//! of 32 queries beyond), and the training op's dropout against finite differences.
 
 use burn::tensor::{Device, Tensor, TensorData};
-use dpwm::action::{ActionEncoder, LocalAttention};
-use dpwm::band::Band;
+use dpwm::action::ActionEncoder;
 use dpwm::config::ActionEncoderConfig;
 use dpwm::dropout::with_seed;
+use dpwm::fused::{self, Rope, Rows, Window};
 use dpwm::init::reinit;
 use dpwm::rng::Rng;
-use dpwm::rope::Rope;
-use dpwm::{ActionBatch, ActionSpace, fused};
+use dpwm::{ActionBatch, ActionSpace};
 
 fn values<const D: usize>(x: Tensor<D>) -> Vec<f32> {
     x.into_data().try_to_vec::<f32>().unwrap()
@@ -27,10 +26,38 @@ fn scaled_diff(a: &[f32], b: &[f32]) -> f32 {
     d.fold(0.0, f32::max)
 }
 
-/// The attention of layer 0 of an encoder built from `config`, with `heads` and `θ` read there.
-fn attention(config: &ActionEncoderConfig, device: &Device) -> LocalAttention {
-    let encoder = ActionEncoder::new(config, ActionSpace::Continuous { dim: 3 }, device);
-    encoder.layers.into_iter().next().unwrap().attn
+/// The window and rotation of samples of `lengths` steps, sample `b` from row `b · T`: packed
+/// (the kernels take the padded rows as they are) or padded (the plain bodies).
+fn layout(
+    lengths: &[usize],
+    (heads, reach, theta, drop): (usize, (usize, usize), f32, f64),
+    (d, packed): (usize, bool),
+    device: &Device,
+) -> (Window, Rope) {
+    let t = lengths[0];
+    let starts = (0..lengths.len()).map(|b| b * t).collect();
+    let (lengths, steps) = (lengths.to_vec(), t);
+    let rows = Rows {
+        lengths,
+        starts,
+        steps,
+        packed,
+    };
+    let window = Window::new(&rows, heads, reach, drop, device);
+    (window, Rope::new(&rows, d / heads, theta, device))
+}
+
+/// RoPE on `q` and `k`, then the attention, on rows `[B · T, D]` of `[B, T, D]`.
+fn rope_attention(
+    q: Tensor<3>,
+    k: Tensor<3>,
+    v: Tensor<3>,
+    (window, rope): &(Window, Rope),
+) -> Tensor<3> {
+    let shape = q.dims();
+    let rows = |x: Tensor<3>| x.reshape([shape[0] * shape[1], shape[2]]);
+    let (q, k) = (fused::rope(rows(q), rope), fused::rope(rows(k), rope));
+    fused::local_attention(q, k, rows(v), window).reshape(shape)
 }
 
 /// `[B, T, D]` of `N(0, 1)` values from `seed`.
@@ -64,8 +91,8 @@ fn with_grads(
     [values(y * w.clone()), grad(&q), grad(&k), grad(&v)]
 }
 
-/// The training op's output and gradients, and the inference kernel's output, within 1e-5 of the
-/// tensor path: a batch padded to 300 steps (banded: chunk edges, sequences ending mid-chunk), one
+/// The training ops' output and gradients, and the inference kernels' output, within 1e-5 of the
+/// plain bodies: a batch padded to 300 steps (banded: chunk edges, sequences ending mid-chunk), one
 /// of 100 (dense, the DMC study's `K_max`) and one of 30 (shorter than a query block); the paper's
 /// window and the causal one; heads of 64 dims and of 40.
 #[test]
@@ -81,26 +108,17 @@ fn attention_kernels_match_the_tensor_path() {
             heads,
             ..Default::default()
         };
-        let attn = reinit(attention(&config, &device), 3);
         let (heads, theta, d) = (config.heads, config.rope_theta, config.d_model);
+        let op = (heads, config.reach(), theta, 0.0);
         for lengths in [vec![300, 150, 47], vec![100, 64, 3, 1], vec![30]] {
             let t = lengths[0];
             let shape = [lengths.len(), t, d];
             let qkv = [1, 2, 3].map(|seed| draw(shape, seed, &device));
             let w = real_weights(&lengths, shape, &device);
-            let band = Band::new(&lengths, t, config.reach(), &device);
-            let rope = Rope::new(t, d / heads, 0, theta, &device);
-            let tensors = |q, k, v| attn.attend_band(q, k, v, &band, &rope);
-            let reach = config.reach();
-            // The kernels take the padded rows as they are: sample `b`'s steps from row `b · T`.
-            let starts: Vec<usize> = (0..lengths.len()).map(|b| b * t).collect();
-            let samples = (&lengths[..], &starts[..]);
-            let rows = |x: Tensor<3>| x.reshape([shape[0] * t, d]);
-            let fused = |q, k, v| {
-                let (q, k, v) = (rows(q), rows(k), rows(v));
-                fused::local_attention_train(q, k, v, samples, heads, reach, theta, 0.0)
-                    .reshape(shape)
-            };
+            let plain = layout(&lengths, op, (d, false), &device);
+            let packed = layout(&lengths, op, (d, true), &device);
+            let tensors = |q, k, v| rope_attention(q, k, v, &plain);
+            let fused = |q, k, v| rope_attention(q, k, v, &packed);
             let want = with_grads(tensors, qkv.each_ref(), &w);
             let got = with_grads(fused, qkv.each_ref(), &w);
             for (what, (a, b)) in ["y", "dq", "dk", "dv"].iter().zip(got.iter().zip(&want)) {
@@ -111,8 +129,9 @@ fn attention_kernels_match_the_tensor_path() {
             let inference = Device::flex();
             let [q, k, v] = qkv
                 .each_ref()
-                .map(|x| rows(Tensor::<3>::from_data(x.to_data(), &inference)));
-            let y = fused::local_attention(q, k, v, samples, heads, reach, theta).reshape(shape);
+                .map(|x| Tensor::<3>::from_data(x.to_data(), &inference));
+            let packed = layout(&lengths, op, (d, true), &inference);
+            let y = rope_attention(q, k, v, &packed);
             let y = values(y * Tensor::from_data(w.to_data(), &inference));
             let diff = scaled_diff(&y, &want[0]);
             assert!(
@@ -131,18 +150,23 @@ fn attention_kernels_match_the_tensor_path() {
 fn attention_dropout_gradient_matches_finite_differences() {
     let device = Device::flex().autodiff();
     // Packed rows: sample 1's 25 steps right after sample 0's 40.
-    let (lengths, starts, heads, reach, theta) = (vec![40, 25], vec![0, 40], 4, (10, 10), 10_000.0);
+    let rows = Rows {
+        lengths: vec![40, 25],
+        starts: vec![0, 40],
+        steps: 40,
+        packed: true,
+    };
+    let (heads, reach, theta) = (4, (10, 10), 10_000.0);
     let shape = [1, 65, 32];
     let qkv = [1, 2, 3].map(|seed| draw(shape, seed, &device));
     let u = [4, 5, 6].map(|seed| draw(shape, seed, &device));
     let w = real_weights(&[65], shape, &device);
     let f = |qkv: [Tensor<3>; 3], drop| {
         let [q, k, v] = qkv.map(|x| x.reshape([65, 32]));
-        let samples = (&lengths[..], &starts[..]);
-        with_seed(7, || {
-            fused::local_attention_train(q, k, v, samples, heads, reach, theta, drop)
-        })
-        .reshape(shape)
+        let window = Window::new(&rows, heads, reach, drop, &device);
+        let rope = Rope::new(&rows, 32 / heads, theta, &device);
+        let (q, k) = (fused::rope(q, &rope), fused::rope(k, &rope));
+        with_seed(7, || fused::local_attention(q, k, v, &window)).reshape(shape)
     };
     let total = |y: Tensor<3>| (y * w.clone()).sum().into_scalar::<f32>() as f64;
     let [q, k, v] = qkv.clone().map(|x| x.require_grad());

@@ -6,10 +6,8 @@
 //!   (unpadded) step; with the paper's window 20 that is 10 steps back, itself, 10 ahead (≤ 21 keys).
 //!   Beyond the paper, `causal` makes it `i − window ≤ j ≤ i` (as many keys, none ahead), so the
 //!   tokens of a prefix do not depend on the steps after it ([`ActionEncoder::prefix_codes`]).
-//!   Long sequences score only the keys near each query chunk ([`crate::band::Band`]): cost
-//!   linear in `K`; on burn-flex one kernel does all of it ([`fused::local_attention`] at
-//!   inference, [`fused::local_attention_train`] with its own backward in training), on the
-//!   real steps packed without padding ([`crate::rows`]).
+//!   [`fused::local_attention`] scores only the keys near each query: cost linear in `K`
+//!   (on burn-flex on the real steps packed without padding, [`fused::Rows`]).
 //! - **Pre-norm** layers (`x + Attn(LN(x))`, `x + FFN(LN(x))`) and a final LayerNorm before pooling.
 //! - **RoPE** in the "rotate-half" form (GPT-NeoX / Hugging Face LLaMA): dims `[0, d/2)` pair with
 //!   `[d/2, d)`, frequencies `θ^(−2i/d)` with `θ = 10000`, on queries and keys of every head.
@@ -25,16 +23,12 @@
 
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::softmax;
-use burn::tensor::{Bool, Device, Tensor, TensorData};
+use burn::tensor::{Device, Tensor, TensorData};
 
-use crate::band::{Band, CHUNK};
 use crate::config::{ActionEncoderConfig, ActionSpace};
 use crate::dropout::Dropout;
-use crate::fused;
+use crate::fused::{self, Rope, Rows, Window, pool};
 use crate::input::{ActionBatch, ActionValues};
-use crate::rope::Rope;
-use crate::rows::{Rows, pool};
 
 /// Multi-head self-attention restricted to the local window (see the module docs).
 #[derive(Module, Debug)]
@@ -48,117 +42,35 @@ pub struct LocalAttention {
     pub rope_theta: f32,
 }
 
-/// What every layer's attention shares in one forward pass: the samples' lengths, where their
-/// steps start among the rows of `x`, and the reach (every layer has the config's heads, window and
-/// `θ`); on the tensor path the padded length `T`, the band mask and RoPE's tables, built once.
+/// What every layer's attention shares in one forward pass: the window of keys and RoPE's
+/// rotation, built once for the rows `rows` lays out (every layer has the config's heads,
+/// window, `θ` and dropout).
 pub struct Span {
-    lengths: Vec<usize>,
-    starts: Vec<usize>,
-    reach: (usize, usize),
-    /// `None` on burn-flex, where [`fused::windowed_attention`] does all of it on the packed rows
-    /// (the inference kernel, or in training the op with its own backward).
-    tensors: Option<(usize, Band, Rope)>,
+    window: Window,
+    rope: Rope,
 }
 
 impl Span {
-    /// For the samples `rows` lays out (see [`Rows`]), attended by `attn` with `reach` keys
-    /// before and after each query.
+    /// For the samples `rows` lays out, attended by `attn` with `reach` keys before and after
+    /// each query.
     pub fn new(rows: &Rows, reach: (usize, usize), attn: &LocalAttention, device: &Device) -> Self {
         let dh = attn.q_proj.weight.dims()[1] / attn.heads;
-        let (lengths, steps) = (&rows.lengths, rows.steps);
-        let tensors = (!rows.packed).then(|| {
-            let band = Band::new(lengths, steps, reach, device);
-            (
-                steps,
-                band,
-                Rope::new(steps, dh, 0, attn.rope_theta, device),
-            )
-        });
         Self {
-            lengths: lengths.clone(),
-            starts: rows.starts.clone(),
-            reach,
-            tensors,
+            window: Window::new(rows, attn.heads, reach, attn.dropout.prob, device),
+            rope: Rope::new(rows, dh, attn.rope_theta, device),
         }
     }
 }
 
 impl LocalAttention {
-    /// `x: [R, D]` → `[R, D]`, the rows laid out as `span` says.
+    /// `x: [R, D]` → `[R, D]`: queries and keys rotated by RoPE, softmax attention over each
+    /// query's window, the output projection.
     pub fn forward(&self, x: Tensor<2>, span: &Span) -> Tensor<2> {
-        let q = fused::linear(&self.q_proj, x.clone());
-        let k = fused::linear(&self.k_proj, x.clone());
+        let q = fused::rope(fused::linear(&self.q_proj, x.clone()), &span.rope);
+        let k = fused::rope(fused::linear(&self.k_proj, x.clone()), &span.rope);
         let v = fused::linear(&self.v_proj, x);
-        let samples = (&span.lengths[..], &span.starts[..]);
-        let (heads, theta, reach) = (self.heads, self.rope_theta, span.reach);
-        let drop = self.dropout.prob;
-        let y = match &span.tensors {
-            None => fused::windowed_attention(q, k, v, samples, heads, reach, theta, drop),
-            Some((steps, band, rope)) => {
-                let [rows, d] = q.dims();
-                let padded = |x: Tensor<2>| x.reshape([rows / steps, *steps, d]);
-                let y = self.attend_band(padded(q), padded(k), padded(v), band, rope);
-                y.reshape([rows, d])
-            }
-        };
+        let y = fused::local_attention(q, k, v, &span.window);
         fused::linear(&self.out_proj, y)
-    }
-
-    /// The tensor path of [`Self::forward`], from the projections `q, k, v: [B, T, D]` (every
-    /// device but burn-flex; `tests/fused.rs` holds the flex kernels to it).
-    pub fn attend_band(
-        &self,
-        q: Tensor<3>,
-        k: Tensor<3>,
-        v: Tensor<3>,
-        band: &Band,
-        rope: &Rope,
-    ) -> Tensor<3> {
-        let [b, t, d] = q.dims();
-        let (h, dh) = (self.heads, d / self.heads);
-        let split = |y: Tensor<3>| y.reshape([b, t, h, dh]).swap_dims(1, 2); // (B, H, T, dh)
-        let q = rope.apply(split(q));
-        let k = rope.apply(split(k));
-        let v = split(v);
-        let y = match band.chunks {
-            None => self.attend(q, k, v, &band.allowed),
-            Some(chunks) => {
-                let n = chunks * CHUNK;
-                let q = match n - t {
-                    0 => q,
-                    pad => {
-                        let zeros = Tensor::zeros([b, h, pad, dh], &q.device());
-                        Tensor::cat(vec![q, zeros], 2)
-                    }
-                };
-                let q = q.reshape([b, h * chunks, CHUNK, dh]);
-                let (k, v) = (band.windows(k, chunks), band.windows(v, chunks));
-                let y = self.attend(q, k, v, &band.allowed);
-                y.reshape([b, h, n, dh]).narrow(2, 0, t)
-            }
-        };
-        y.swap_dims(1, 2).reshape([b, t, d])
-    }
-
-    /// Softmax attention of `q: [B, G, Q, dh]` over `k, v: [B, G, S, dh]`; `allowed` is
-    /// `[B, 1, G·Q / H, S]` (the heads `H` are the outer part of `G`).
-    fn attend(
-        &self,
-        q: Tensor<4>,
-        k: Tensor<4>,
-        v: Tensor<4>,
-        allowed: &Tensor<4, Bool>,
-    ) -> Tensor<4> {
-        let [b, g, nq, dh] = q.dims();
-        let s = k.dims()[2];
-        let scores = q.matmul(k.swap_dims(2, 3));
-        let rows = allowed.dims()[2];
-        let scores = scores.reshape([b, g * nq / rows, rows, s]);
-        let forbidden = allowed.clone().bool_not().expand(scores.dims());
-        let scores = (scores / (dh as f32).sqrt()).mask_fill(forbidden, -1.0e9);
-        let probs = softmax(scores, 3);
-        let probs = self.dropout.forward(probs).reshape([b, g, nq, s]);
-        probs.matmul(v)
     }
 }
 
@@ -286,7 +198,8 @@ impl ActionEncoder {
 
     /// The final tokens, `[R, D]`, as [`Rows`] lays them out.
     fn token_rows(&self, actions: &ActionBatch) -> (Tensor<2>, Rows) {
-        let (rows, device) = (Rows::new(actions), actions.device());
+        let device = actions.device();
+        let rows = Rows::new(&actions.lengths, actions.steps(), &device);
         let n = rows.lengths.len() * rows.steps;
         let real = || rows.packed.then(|| rows.padded_real(&device));
         let mut x = match (&actions.values, &self.proj, &self.embed) {

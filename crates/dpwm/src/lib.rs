@@ -3,9 +3,8 @@
 //! [`WorldModel`] trait and one self-describing weights file.
 //!
 //! The file tree follows the paper's Sec. 2.3: [`obs`] (`E`, `D`), [`action`] (`φ`),
-//! [`dynamics`] (`g`), [`dpwm`] (the composition), [`baselines`]; [`fused`] holds the CPU
-//! kernels those modules call (inference, and GELU and LayerNorm with their own backward for
-//! training). Above them, in dependency order: [`world_model`] (the trait), [`network`] (the
+//! [`dynamics`] (`g`), [`dpwm`] (the composition), [`baselines`]; [`fused`] is the ops layer
+//! those modules call (each op's plain tensor body beside its CPU kernel and backward). Above them, in dependency order: [`world_model`] (the trait), [`network`] (the
 //! enum of networks), [`weights`] (the file format), [`model`] (the API on raw data).
 
 // The README's Rust example is compiled and run as a doc test.
@@ -14,7 +13,6 @@
 pub struct ReadmeDoctests;
 
 pub mod action;
-pub mod band;
 pub mod baselines;
 pub mod blocks;
 pub mod config;
@@ -34,8 +32,6 @@ pub mod param_path;
 pub mod planner;
 pub mod reward;
 pub mod rng;
-pub mod rope;
-pub mod rows;
 pub mod skip;
 pub mod weights;
 pub mod world_model;

@@ -7,9 +7,9 @@ use burn::tensor::{Tensor, TensorData};
 use common::*;
 use dpwm::action::ActionEncoder;
 use dpwm::config::ActionEncoderConfig;
+use dpwm::fused::{self, Rope, Rows};
 use dpwm::init::reinit;
 use dpwm::rng::Rng;
-use dpwm::rope::Rope;
 use dpwm::{ActionBatch, ActionSpace};
 
 /// Dense (T ≤ 128) and banded (longer) lengths, changes at and around chunk edges, for the
@@ -67,11 +67,18 @@ fn token_sees_its_window(causal: bool, t: usize, j: usize) {
     }
 }
 
-fn scores(q: &Tensor<4>, k: &Tensor<4>, offset: usize) -> Vec<f32> {
-    let [_, _, t, d] = q.dims();
-    let rope = Rope::new(t, d, offset, 10_000.0, &q.device());
-    let (q, k) = (rope.apply(q.clone()), rope.apply(k.clone()));
-    q.matmul(k.swap_dims(2, 3))
+/// The dot products of queries and keys `[t, d]` (one head) put at positions `offset..offset + t`
+/// and rotated by `fused::rope`.
+fn scores(q: &Tensor<2>, k: &Tensor<2>, offset: usize) -> Vec<f32> {
+    let ([t, d], device) = (q.dims(), q.device());
+    let rows = Rows::new(&[offset + t], offset + t, &device);
+    let rope = Rope::new(&rows, d, 10_000.0, &device);
+    let rotated = |x: &Tensor<2>| {
+        let x = Tensor::cat(vec![Tensor::zeros([offset, d], &device), x.clone()], 0);
+        fused::rope(x, &rope).narrow(0, offset, t)
+    };
+    rotated(q)
+        .matmul(rotated(k).transpose())
         .into_data()
         .try_to_vec::<f32>()
         .unwrap()
@@ -81,7 +88,7 @@ fn scores(q: &Tensor<4>, k: &Tensor<4>, offset: usize) -> Vec<f32> {
 fn rope_scores_depend_only_on_relative_position() {
     let mut rng = Rng::new(9);
     let (t, d) = (12, 64);
-    let tensor = |v: Vec<f32>| Tensor::<4>::from_data(TensorData::new(v, [1, 1, t, d]), &device());
+    let tensor = |v: Vec<f32>| Tensor::<2>::from_data(TensorData::new(v, [t, d]), &device());
     let q = tensor(values(&mut rng, t * d));
     let k = tensor(values(&mut rng, t * d));
     let s0 = scores(&q, &k, 0);
@@ -93,7 +100,7 @@ fn rope_scores_depend_only_on_relative_position() {
     }
     // RoPE does act: the scores differ from the unrotated dot products.
     let plain = q
-        .matmul(k.swap_dims(2, 3))
+        .matmul(k.transpose())
         .into_data()
         .try_to_vec::<f32>()
         .unwrap();

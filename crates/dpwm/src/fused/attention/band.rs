@@ -16,7 +16,7 @@ const DENSE_MAX: usize = 128;
 /// steps, the last `back` of the block before and the first `ahead` of the block after, cut out
 /// with slices (no gather). Sequences up to `DENSE_MAX` steps, and reaches beyond `CHUNK`, take
 /// the dense path (one `T × T` score matrix).
-#[derive(Clone)]
+#[derive(Clone, Debug)]
 pub struct Band {
     /// `[B, 1, queries, keys]`: `queries = chunks · CHUNK` and `keys = back + CHUNK + ahead` on
     /// the banded path (key slot `s` of chunk `c` is step `c · CHUNK + s − back`), `T × T` on the

@@ -1,123 +1,67 @@
 //! `φ`'s local attention for training on burn-flex: [`attend`]'s one pass per head forward,
 //! dropout on the probabilities drawn inside it, and its own backward.
 //!
-//! burn's autodiff runs the tensor path (`action.rs`): with `K_max ≤ 128` a dense `T × T` score
+//! burn's autodiff runs the plain body (`mod.rs`): with `K_max ≤ 128` a dense `T × T` score
 //! matrix per head of which at most `back + 1 + ahead` entries are real, the rest filled with
 //! −1e9 (whose `exp` takes libm's slow underflow path), the mask, softmax, dropout and two
-//! batched products, each a node with its own passes backward. Here the forward keeps the
-//! rotated `q̃`, `k̃`, `v`, the probabilities `P` of each query's window and the dropout mask
-//! `M`, and the backward is one pass per head over the same query blocks: with `P' = P ⊙ M` and
-//! `g = dy`, `dv_j = Σ_i P'_ij g_i`, `dP_ij = M_ij (g_i · v_j)`,
-//! `dS_ij = P_ij (dP_ij − Σ_l P_il dP_il) / √dh`, `dq̃_i = Σ_j dS_ij k̃_j`, `dk̃_j = Σ_i dS_ij q̃_i`,
-//! then RoPE's transpose (the rotation with `sin` negated) takes `dq̃`, `dk̃` to `dq`, `dk`.
+//! batched products, each a node with its own passes backward. Here the forward keeps `q`, `k`,
+//! `v` (queries and keys as RoPE rotated them), the probabilities `P` of each query's window and
+//! the dropout mask `M`, and the backward is one pass per head over the same query blocks: with
+//! `P' = P ⊙ M` and `g = dy`, `dv_j = Σ_i P'_ij g_i`, `dP_ij = M_ij (g_i · v_j)`,
+//! `dS_ij = P_ij (dP_ij − Σ_l P_il dP_il) / √dh`, `dq_i = Σ_j dS_ij k_j`, `dk_j = Σ_i dS_ij q_i`.
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, backend_extension};
 use burn::tensor::Tensor;
 
-use super::attention::{Block, Blocks, Heads, Rows, Samples, attend, rotate, weigh};
-use super::kernel::{contiguous, on_cpu_training, tensor, values, wide};
-use super::mask::keep_mask;
-use crate::rope::rope_tables;
+use super::Window;
+use super::kernel::{Block, Blocks, Heads, Rows, Samples, attend, weigh};
+use crate::fused::kernel::{contiguous, tensor, values, wide};
+use crate::fused::mask::keep_mask;
 
 /// The training attention as a backend operation (flex, and autodiff with feature `autodiff`).
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
 pub trait AttentionOps: Backend {
-    /// [`super::local_attention`] over `window` with dropout `drop` on the probabilities:
-    /// `q, k, v: [R, D]`.
+    /// [`super::local_attention`]: `q, k, v: [R, D]`.
     fn windowed_attention(
         q: FloatTensor<Self>,
         k: FloatTensor<Self>,
         v: FloatTensor<Self>,
         window: Window,
-        drop: f64,
     ) -> FloatTensor<Self>;
 }
 
-/// `φ`'s local attention on burn-flex's packed rows ([`super::local_attention`]'s arguments):
-/// [`local_attention_train`] (its own backward, dropout `drop` on the probabilities) on an
-/// autodiff device, the inference kernel otherwise.
-#[allow(clippy::too_many_arguments)]
-pub fn windowed_attention(
+/// [`super::local_attention`] in one training pass on burn-flex (the caller checks the device).
+pub(super) fn local_attention_train(
     q: Tensor<2>,
     k: Tensor<2>,
     v: Tensor<2>,
-    samples: (&[usize], &[usize]),
-    heads: usize,
-    reach: (usize, usize),
-    theta: f32,
-    drop: f64,
+    window: &Window,
 ) -> Tensor<2> {
-    match on_cpu_training(&q.device()) {
-        true => local_attention_train(q, k, v, samples, heads, reach, theta, drop),
-        false => super::attention::local_attention(q, k, v, samples, heads, reach, theta),
-    }
-}
-
-/// The attention of one training pass of `φ` (the caller checks for a flex autodiff device).
-#[allow(clippy::too_many_arguments)]
-pub fn local_attention_train(
-    q: Tensor<2>,
-    k: Tensor<2>,
-    v: Tensor<2>,
-    (lengths, starts): (&[usize], &[usize]),
-    heads: usize,
-    (back, ahead): (usize, usize),
-    theta: f32,
-    drop: f64,
-) -> Tensor<2> {
-    let window = Window {
-        lengths: lengths.to_vec(),
-        starts: starts.to_vec(),
-        heads,
-        back,
-        ahead,
-        theta,
-    };
     Tensor::from_dispatch(<Dispatch as AttentionOps>::windowed_attention(
         q.into_dispatch(),
         k.into_dispatch(),
         v.into_dispatch(),
-        window,
-        drop,
+        window.clone(),
     ))
-}
-
-/// What the backward needs besides the tensors.
-#[derive(Clone, Debug)]
-pub struct Window {
-    pub lengths: Vec<usize>,
-    pub starts: Vec<usize>,
-    pub heads: usize,
-    pub back: usize,
-    pub ahead: usize,
-    pub theta: f32,
 }
 
 impl Window {
     /// The layout of `x: [R, D]`.
     fn layout(&self, x: &FlexTensor) -> Heads {
-        let [_, d] = x.layout().shape().dims::<2>();
-        let t = self.lengths.iter().copied().max().unwrap_or(0);
-        Heads::new(t, d, self.heads, (self.back, self.ahead))
-    }
-
-    fn samples(&self) -> Samples<'_> {
-        let (lengths, starts) = (&self.lengths[..], &self.starts[..]);
-        Samples { lengths, starts }
+        self.heads(x.layout().shape().dims::<2>()[1])
     }
 }
 
 /// The kernels behind the autodiff op.
 pub trait AttentionKernels: AttentionOps {
-    /// `y` and what the backward keeps: `[q̃, k̃, v, P, M]` (`M` empty without dropout).
+    /// `y` and what the backward keeps: `[q, k, v, P, M]` (`M` empty without dropout).
     fn attention_forward(
         q: FloatTensor<Self>,
         k: FloatTensor<Self>,
         v: FloatTensor<Self>,
         window: &Window,
-        drop: f64,
     ) -> (FloatTensor<Self>, [FloatTensor<Self>; 5]);
 
     /// `[dq, dk, dv]` from the kept tensors and the output's gradient.
@@ -134,9 +78,8 @@ impl AttentionOps for Flex {
         k: FlexTensor,
         v: FlexTensor,
         window: Window,
-        drop: f64,
     ) -> FlexTensor {
-        Flex::attention_forward(q, k, v, &window, drop).0
+        Flex::attention_forward(q, k, v, &window).0
     }
 }
 
@@ -146,14 +89,11 @@ impl AttentionKernels for Flex {
         k: FlexTensor,
         v: FlexTensor,
         window: &Window,
-        drop: f64,
     ) -> (FlexTensor, [FlexTensor; 5]) {
         let shape = q.layout().shape().clone();
         let (heads, samples) = (window.layout(&q), window.samples());
-        let b = window.lengths.len();
-        let owned = |x: FlexTensor| values(&contiguous(x)).to_vec();
-        let (mut q, mut k, v) = (owned(q), owned(k), contiguous(v));
-        let (cos, sin) = rope_tables(heads.t, heads.dh(), 0, window.theta);
+        let (drop, b) = (window.dropout, window.lengths.len());
+        let (q, k, v) = (contiguous(q), contiguous(k), contiguous(v));
         let n = b * heads.heads * heads.t * heads.slots();
         let mut probs = vec![0.0f32; n];
         let keep = if drop > 0.0 {
@@ -161,20 +101,25 @@ impl AttentionKernels for Flex {
         } else {
             Vec::new()
         };
-        let mut y = vec![0.0f32; q.len()];
+        let mut y = vec![0.0f32; shape.num_elements()];
         wide(
             #[inline(always)]
             || {
-                rotate(&mut q, &heads, samples, &cos, &sin);
-                rotate(&mut k, &heads, samples, &cos, &sin);
                 let mask = (!keep.is_empty()).then_some(&keep[..]);
                 let saved = Some((&mut probs[..], mask));
-                attend(&q, &k, values(&v), &mut y, samples, &heads, saved);
+                attend(
+                    values(&q),
+                    values(&k),
+                    values(&v),
+                    &mut y,
+                    samples,
+                    &heads,
+                    saved,
+                );
             },
         );
         let kept = keep.len();
-        let y = tensor(y, shape.clone());
-        let (q, k) = (tensor(q, shape.clone()), tensor(k, shape));
+        let y = tensor(y, shape);
         (y, [q, k, v, tensor(probs, [n]), tensor(keep, [kept])])
     }
 
@@ -187,7 +132,6 @@ impl AttentionKernels for Flex {
         let grad = contiguous(grad);
         let shape = q.layout().shape().clone();
         let (heads, samples) = (window.layout(&q), window.samples());
-        let (t, dh) = (heads.t, heads.dh());
         let (q, k, v, p, keep, g) = (
             values(&q),
             values(&k),
@@ -196,8 +140,6 @@ impl AttentionKernels for Flex {
             values(&keep),
             values(&grad),
         );
-        let (cos, sin) = rope_tables(t, dh, 0, window.theta);
-        let sin: Vec<f32> = sin.iter().map(|s| -s).collect();
         let zeros = || vec![0.0f32; q.len()];
         let (mut dq, mut dk, mut dv) = (zeros(), zeros(), zeros());
         wide(
@@ -205,17 +147,15 @@ impl AttentionKernels for Flex {
             || {
                 let grads = [&mut dq[..], &mut dk[..], &mut dv[..]];
                 attend_backward([q, k, v, p, keep], g, grads, samples, &heads);
-                rotate(&mut dq, &heads, samples, &cos, &sin);
-                rotate(&mut dk, &heads, samples, &cos, &sin);
             },
         );
         [dq, dk, dv].map(|x| tensor(x, shape.clone()))
     }
 }
 
-/// `[dq̃, dk̃, dv] += ` the gradients of [`attend`] from the kept `[q̃, k̃, v, P, M]` and `g = dy`
+/// `[dq, dk, dv] += ` the gradients of [`attend`] from the kept `[q, k, v, P, M]` and `g = dy`
 /// (the equations of the module's head), a block of queries at a time: `dP` as the block's
-/// scores of `g` against `v`, then `dv`, `dk̃` and `dq̃` as [`weigh`]'s sums.
+/// scores of `g` against `v`, then `dv`, `dk` and `dq` as [`weigh`]'s sums.
 #[inline(always)]
 fn attend_backward(
     [q, k, v, p, keep]: [&[f32]; 5],
@@ -269,8 +209,8 @@ mod autodiff {
     use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
     use burn::backend::tensor::FloatTensor;
 
-    use super::super::backward::{Grads, record};
     use super::{AttentionKernels, AttentionOps, Window};
+    use crate::fused::backward::{Grads, record};
 
     impl<B: AttentionKernels, C: CheckpointStrategy> AttentionOps for Autodiff<B, C> {
         fn windowed_attention(
@@ -278,12 +218,11 @@ mod autodiff {
             k: FloatTensor<Self>,
             v: FloatTensor<Self>,
             window: Window,
-            drop: f64,
         ) -> FloatTensor<Self> {
             let ((q, q_node), (k, k_node), (v, v_node)) =
                 (q.into_parts(), k.into_parts(), v.into_parts());
-            let (y, saved) = B::attention_forward(q, k, v, &window, drop);
-            // Keeps `[q̃, k̃, v, P, M]`; gives `q`, `k` and `v` their gradients.
+            let (y, saved) = B::attention_forward(q, k, v, &window);
+            // Keeps `[q, k, v, P, M]`; gives `q`, `k` and `v` their gradients.
             let grads: Grads<B, _, _, 3> = |window: Window, saved, grad, _| {
                 B::attention_backward(saved, grad, &window).map(Some)
             };

@@ -1,55 +1,40 @@
-//! `φ`'s local attention at inference (Sec. 2.3; the window, RoPE and masking of `action.rs`) in
-//! one pass per head, on the projections as they come out of `Linear`.
+//! `φ`'s local attention at inference (Sec. 2.3; the window of `action.rs`) in one pass per
+//! head, on the rotated projections as they come out of RoPE.
 //!
-//! The tensor path splits the heads out (`[B, T, D]` → `[B, H, T, dh]`, a copy), rotates queries
-//! and keys in six element-wise passes, cuts each query chunk's keys out of the sequence (more
-//! copies), scores them in a batch of small products and copies the heads back. Here RoPE rotates
-//! `q` and `k` in their buffers, each block of 16 queries is scored against the keys of its
+//! The plain body splits the heads out (`[B, T, D]` → `[B, H, T, dh]`, a copy), cuts each query
+//! chunk's keys out of the sequence (more copies), scores them in a batch of small products and
+//! copies the heads back. Here each block of 16 queries is scored against the keys of its
 //! windows only (the queries as vector lanes), and the block's softmax weighs the values in sums
-//! held in registers ([`weigh`]) into the `[B, T, D]` output.
+//! held in registers ([`weigh`]) into the `[R, D]` output.
 
 use burn::tensor::{Tensor, TensorData};
 
-use super::kernel::{exp, wide};
-use crate::rope::rope_tables;
+use super::Window;
+use crate::fused::kernel::{exp, wide};
 
 /// Queries scored together: the vector lanes of [`score`] (one AVX-512 register, 4 simd128 ones).
 const BLOCK: usize = 16;
 /// Keys scored together in [`score`]: independent sums, so the adds do not wait on each other.
 const KEYS: usize = 4;
 
-/// Softmax attention of query `i` over the keys `j` with `i − back ≤ j ≤ i + ahead` and
-/// `j < lengths[b]`, queries and keys rotated by RoPE with base `theta` (the tables of
-/// [`rope_tables`]), scores divided by `√dh`. `q, k, v: [R, D]` rows, with the `heads` side by
-/// side in `D`; sample `b`'s steps are rows `starts[b]..starts[b] + lengths[b]` → `[R, D]`.
-/// Other rows (padding), which no real token sees and the pooling drops, come out 0.
-/// Takes the values out of the tensors: for burn-flex inference (the caller checks).
-pub fn local_attention(
+/// [`super::local_attention`] on burn-flex inference: takes the values out of the tensors; rows
+/// no real token sees (padding) come out 0.
+pub(super) fn local_attention(
     q: Tensor<2>,
     k: Tensor<2>,
     v: Tensor<2>,
-    (lengths, starts): (&[usize], &[usize]),
-    heads: usize,
-    (back, ahead): (usize, usize),
-    theta: f32,
+    window: &Window,
 ) -> Tensor<2> {
     let device = q.device();
     let [rows, d] = q.dims();
-    let t = lengths.iter().copied().max().unwrap_or(0);
-    let heads = Heads::new(t, d, heads, (back, ahead));
+    let heads = window.heads(d);
     let host =
         |x: Tensor<2>| -> Vec<f32> { x.into_data().try_into_vec().expect("float tensors are f32") };
-    let (mut q, mut k, v) = (host(q), host(k), host(v));
-    let (cos, sin) = rope_tables(t, heads.dh(), 0, theta);
+    let (q, k, v) = (host(q), host(k), host(v));
     let mut y = vec![0.0f32; rows * d];
-    let samples = Samples { lengths, starts };
     wide(
         #[inline(always)]
-        || {
-            rotate(&mut q, &heads, samples, &cos, &sin);
-            rotate(&mut k, &heads, samples, &cos, &sin);
-            attend(&q, &k, &v, &mut y, samples, &heads, None);
-        },
+        || attend(&q, &k, &v, &mut y, window.samples(), &heads, None),
     );
     Tensor::from_data(TensorData::new(y, [rows, d]), &device)
 }
@@ -126,7 +111,7 @@ impl Heads {
 
 /// Scores every query of one head against the keys of its window, a block of [`BLOCK`] queries
 /// at a time: the queries as vector lanes, so no horizontal sums, and every target adds in the
-/// same order (dim by dim): the same bits. The forward scores `q̃·k̃`, the backward `dy·v`.
+/// same order (dim by dim): the same bits. The forward scores `q·k`, the backward `dy·v`.
 pub(super) struct Blocks {
     /// One head's queries, dims major (dim `l` of query `i` at `l · stride + i`).
     xt: Vec<f32>,
@@ -222,7 +207,7 @@ impl Blocks {
     }
 }
 
-/// `y += softmax(q·kᵀ/√dh) v` over each query's window, `q` and `k` already rotated. With
+/// `y += softmax(q·kᵀ/√dh) v` over each query's window. With
 /// `saved`, also the probabilities into `[B, H, T, slots]` ([`Heads::row`]) and, where a keep
 /// mask of that shape is given (dropout: 0 or `1 / (1 − p)`), `y` weighs each value by
 /// probability × mask.
@@ -272,28 +257,6 @@ pub(super) fn attend(
                 }
                 let (queries, keys) = (&mut y[at(block.first)..], &v[at(block.lo)..]);
                 weigh(queries, keys, &weights, Rows::Queries, block, heads);
-            }
-        }
-    }
-}
-
-/// RoPE in place on every head of the samples' rows of `x` (rotate-half: dim `i < dh / 2` pairs
-/// with `i + dh / 2`; step `i` of a sample at position `i`), as `Rope::apply` does on
-/// `[B, H, T, dh]`; with `sin` negated, its inverse (and transpose: the backward of the rotation).
-#[inline(always)]
-pub(super) fn rotate(x: &mut [f32], heads: &Heads, samples: Samples, cos: &[f32], sin: &[f32]) {
-    let (d, dh) = (heads.d, heads.dh());
-    let half = dh / 2;
-    for (_, start, len) in samples.each() {
-        for (i, tokens) in x[start * d..][..len * d].chunks_exact_mut(d).enumerate() {
-            let (c, s) = (&cos[i * dh..][..dh], &sin[i * dh..][..dh]);
-            for head in tokens.chunks_exact_mut(dh) {
-                let (x1, x2) = head.split_at_mut(half);
-                for i in 0..half {
-                    let (a, b) = (x1[i], x2[i]);
-                    x1[i] = a * c[i] - b * s[i];
-                    x2[i] = b * c[half + i] + a * s[half + i];
-                }
             }
         }
     }

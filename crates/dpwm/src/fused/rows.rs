@@ -4,8 +4,8 @@
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
-use crate::fused;
-use crate::input::ActionBatch;
+use super::kernel::{on_cpu_inference, on_cpu_training};
+use super::linear::matmul;
 
 /// Where a batch's steps lie among the rows of `φ`'s tokens: on burn-flex the real steps of each
 /// sample one after another (`packed`: every row-wise op — the projections, LayerNorm, the FFN —
@@ -18,10 +18,10 @@ pub struct Rows {
 }
 
 impl Rows {
-    pub fn new(actions: &ActionBatch) -> Self {
-        let device = actions.device();
-        let packed = fused::on_cpu_inference(&device) || fused::on_cpu_training(&device);
-        let (lengths, steps) = (actions.lengths.clone(), actions.steps());
+    /// For samples of `lengths` steps, padded to `steps`, on `device`.
+    pub fn new(lengths: &[usize], steps: usize, device: &Device) -> Self {
+        let packed = on_cpu_inference(device) || on_cpu_training(device);
+        let lengths = lengths.to_vec();
         let starts = match packed {
             true => (lengths.iter())
                 .scan(0, |row, &len| Some(std::mem::replace(row, *row + len)))
@@ -78,7 +78,7 @@ impl Rows {
 /// every sample holds `L = R / B` rows of its own (equal lengths, or the padded layout), one
 /// `[P, L]·[L, D]` product per sample; otherwise one product with a `[B · P, R]` matrix of the
 /// weights. Both add each output's terms in order of its rows (the other samples' zeros aside).
-pub(crate) fn pool(
+pub fn pool(
     tokens: Tensor<2>,
     rows: &Rows,
     horizons: &[usize],
@@ -101,9 +101,9 @@ pub(crate) fn pool(
         true => {
             let d = tokens.dims()[1];
             let m = Tensor::<3>::from_data(TensorData::new(m, [b, p, l]), &device);
-            fused::matmul(m, tokens.reshape([b, l, d])).reshape([b * p, d])
+            matmul(m, tokens.reshape([b, l, d])).reshape([b * p, d])
         }
-        false => fused::matmul(
+        false => matmul(
             Tensor::from_data(TensorData::new(m, [b * p, r]), &device),
             tokens,
         ),
