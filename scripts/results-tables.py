@@ -179,31 +179,39 @@ def ablation_second():
     return rows(["variant (each adds to the line above, from the first recipe)", *tasks], ["---"] * 3, body)
 
 
-SEED_MODELS = {"dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step", "adm3": "ADM_{K=3}"}
+SEED_MODELS = {"dpwm_5min": "DPWM (paper)", "dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step",
+               "adm3": "ADM_{K=3}", "adm100": "ADM_{K=100}"}
 
 
 def seeds():
     """Three training seeds per model: mean ± sd of the raw MSE on the held-out episodes, and the
-    model that wins beyond both spreads (its mean + sd below the runner-up's mean − sd)."""
+    model that wins beyond the seeds' spread: the lowest mean, with every seed below every seed of
+    every other model (a seed whose rollout diverges cannot hide behind a huge sd), among the
+    models whose three seeds have all finished ("–": not yet)."""
     body = []
     for task, data, name in DATASETS:
         found = {m: sorted((DMC / "seeds" / task / data).glob(f"{m}-seed[0-9].json")) for m in SEED_MODELS}
-        if not all(len(f) == 3 for f in found.values()):
+        found = {m: f for m, f in found.items() if len(f) == 3}
+        if len(found) < 2:
             continue
         rs = {m: [json.loads(p.read_text()) for p in f] for m, f in found.items()}
         for k in [16, 100, 200]:
-            stats = {}
-            for m, runs in rs.items():
-                v = [mse(r, k) for r in runs]
-                stats[m] = (math.inf, 0.0) if None in v else (statistics.mean(v), statistics.stdev(v))
-            order = sorted(stats, key=lambda m: stats[m][0])
-            (m1, (a, sa)), (m2, (b, sb)) = (order[0], stats[order[0]]), (order[1], stats[order[1]])
-            win = SEED_MODELS[m1] if a + sa < b - sb else f"none ({SEED_MODELS[m1]} ahead within the spread)"
-            cells = [f"{fmt(mu)} ± {sd:.2g}" if mu != math.inf else "N/A" for mu, sd in stats.values()]
-            body.append([name, str(k), *cells, win])
+            v = {m: [math.inf if x is None else x for x in (mse(r, k) for r in runs)] for m, runs in rs.items()}
+            mean = {m: statistics.mean(x) for m, x in v.items()}
+            best = min(mean, key=mean.get)
+            beyond = max(v[best]) < min(min(x) for m, x in v.items() if m != best)
+            win = SEED_MODELS[best] if beyond else f"none ({SEED_MODELS[best]} ahead within the spread)"
+            def cell(m):
+                if m not in v:
+                    return "–"
+                if math.inf in v[m]:
+                    return "N/A"
+                return f"{fmt(mean[m])} ± {statistics.stdev(v[m]):.2g}"
+            body.append([name, str(k), *(cell(m) for m in SEED_MODELS), win])
     if not body:
-        return "(no dataset has all three seeds of every model yet)"
-    return rows(["dataset", "K", *SEED_MODELS.values(), "wins beyond the seed spread"], ["---", "---:", "---:", "---:", "---:", "---"], body)
+        return "(no dataset has all three seeds of two models yet)"
+    align = ["---", "---:", *["---:"] * len(SEED_MODELS), "---"]
+    return rows(["dataset", "K", *SEED_MODELS.values(), "wins beyond the seed spread"], align, body)
 
 
 def planning():

@@ -61,7 +61,7 @@ pub fn train_step(
         .par_iter()
         .enumerate()
         .map(|(i, parts)| {
-            dpwm::dropout::with_seed(seed.wrapping_add(i as u64), || {
+            dpwm::dropout::training(seed.wrapping_add(i as u64), || {
                 let fork = net.clone().fork(&device);
                 let loss = parts
                     .iter()

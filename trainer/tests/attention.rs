@@ -6,7 +6,7 @@
 use burn::tensor::{Device, Tensor, TensorData};
 use dpwm::action::ActionEncoder;
 use dpwm::config::ActionEncoderConfig;
-use dpwm::dropout::with_seed;
+use dpwm::dropout::training;
 use dpwm::fused::{self, Rope, Rows, Window};
 use dpwm::init::reinit;
 use dpwm::rng::Rng;
@@ -166,7 +166,7 @@ fn attention_dropout_gradient_matches_finite_differences() {
         let window = Window::new(&rows, heads, reach, drop, &device);
         let rope = Rope::new(&rows, 32 / heads, theta, &device);
         let (q, k) = (fused::rope(q, &rope), fused::rope(k, &rope));
-        with_seed(7, || fused::local_attention(q, k, v, &window)).reshape(shape)
+        training(7, || fused::local_attention(q, k, v, &window)).reshape(shape)
     };
     let total = |y: Tensor<3>| (y * w.clone()).sum().into_scalar::<f32>() as f64;
     let [q, k, v] = qkv.clone().map(|x| x.require_grad());

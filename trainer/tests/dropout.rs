@@ -1,5 +1,5 @@
 //! Dropout (`dpwm::dropout`, active in training): PyTorch's semantics on an autodiff device,
-//! the identity elsewhere, from a per-thread stream scoped by `dropout::with_seed`.
+//! the identity elsewhere, from a per-thread stream scoped by `dropout::training`.
 
 use burn::tensor::{Device, Tensor};
 use dpwm::dropout::{self, Dropout};
@@ -15,7 +15,7 @@ fn mask(device: &Device, n: usize) -> Vec<f32> {
 }
 
 fn dropped(device: &Device, seed: u64) -> Vec<f32> {
-    dropout::with_seed(seed, || mask(device, N))
+    dropout::training(seed, || mask(device, N))
 }
 
 #[test]
@@ -33,18 +33,30 @@ fn drops_p_of_the_elements_and_scales_the_rest() {
 fn the_gradient_is_the_mask() {
     let device = Device::flex().autodiff();
     let x = Tensor::<1>::ones([N], &device).require_grad();
-    let y = dropout::with_seed(5, || Dropout::new(0.1).forward(x.clone()));
+    let y = dropout::training(5, || Dropout::new(0.1).forward(x.clone()));
     let grads = y.clone().sum().backward();
     let grad = x.grad(&grads).expect("x takes part in the graph");
     assert_eq!(values(Tensor::from_inner(grad)), values(y));
 }
 
 #[test]
-fn identity_at_inference_and_at_zero_probability() {
-    let x = Tensor::<1>::ones([1000], &Device::flex());
-    assert_eq!(values(Dropout::new(0.5).forward(x.clone())), values(x));
+fn identity_outside_a_training_pass_and_at_zero_probability() {
+    // Outside a training pass the identity on every device, an autodiff one included.
+    for device in [Device::flex(), Device::flex().autodiff()] {
+        let x = Tensor::<1>::ones([1000], &device);
+        assert_eq!(values(Dropout::new(0.5).forward(x.clone())), values(x));
+    }
     let x = Tensor::<1>::ones([1000], &Device::flex().autodiff());
-    assert_eq!(values(Dropout::new(0.0).forward(x.clone())), values(x));
+    let y = dropout::training(1, || Dropout::new(0.0).forward(x.clone()));
+    assert_eq!(values(y), values(x));
+}
+
+#[test]
+fn the_training_pass_not_the_device_turns_it_on() {
+    // The same mask in a training pass without autodiff as with it.
+    let y = dropped(&Device::flex(), 3);
+    assert!(y.contains(&0.0), "no value dropped");
+    assert_eq!(y, dropped(&Device::flex().autodiff(), 3));
 }
 
 #[test]
@@ -69,10 +81,10 @@ fn each_thread_has_its_own_stream() {
 #[test]
 fn a_nested_stream_gives_the_outer_one_back_where_it_was() {
     let device = Device::flex().autodiff();
-    let plain = dropout::with_seed(9, || [mask(&device, 1000), mask(&device, 1000)]);
-    let interrupted = dropout::with_seed(9, || {
+    let plain = dropout::training(9, || [mask(&device, 1000), mask(&device, 1000)]);
+    let interrupted = dropout::training(9, || {
         let first = mask(&device, 1000);
-        let inner = dropout::with_seed(10, || mask(&device, 1000));
+        let inner = dropout::training(10, || mask(&device, 1000));
         assert_ne!(inner, first, "the inner scope draws from its own seed");
         [first, mask(&device, 1000)]
     });

@@ -4,7 +4,7 @@
 //! seed, and the stream left where the separate ops leave it.
 
 use burn::tensor::{Device, Tensor, TensorData};
-use dpwm::dropout::{Dropout, with_seed};
+use dpwm::dropout::{Dropout, training};
 use dpwm::fused;
 use dpwm::rng::Rng;
 
@@ -27,7 +27,7 @@ fn values(x: Tensor<3>) -> Vec<f32> {
 fn run(f: Op, x: &Tensor<3>, h: &Tensor<3>) -> [Vec<f32>; 3] {
     let (x, h) = (x.clone().require_grad(), h.clone().require_grad());
     let w = draw(x.dims(), 9, &x.device());
-    let y = with_seed(5, || Dropout::new(0.3).forward(f(x.clone(), h.clone())));
+    let y = training(5, || Dropout::new(0.3).forward(f(x.clone(), h.clone())));
     let grads = (y.clone() * w).sum().backward();
     let grad = |t: &Tensor<3>| {
         t.grad(&grads)

@@ -12,7 +12,7 @@
 //! - **RoPE** in the "rotate-half" form (GPT-NeoX / Hugging Face LLaMA): dims `[0, d/2)` pair with
 //!   `[d/2, d)`, frequencies `θ^(−2i/d)` with `θ = 10000`, on queries and keys of every head.
 //! - **Dropout** 0.1 on attention probabilities, the FFN hidden layer and both residual branches
-//!   (as PyTorch's `TransformerEncoderLayer`); only active on an autodiff (training) device.
+//!   (as PyTorch's `TransformerEncoderLayer`); only active in a training pass (`dropout::training`).
 //!
 //! Beyond the paper (off by default): the mean pool tells `K` apart only through the window's
 //! boundary tokens, so `horizon_code > 0` appends a fixed code of `ln K` to `z_a`

@@ -1,13 +1,14 @@
 //! Dropout with PyTorch's semantics: during training each element is zeroed with probability
 //! `p` and the rest are scaled by `1 / (1 − p)`; at inference it is the identity.
 //!
-//! Same contract as `burn::nn::Dropout` (active only on an autodiff device), but the mask comes
-//! from the dropout stream of `fused::mask` (SplitMix64, per thread, scoped by [`with_seed`]).
+//! Active only in a training pass, which the caller names explicitly ([`training`], not read from
+//! the device as `burn::nn::Dropout` does); the mask comes from that pass's dropout stream
+//! (SplitMix64, per thread: `fused::mask`).
 
 use burn::module::Module;
 use burn::tensor::Tensor;
 
-pub use crate::fused::with_seed;
+pub use crate::fused::training;
 
 #[derive(Module, Debug)]
 pub struct Dropout {

@@ -17,7 +17,7 @@ use burn::tensor::Tensor;
 
 use super::gelu::{cdf, gelu, slope_at};
 use super::kernel::{contiguous, on_cpu_training, tensor, values, wide};
-use super::mask::{dropout, factors, reserve};
+use super::mask::{active, dropout, factors, reserve};
 use crate::rng::Rng;
 
 /// Values whose factors are drawn at once (even: a chunk starts on a draw).
@@ -41,6 +41,7 @@ pub trait DroppedOps: Backend {
 /// `dropout(GELU(x))`: one op on burn-flex training (also without dropout: GELU's own backward),
 /// the two ops elsewhere.
 pub fn gelu_dropout<const D: usize>(x: Tensor<D>, prob: f64) -> Tensor<D> {
+    let prob = active(prob);
     if !on_cpu_training(&x.device()) {
         return dropout(gelu(x), prob);
     }
@@ -57,6 +58,7 @@ pub fn gelu_dropout<const D: usize>(x: Tensor<D>, prob: f64) -> Tensor<D> {
 
 /// `x + dropout(h)`: one op on burn-flex training, the two ops elsewhere.
 pub fn add_dropout<const D: usize>(x: Tensor<D>, h: Tensor<D>, prob: f64) -> Tensor<D> {
+    let prob = active(prob);
     if prob == 0.0 || !on_cpu_training(&x.device()) {
         return x + dropout(h, prob);
     }

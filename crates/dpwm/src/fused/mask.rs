@@ -1,8 +1,9 @@
 //! The dropout stream: masks with PyTorch's semantics (each value zeroed with probability `p`, the
 //! rest scaled by `1 / (1 − p)`), drawn from SplitMix64 in one pass instead of one ChaCha float
-//! draw per element, a measurable share of a training step (docs/benchmarks.md). The stream is per
-//! thread and scoped by [`with_seed`], so a run is repeatable and two runs (or tests, or a batch's
-//! shards) on two threads never share draws — burn's device RNG is one global stream.
+//! draw per element, a measurable share of a training step (docs/benchmarks.md). Dropout is on only
+//! in a training pass, which the caller says explicitly ([`training`]); the pass's stream is per
+//! thread, so a run is repeatable and two runs (or tests, or a batch's shards) on two threads never
+//! share draws — burn's device RNG is one global stream.
 
 use std::cell::RefCell;
 
@@ -12,25 +13,35 @@ use super::kernel::wide;
 use crate::rng::Rng;
 
 thread_local! {
-    static STREAM: RefCell<Rng> = RefCell::new(Rng::new(0));
+    /// The dropout stream of the training pass this thread runs (`None`: not in one).
+    static STREAM: RefCell<Option<Rng>> = const { RefCell::new(None) };
 }
 
-/// Runs `f` with this thread's dropout stream started from `seed`, then gives back the stream
-/// it replaced, exactly where it was. The trainer runs each shard of a step in one; nesting is
-/// safe, so a rayon worker that picks up another shard while it waits inside a parallel kernel
-/// (work stealing) resumes its own stream unchanged.
-pub fn with_seed<R>(seed: u64, f: impl FnOnce() -> R) -> R {
-    let outer = STREAM.with(|s| s.replace(Rng::new(seed)));
+/// Runs `f` as a training pass: dropout on, its masks drawn from a stream started at `seed`; then
+/// gives back what it replaced, exactly where it was. The trainer runs each shard of a step in
+/// one; nesting is safe, so a rayon worker that picks up another shard while it waits inside a
+/// parallel kernel (work stealing) resumes its own stream unchanged. Outside one, dropout is the
+/// identity on every device.
+pub fn training<R>(seed: u64, f: impl FnOnce() -> R) -> R {
+    let outer = STREAM.with(|s| s.replace(Some(Rng::new(seed))));
     let out = f();
     STREAM.with(|s| *s.borrow_mut() = outer);
     out
 }
 
-/// `x ⊙ m` on an autodiff device (training), `m` a mask of this thread's stream; `x` itself at
-/// inference or with `prob = 0` (the plain tensor path of the dropout ops).
+/// `prob` in a training pass, 0 outside one: the dropout an op applies.
+pub(super) fn active(prob: f64) -> f64 {
+    match STREAM.with(|s| s.borrow().is_some()) {
+        true => prob,
+        false => 0.0,
+    }
+}
+
+/// `x ⊙ m` in a training pass, `m` a mask of its stream; `x` itself outside one or with
+/// `prob = 0` (the plain body of the dropout ops).
 pub fn dropout<const D: usize>(x: Tensor<D>, prob: f64) -> Tensor<D> {
-    let device = x.device();
-    if prob == 0.0 || !device.is_autodiff() {
+    let (device, prob) = (x.device(), active(prob));
+    if prob == 0.0 {
         return x;
     }
     let shape = x.shape();
@@ -43,6 +54,7 @@ pub fn dropout<const D: usize>(x: Tensor<D>, prob: f64) -> Tensor<D> {
 pub(super) fn reserve(n: usize) -> Rng {
     STREAM.with(|s| {
         let mut stream = s.borrow_mut();
+        let stream = stream.as_mut().expect("masks are drawn in a training pass");
         let start = stream.clone();
         stream.skip(n.div_ceil(2));
         start

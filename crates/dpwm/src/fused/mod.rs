@@ -47,6 +47,6 @@ pub use group_norm::{GroupNormKernels, GroupNormOps, group_norm_silu};
 pub use kernel::{Numerics, with_numerics};
 pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
 pub use linear::{LinearOps, linear, matmul};
-pub use mask::{dropout, with_seed};
+pub use mask::{dropout, training};
 pub use rope::{Rope, RopeOps, Rotation, rope, rope_plain, rope_tables};
 pub use rows::{Rows, pool};

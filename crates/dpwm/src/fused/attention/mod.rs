@@ -18,7 +18,7 @@ use kernel::{Heads, Samples};
 pub use train::{AttentionKernels, AttentionOps};
 
 use super::kernel::on_cpu_training;
-use super::mask::dropout;
+use super::mask::{active, dropout};
 use super::rows::Rows;
 
 /// The attention pattern of one pass of `φ`, shared by every layer: where each sample's steps lie
@@ -75,7 +75,8 @@ impl Window {
 /// Softmax attention of each query row of `q: [R, D]` over the keys of its window in `k`, `v`,
 /// scores divided by `√dh`, dropout on the probabilities: `[R, D]` (padding rows: unspecified).
 pub fn local_attention(q: Tensor<2>, k: Tensor<2>, v: Tensor<2>, window: &Window) -> Tensor<2> {
-    match (&window.plain, on_cpu_training(&q.device())) {
+    let dropped = active(window.dropout) > 0.0;
+    match (&window.plain, on_cpu_training(&q.device()) || dropped) {
         (Some((steps, band)), _) => {
             let [rows, d] = q.dims();
             let padded = |x: Tensor<2>| x.reshape([rows / steps, *steps, d]);

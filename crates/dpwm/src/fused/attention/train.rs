@@ -18,7 +18,7 @@ use burn::tensor::Tensor;
 use super::Window;
 use super::kernel::{Block, Blocks, Heads, Rows, Samples, attend, weigh};
 use crate::fused::kernel::{contiguous, tensor, values, wide};
-use crate::fused::mask::keep_mask;
+use crate::fused::mask::{active, keep_mask};
 
 /// The training attention as a backend operation (flex, and autodiff with feature `autodiff`).
 #[backend_extension(Flex, Autodiff: cfg(feature = "autodiff"))]
@@ -32,7 +32,8 @@ pub trait AttentionOps: Backend {
     ) -> FloatTensor<Self>;
 }
 
-/// [`super::local_attention`] in one training pass on burn-flex (the caller checks the device).
+/// [`super::local_attention`] with its own backward on burn-flex (the caller checks the device),
+/// also where a training pass drops probabilities without autodiff.
 pub(super) fn local_attention_train(
     q: Tensor<2>,
     k: Tensor<2>,
@@ -92,7 +93,7 @@ impl AttentionKernels for Flex {
     ) -> (FlexTensor, [FlexTensor; 5]) {
         let shape = q.layout().shape().clone();
         let (heads, samples) = (window.layout(&q), window.samples());
-        let (drop, b) = (window.dropout, window.lengths.len());
+        let (drop, b) = (active(window.dropout), window.lengths.len());
         let (q, k, v) = (contiguous(q), contiguous(k), contiguous(v));
         let n = b * heads.heads * heads.t * heads.slots();
         let mut probs = vec![0.0f32; n];
