@@ -51,17 +51,6 @@ pub struct Rotation {
     sin: Arc<[f32]>,
 }
 
-impl Rotation {
-    /// The inverse rotation, which is also the transpose: `sin` negated.
-    fn inverse(&self) -> Self {
-        let sin = self.sin.iter().map(|s| -s).collect();
-        Self {
-            sin,
-            ..self.clone()
-        }
-    }
-}
-
 impl Rope {
     /// For the rows `rows` lays out, heads of `dh` dims, frequency base `theta`.
     pub fn new(rows: &Rows, dh: usize, theta: f32, device: &Device) -> Self {
@@ -171,6 +160,17 @@ mod autodiff {
 
     use super::super::backward::{Grads, record};
     use super::{RopeOps, Rotation};
+
+    impl Rotation {
+        /// The inverse rotation, which is also the transpose: `sin` negated.
+        fn inverse(&self) -> Self {
+            let sin = self.sin.iter().map(|s| -s).collect();
+            Self {
+                sin,
+                ..self.clone()
+            }
+        }
+    }
 
     impl<B: RopeOps, C: CheckpointStrategy> RopeOps for Autodiff<B, C> {
         fn rotary(x: FloatTensor<Self>, rotation: Rotation) -> FloatTensor<Self> {

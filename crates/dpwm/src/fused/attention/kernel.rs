@@ -9,7 +9,7 @@
 
 use burn::tensor::{Tensor, TensorData};
 
-use super::Window;
+use super::window::{Heads, Samples, Window};
 use crate::fused::kernel::{exp, wide};
 
 /// Queries scored together: the vector lanes of [`score`] (one AVX-512 register, 4 simd128 ones).
@@ -37,76 +37,6 @@ pub(super) fn local_attention(
         || attend(&q, &k, &v, &mut y, window.samples(), &heads, None),
     );
     Tensor::from_data(TensorData::new(y, [rows, d]), &device)
-}
-
-/// Where each sample's steps lie among the rows: `starts[b]..starts[b] + lengths[b]`.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Samples<'a> {
-    pub lengths: &'a [usize],
-    pub starts: &'a [usize],
-}
-
-impl Samples<'_> {
-    /// `(b, first row, length)` of every sample.
-    pub fn each(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
-        let pairs = self.starts.iter().zip(self.lengths);
-        pairs.enumerate().map(|(b, (&s, &l))| (b, s, l))
-    }
-}
-
-/// How a row of `D` holds `heads` heads side by side, the longest sample `t`, and the window each
-/// query sees.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Heads {
-    pub t: usize,
-    pub d: usize,
-    pub heads: usize,
-    pub back: usize,
-    pub ahead: usize,
-    /// `d / heads`, kept (a division in the inner loops otherwise).
-    dh: usize,
-}
-
-impl Heads {
-    pub fn new(t: usize, d: usize, heads: usize, (back, ahead): (usize, usize)) -> Self {
-        let dh = d / heads;
-        Self {
-            t,
-            d,
-            heads,
-            back,
-            ahead,
-            dh,
-        }
-    }
-
-    #[inline(always)]
-    pub fn dh(&self) -> usize {
-        self.dh
-    }
-
-    /// Key slots per query: `back + 1 + ahead`.
-    pub fn slots(&self) -> usize {
-        self.back + 1 + self.ahead
-    }
-
-    /// Where head `h` of step `i` of the sample whose steps start at row `start` begins.
-    #[inline(always)]
-    pub fn at(&self, start: usize, i: usize, h: usize) -> usize {
-        (start + i) * self.d + h * self.dh()
-    }
-
-    /// Where query `i`'s slots start in `[B, H, T, slots]` (slot `r` holds key `i + r − back`).
-    #[inline(always)]
-    pub fn row(&self, batch: usize, h: usize, i: usize) -> usize {
-        ((batch * self.heads + h) * self.t + i) * self.slots()
-    }
-
-    /// The keys query `i` of a sequence of `len` real steps sees.
-    #[inline(always)]
-    pub fn keys(&self, i: usize, len: usize) -> std::ops::RangeInclusive<usize> {
-        i.saturating_sub(self.back)..=(i + self.ahead).min(len - 1)
-    }
 }
 
 /// Scores every query of one head against the keys of its window, a block of [`BLOCK`] queries

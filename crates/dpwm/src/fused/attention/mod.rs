@@ -8,69 +8,18 @@
 mod band;
 mod kernel;
 mod train;
+mod window;
 
 use burn::tensor::activation::softmax;
-use burn::tensor::{Bool, Device, Tensor};
+use burn::tensor::{Bool, Tensor};
 
 pub use band::Band;
 use band::CHUNK;
-use kernel::{Heads, Samples};
 pub use train::{AttentionKernels, AttentionOps};
+pub use window::Window;
 
 use super::kernel::on_cpu_training;
 use super::mask::{active, dropout};
-use super::rows::Rows;
-
-/// The attention pattern of one pass of `φ`, shared by every layer: where each sample's steps lie
-/// among the rows, the heads side by side in a row, the keys each query sees before (`back`) and
-/// after (`ahead`) itself among its sample's steps, and the dropout on the probabilities.
-#[derive(Clone, Debug)]
-pub struct Window {
-    pub lengths: Vec<usize>,
-    pub starts: Vec<usize>,
-    pub heads: usize,
-    pub back: usize,
-    pub ahead: usize,
-    pub dropout: f64,
-    /// The plain body's padded length and band of keys (padded rows only).
-    plain: Option<(usize, Band)>,
-}
-
-impl Window {
-    /// For the rows `rows` lays out.
-    pub fn new(
-        rows: &Rows,
-        heads: usize,
-        (back, ahead): (usize, usize),
-        dropout: f64,
-        device: &Device,
-    ) -> Self {
-        let plain = (!rows.packed).then(|| {
-            let band = Band::new(&rows.lengths, rows.steps, (back, ahead), device);
-            (rows.steps, band)
-        });
-        Self {
-            lengths: rows.lengths.clone(),
-            starts: rows.starts.clone(),
-            heads,
-            back,
-            ahead,
-            dropout,
-            plain,
-        }
-    }
-
-    /// The kernels' view of rows of `d` values.
-    fn heads(&self, d: usize) -> Heads {
-        let t = self.lengths.iter().copied().max().unwrap_or(0);
-        Heads::new(t, d, self.heads, (self.back, self.ahead))
-    }
-
-    fn samples(&self) -> Samples<'_> {
-        let (lengths, starts) = (&self.lengths[..], &self.starts[..]);
-        Samples { lengths, starts }
-    }
-}
 
 /// Softmax attention of each query row of `q: [R, D]` over the keys of its window in `k`, `v`,
 /// scores divided by `√dh`, dropout on the probabilities: `[R, D]` (padding rows: unspecified).

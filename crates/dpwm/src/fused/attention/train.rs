@@ -15,8 +15,8 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, backend_extension};
 use burn::tensor::Tensor;
 
-use super::Window;
-use super::kernel::{Block, Blocks, Heads, Rows, Samples, attend, weigh};
+use super::kernel::{Block, Blocks, Rows, attend, weigh};
+use super::window::{Heads, Samples, Window};
 use crate::fused::kernel::{contiguous, tensor, values, wide};
 use crate::fused::mask::{active, keep_mask};
 
