@@ -179,6 +179,30 @@ def ablation_second():
     return rows(["variant (each adds to the line above, from the first recipe)", *tasks], ["---"] * 3, body)
 
 
+def recipe_val():
+    """The second round again (seed 0 of `seeds-dmc.sh`), scored on the validation episodes: raw MSE
+    as a ratio to the paper's DPWM at the same ~5 minutes, K = 1 / 16 / 100 / 200, and the choice
+    these episodes make: the lowest geometric mean of the eight ratios among the variants that cost
+    the same time (all but the 32-horizon one)."""
+    tasks, ks = ["cheetah-run", "hopper-hop"], [1, 16, 100, 200]
+    path = lambda t, m: DMC / "seeds" / t / "random" / f"{m}-seed0.val.json"
+    variants = [(v, label) for v, label in SECOND if all(path(t, v).exists() for t in tasks)]
+    if not all(path(t, "dpwm_5min").exists() for t in tasks) or len(variants) < len(SECOND):
+        return "(the validation runs of the second round have not all finished yet)"
+    val = lambda t, m: json.loads(path(t, m).read_text())
+    ratio = {(v, t, k): mse(val(t, v), k) / mse(val(t, "dpwm_5min"), k) for v, _ in variants for t in tasks for k in ks}
+    score = {v: math.exp(statistics.mean(math.log(ratio[v, t, k]) for t in tasks for k in ks))
+             for v, _ in variants if v != "dpwm_prefix32"}
+    pick = min(score, key=score.get)
+    body = []
+    for v, label in variants:
+        cells = [" / ".join(f"{ratio[v, t, k]:.2f}" for k in ks) for t in tasks]
+        mean = f"{score[v]:.2f}" if v in score else "(more time)"
+        body.append([label.replace("**", ""), *(f"**{c}**" if v == pick else c for c in cells), mean])
+    head = ["variant (validation episodes)", *tasks, "geometric mean"]
+    return rows(head, ["---", "---", "---", "---:"], body)
+
+
 SEED_MODELS = {"dpwm_5min": "DPWM (paper)", "dpwm_recipe": "DPWM (cpu recipe)", "one_step": "one-step",
                "adm3": "ADM_{K=3}", "adm100": "ADM_{K=100}"}
 
@@ -222,7 +246,7 @@ def planning():
 
 TABLES = {
     "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
-                        "dmc-recipe": recipe, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
+                        "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
                         "dmc-ablation-second": ablation_second},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }

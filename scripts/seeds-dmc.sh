@@ -6,7 +6,9 @@
 # seed 1, whose episode seeds no other split uses). Budget: each config's step count, the same
 # for every seed (about 4.5 minutes of one core each; the measured seconds are in the JSON).
 # Finished runs are skipped, so an interrupted study resumes; results are copied to
-# docs/results/dmc/seeds/ as they finish. JOBS=2 runs two at a time; MODELS / DATASETS narrow it.
+# docs/results/dmc/seeds/ as they finish. JOBS=2 runs two at a time; MODELS / DATASETS / SEEDS
+# narrow it (the recipe's choice on validation: SEEDS=0 with the ablation's second-round configs,
+# scripts/results-tables.py's dmc-recipe-val).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 make venv
@@ -49,5 +51,5 @@ run() { # dataset model seed
   echo "done $run ($(grep -o 'trained in [0-9]* s' "$run.log" || true))"
 }
 export -f run; export dpwm
-for d in $datasets; do for m in $models; do for s in 0 1 2; do echo "$d $m $s"; done; done; done \
+for d in $datasets; do for m in $models; do for s in ${SEEDS:-0 1 2}; do echo "$d $m $s"; done; done; done \
   | xargs -P "${JOBS:-1}" -L 1 bash -c 'run "$@"' _
