@@ -85,16 +85,14 @@ pub fn rope(x: Tensor<2>, rope: &Rope) -> Tensor<2> {
         let rotation = rope.rotation.clone();
         return Tensor::from_dispatch(<Dispatch as RopeOps>::rotary(x.into_dispatch(), rotation));
     }
-    let [r, d] = x.dims();
-    let mut v = x
-        .into_data()
-        .try_into_vec::<f32>()
-        .expect("float tensors are f32");
+    let d = x.dims()[1];
+    let mut data = x.into_data();
+    let v = data.as_mut_slice::<f32>().expect("float tensors are f32");
     wide(
         #[inline(always)]
-        || rotate(&mut v, d, &rope.rotation),
+        || rotate(v, d, &rope.rotation),
     );
-    Tensor::from_data(TensorData::new(v, [r, d]), &device)
+    Tensor::from_data(data, &device)
 }
 
 /// The plain body: `x · cos + rotate_half(x) · sin` on the padded rows seen as `[B, T, H, dh]`.
