@@ -36,6 +36,25 @@ plan random-dpwm-recipe "$W/random/dpwm-recipe.safetensors"
 plan random-one-step "$W/random/one-step.safetensors"
 plan intermix-dpwm-recipe "$W/intermix/dpwm-recipe.safetensors"
 
+# The last round's models trained 4× a DPWM round longer on the same 100 k steps (7200 DPWM steps;
+# the baselines the same wall-clock at the DMC study's ratios: one-step 96 000, ADM_{K=3} 24 000),
+# warm-started from round 8 with its normalizer; their weights kept beside the others.
+longer() { # kind weights-name steps
+  local run=runs/plan-long/$1 r8=runs/mbrl/$TASK/$1-s0/r8
+  if [ ! -f "$W/planning/$2-long.safetensors" ]; then
+    mkdir -p "$run"
+    sed -e "s/^name = .*/name = \"mbrl-$1-r8-long\"/" -e "s/^steps = .*/steps = $3/" -e 's/^seed = 8/seed = 9/' \
+      -e "s/^checkpoint_every = .*/checkpoint_every = $(($3 / 8))/" -e "s#^init = .*#init = \"$r8/model/model.safetensors\"#" \
+      "$r8/train.toml" > "$run/train.toml"
+    "$DPWM" train --config "$run/train.toml" --out "$run/model" --resume > "$run/train.log" 2>&1
+    cp "$run/model/model.safetensors" "$W/planning/$2-long.safetensors"
+  fi
+  plan "planning-$2-long" "$W/planning/$2-long.safetensors"
+}
+longer dpwm dpwm 7200
+longer one_step one-step 96000
+longer adm3 adm-k3 24000
+
 ret() { python3 -c "import json,sys; r=[e['return'] for e in json.load(open(sys.argv[1]))['splits']['train']]; print(sum(r)/len(r))" "$1"; }
 # The rounds' results kept in git: each run's random/meta.json and rR/plan*/plan.json.
 KEPT=docs/results/planning/$TASK
@@ -49,7 +68,8 @@ for kind in dpwm one_step adm3; do
   done
   runs+=("$KEPT/rounds/$kind")
 done
-for name in planning-dpwm planning-one-step planning-adm-k3 planning-one-step-s256 random-dpwm-recipe random-one-step intermix-dpwm-recipe; do
+for name in planning-dpwm planning-one-step planning-adm-k3 planning-one-step-s256 random-dpwm-recipe random-one-step \
+  intermix-dpwm-recipe planning-dpwm-long planning-one-step-long planning-adm-k3-long; do
   mkdir -p "$KEPT/eval/$name"
   cp "$OUT/$name/plan.json" "$KEPT/eval/$name/plan.json"
 done
@@ -61,5 +81,8 @@ done
   "DPWM recipe, full random data (100 k)=$KEPT/eval/random-dpwm-recipe" \
   "one-step, full random data (100 k)=$KEPT/eval/random-one-step" \
   "DPWM recipe, intermix data=$KEPT/eval/intermix-dpwm-recipe" \
+  "DPWM, last round's model trained 4× a round longer (seeds 777)=$KEPT/eval/planning-dpwm-long" \
+  "one-step, the same extra wall-clock (seeds 777)=$KEPT/eval/planning-one-step-long" \
+  "ADM (K up to 3), the same extra wall-clock (seeds 777)=$KEPT/eval/planning-adm-k3-long" \
   --reference "random actions=$(ret "$OUT/random/meta.json")" "MPPI over the true simulator (H 12, 32 samples)=$(ret "$OUT/planner/meta.json")" \
   --out "$KEPT/report"
