@@ -238,6 +238,36 @@ def seeds():
     return rows(["dataset", "K", *SEED_MODELS.values(), "wins beyond the seed spread"], align, body)
 
 
+# The ball-head candidates (issue 42): file stem in docs/results/pong/ball/, the row's label.
+PONG_BALL = [
+    ("shipped", "shipped (2026-12-20): two frames, skip 3"),
+    ("ball-w1", "+ ball head, λ = 1, 6000 steps (`dpwm-ball-w1.toml`)"),
+    ("ball-w4", "+ ball head, λ = 4, 6000 steps (`dpwm-ball-w4.toml`)"),
+    ("ball-w1-then-w1", "λ = 1, + 6000 steps (`dpwm-ball-w1-then-w1.toml`)"),
+    ("ball-w4-then-w4", "λ = 4, + 6000 steps (`dpwm-ball-w4-then-w4.toml`)"),
+]
+
+
+def pong_ball(split):
+    """The ball-head candidates on Pong's validation (`split = ".val"`) or held-out episodes."""
+    body = []
+    for stem, label in PONG_BALL:
+        path = ROOT / "docs" / "results" / "pong" / "ball" / f"{stem}{split}.json"
+        if not path.exists():
+            continue
+        r = json.loads(path.read_text())
+        at = {s["k"]: s for s in r["scores"]}
+        ball = " / ".join(f"{100 * at[k]['objects']['model']['ball_found']:.0f} %" for k in (1, 2, 4, 16, 100))
+        pixels = " / ".join(f"{at[k]['mse_raw'] * 1e4:.2f}" for k in sorted(at))
+        agent = max(at[k]["objects"]["model"]["agent_dy_median"] for k in at)
+        opponent = max(at[k]["objects"]["model"]["opponent_dy_median"] for k in at if k <= 16)
+        body.append([label, str(r["train_steps"]), ball, pixels, f"{agent:.1f}", f"{opponent:.1f}"])
+    ks = " / ".join(str(s["k"]) for s in r["scores"])
+    head = ["model", "steps in all", "ball within 4 px, K = 1 / 2 / 4 / 16 / 100", f"pixel MSE ×1e-4, K = {ks}",
+            "agent \\|Δy\\| median, worst K", "opponent \\|Δy\\| median, worst K ≤ 16"]
+    return rows(head, ["---", "---:", "---:", "---:", "---:", "---:"], body)
+
+
 def planning():
     """docs/results/planning/cheetah-run/report.md's table (`dpwm plan-report`)."""
     text = (ROOT / "docs" / "results" / "planning" / "cheetah-run" / "report.md").read_text()
@@ -247,7 +277,8 @@ def planning():
 TABLES = {
     "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
                         "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
-                        "dmc-ablation-second": ablation_second},
+                        "dmc-ablation-second": ablation_second, "pong-ball-val": lambda: pong_ball(".val"),
+                        "pong-ball": lambda: pong_ball("")},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }
 

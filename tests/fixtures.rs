@@ -26,8 +26,9 @@ use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 /// and has a skip path from `E`'s third block to `D` (`skip = 3`), as the demo's model.
 /// `recipe-dpwm` and `recipe-pixel-dpwm` have the `cpu-recipe` preset's options (the state one's
 /// gated residual, the horizon code, the last token, the causal window), the pixel one also the
-/// demo's two frames and skip path.
-pub const NAMES: [&str; 9] = [
+/// demo's two frames and skip path. `ball-dpwm` is `recipe-pixel-dpwm` with a ball head
+/// (`ball = true`, drawn at its seeded guess).
+pub const NAMES: [&str; 10] = [
     "state-dpwm",
     "pixel-dpwm",
     "adm",
@@ -37,6 +38,7 @@ pub const NAMES: [&str; 9] = [
     "skip-dpwm",
     "recipe-dpwm",
     "recipe-pixel-dpwm",
+    "ball-dpwm",
 ];
 /// Endpoint horizons of every fixture: below, at and well above the attention window.
 pub const HORIZONS: [usize; 4] = [1, 7, 20, 100];

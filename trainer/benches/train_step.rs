@@ -66,6 +66,7 @@ fn inputs(device: &Device, shapes: &Shapes, batch: usize, shards: usize) -> Vec<
                         actions,
                         target: values(chunk.len()),
                         weight: None,
+                        ball: None,
                         horizons: None,
                     }
                 })

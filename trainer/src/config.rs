@@ -35,7 +35,8 @@ pub struct ModelSpec {
     pub config: Option<ModelConfig>,
     /// DPWM options beyond the paper, over the preset (docs/results.md, "CPU recipe"): the
     /// residual state output (and its gate), the horizon code's width, the last-token readout,
-    /// the causal window, φ's dropout, the frames a pixel model reads and its skip path.
+    /// the causal window, φ's dropout, the frames a pixel model reads, its skip path and its
+    /// ball head.
     pub residual: Option<bool>,
     pub residual_gate: Option<bool>,
     pub horizon_code: Option<usize>,
@@ -44,6 +45,7 @@ pub struct ModelSpec {
     pub dropout: Option<f64>,
     pub frames: Option<usize>,
     pub skip: Option<usize>,
+    pub ball: Option<bool>,
 }
 
 fn paper() -> String {
@@ -87,6 +89,9 @@ pub struct TrainConfig {
     /// the start frame weigh `1 + change_weight` in the loss (`train::change_weight`), so that
     /// the few pixels of the objects that moved are not drowned by the static background.
     pub change_weight: f64,
+    /// With `model.ball` (beyond the paper; 0 by default): the weight `λ` of the ball head's loss
+    /// against the ball located in each true frame (`dpwm::ball::Labels`).
+    pub ball_weight: f64,
 }
 
 impl Default for TrainConfig {
@@ -108,6 +113,7 @@ impl Default for TrainConfig {
             init: None,
             init_normalizer: false,
             change_weight: 0.0,
+            ball_weight: 0.0,
         }
     }
 }
@@ -188,6 +194,9 @@ impl RunConfig {
                 t.change_weight
             );
         }
+        if !(0.0..=1000.0).contains(&t.ball_weight) {
+            bail!("train.ball_weight = {} is outside 0..=1000", t.ball_weight);
+        }
         if !(t.lr > 0.0 && t.lr <= 1.0 && t.lr_min >= 0.0 && t.lr_min <= t.lr) {
             bail!(
                 "train.lr must be in (0, 1] and train.lr_min in [0, lr] (got {} and {})",
@@ -230,6 +239,7 @@ impl RunConfig {
                 d.residual_gate = m.residual_gate.unwrap_or(d.residual_gate);
                 d.frames = m.frames.unwrap_or(d.frames);
                 d.skip = m.skip.unwrap_or(d.skip);
+                d.ball = m.ball.unwrap_or(d.ball);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
                 a.last_token = m.last_token.unwrap_or(a.last_token);
@@ -243,10 +253,11 @@ impl RunConfig {
                 || m.causal.is_some()
                 || m.dropout.is_some()
                 || m.frames.is_some()
-                || m.skip.is_some() =>
+                || m.skip.is_some()
+                || m.ball.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames and model.skip are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip and model.ball are DPWM options"
                 )
             }
             _ => {}

@@ -108,7 +108,12 @@ fn mse(truth: &[u8], rgba: &[u8]) -> f64 {
 /// bytes: `frames` frames, `o_0` last), re-anchored every `every` steps (`every ≥ T`: one pass
 /// from `o_0` each) on the model's own last frames; 16 prefixes per call stay within a call's
 /// limits.
-fn predict_slice(model: &Model, start: &[u8], actions: &[f32], every: usize) -> Result<Vec<u8>> {
+pub(crate) fn predict_slice(
+    model: &Model,
+    start: &[u8],
+    actions: &[f32],
+    every: usize,
+) -> Result<Vec<u8>> {
     let mut pred: Vec<u8> = vec![];
     let mut seen = start.to_vec();
     for a in (0..actions.len()).step_by(every.max(1)) {
@@ -127,7 +132,7 @@ fn predict_slice(model: &Model, start: &[u8], actions: &[f32], every: usize) -> 
 }
 
 /// Truth beside prediction at each `t` of `ts`, a row each, at twice the size: a PNG.
-fn write_pictures<'a>(
+pub(crate) fn write_pictures<'a>(
     path: &Path,
     ts: &[usize],
     truth: impl Fn(usize) -> &'a [u8],

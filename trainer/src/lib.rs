@@ -11,6 +11,7 @@ pub mod object_scores;
 pub mod optim;
 pub mod plan;
 pub mod plan_report;
+pub mod play;
 pub mod python;
 pub mod report;
 pub mod repro;

@@ -100,6 +100,36 @@ enum Command {
         #[arg(long, default_value = "exact")]
         numerics: Numerics,
     },
+    /// Play as the demo page runs it: from held-out start frames, the episodes' recorded actions
+    /// played into the model, re-anchored on its own frames; which objects the frames still show.
+    Play {
+        #[arg(long)]
+        weights: PathBuf,
+        #[arg(long)]
+        data: PathBuf,
+        /// Start frames, spread over the evaluation episodes.
+        #[arg(long, default_value_t = 16)]
+        starts: usize,
+        #[arg(long, default_value_t = 400)]
+        steps: usize,
+        /// Re-anchor every N steps (the page's default: 64).
+        #[arg(long, default_value_t = 64)]
+        every: usize,
+        #[arg(long, value_enum, default_value = "recorded")]
+        script: dpwm_trainer::play::Script,
+        /// The times at which the objects are counted.
+        #[arg(long, value_delimiter = ',', default_value = "100,200,400")]
+        at: Vec<usize>,
+        /// Where to write play.json.
+        #[arg(long)]
+        out: PathBuf,
+        /// Also a PNG: the first start's frames at each t, right, beside the recorded episode's.
+        #[arg(long)]
+        pictures: Option<PathBuf>,
+        /// exact (the page's numerics), or fast.
+        #[arg(long, default_value = "exact")]
+        numerics: Numerics,
+    },
     /// MPC in the real simulator: the planner (MPPI over the model) chooses every action;
     /// writes DIR/plan.json and the episodes as a dataset (docs/planning.md).
     Plan {
@@ -172,7 +202,7 @@ fn main() -> ExitCode {
         Err(e) if !e.use_stderr() => e.exit(),
         Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
             eprintln!(
-                "error: dpwm needs a subcommand: collect, data, train, eval, plan, episode, report or repro (see dpwm --help)"
+                "error: dpwm needs a subcommand: collect, data, train, eval, plan, play, episode, report or repro (see dpwm --help)"
             );
             return ExitCode::FAILURE;
         }
@@ -295,6 +325,36 @@ fn run(command: Command) -> Result<()> {
             let slice = dpwm_trainer::episode::export(&model, &data, &request, &out)?;
             say!("{}", slice.table())?;
             say!("wrote {}/episode.json and frames.rgb.gz", out.display())?;
+        }
+        Command::Play {
+            weights,
+            data,
+            starts,
+            steps,
+            every,
+            script,
+            at,
+            out,
+            pictures,
+            numerics,
+        } => {
+            if !(1..=MAX_ANCHOR).contains(&every) {
+                bail!("--every: {every} is outside 1..={MAX_ANCHOR}");
+            }
+            let mut model = Model::load(&weights, &Device::flex())?;
+            model.set_numerics(numerics)?;
+            let data = Dataset::load(&data)?;
+            let play = dpwm_trainer::play::play(
+                &model,
+                &data,
+                (starts, steps, every),
+                script,
+                &at,
+                pictures.as_deref(),
+            )?;
+            play.write(&out)?;
+            say!("{}", play.table())?;
+            say!("wrote {}", out.display())?;
         }
         Command::Eval {
             weights,

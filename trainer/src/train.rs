@@ -13,6 +13,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
+use dpwm::ball::Labels;
 use dpwm::input::repeat_rows;
 use dpwm::rng::Rng;
 use dpwm::{ActionBatch, Metadata, Model, Network, Normalizer, Provenance, Target, WorldModel};
@@ -69,6 +70,7 @@ pub fn train_step(
                         let target = Target {
                             values: p.target.clone(),
                             weight: p.weight.clone(),
+                            ball: p.ball.clone(),
                         };
                         match &p.horizons {
                             None => fork.endpoint_loss(p.obs.clone(), &p.actions, target),
@@ -107,12 +109,14 @@ pub struct Step {
 
 /// Normalized start observations, actions and normalized endpoint targets of some samples; with
 /// `horizons`, `P` targets per sample ([`WorldModel::horizons_loss`]); with `weight`, one
-/// weight per target value (`train.change_weight`).
+/// weight per target value (`train.change_weight`); with `ball`, the true frames' ball
+/// (`train.ball_weight`).
 pub struct Part {
     pub obs: Tensor<2>,
     pub actions: ActionBatch,
     pub target: Tensor<2>,
     pub weight: Option<Tensor<2>>,
+    pub ball: Option<Labels>,
     pub horizons: Option<Vec<usize>>,
 }
 
@@ -137,7 +141,7 @@ impl From<Window> for Sample {
 /// Deals `samples`, sorted by `K`, into `shards` shards of equal size and like `K` (window `i`
 /// to shard `i mod shards`), and cuts each into `buckets` parts of similar length, so that short
 /// sequences are not padded to the batch's longest (same loss, less compute). `t` gives the
-/// shards, the buckets and the change weight; `frames` the observations one input holds.
+/// shards, the buckets and the loss's weights; `frames` the observations one input holds.
 pub fn shards(
     data: &Dataset,
     mut samples: Vec<Sample>,
@@ -153,7 +157,7 @@ pub fn shards(
             let mine: Vec<Sample> = samples.iter().skip(s).step_by(shards).cloned().collect();
             let size = mine.len().div_ceil(t.buckets.max(1));
             mine.chunks(size)
-                .map(|chunk| part(data, chunk, (t.change_weight, frames), normalizer, device))
+                .map(|chunk| part(data, chunk, (t, frames), normalizer, device))
                 .collect()
         })
         .collect()
@@ -177,7 +181,7 @@ pub const CHANGED: f64 = 0.05;
 fn part(
     data: &Dataset,
     samples: &[Sample],
-    (change, frames): (f64, usize),
+    (t, frames): (&TrainConfig, usize),
     normalizer: Option<&Normalizer>,
     device: &Device,
 ) -> Part {
@@ -198,12 +202,20 @@ fn part(
         Some(n) => (n.normalize(b.obs), n.normalize(target)),
         None => (b.obs, target),
     };
+    let change = t.change_weight;
     let weight = (change > 0.0).then(|| change_weight(obs.clone(), target.clone(), change));
+    let ball = match space {
+        dpwm::ObsSpace::Pixels { height, width, .. } if t.ball_weight > 0.0 => {
+            Some(Labels::of_frames(&target, height, width, t.ball_weight))
+        }
+        _ => None,
+    };
     Part {
         obs,
         actions: b.actions,
         target,
         weight,
+        ball,
         horizons,
     }
 }
@@ -230,6 +242,10 @@ pub fn train(
     let t = &config.train;
     if t.change_weight > 0.0 && !matches!(data.obs_space, dpwm::ObsSpace::Pixels { .. }) {
         anyhow::bail!("train.change_weight weighs changed pixels: it needs frames, not states");
+    }
+    let ball_head = matches!(&model_config, dpwm::ModelConfig::Dpwm(c) if c.ball);
+    if t.ball_weight > 0.0 && !ball_head {
+        anyhow::bail!("train.ball_weight weighs the ball head's loss: it needs model.ball = true");
     }
     let device = device.clone().autodiff();
     let normalizer = match (&t.init, t.init_normalizer) {

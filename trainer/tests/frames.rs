@@ -8,6 +8,7 @@ use dpwm_trainer::config::{EvalConfig, ModelSpec, RunConfig, TrainConfig};
 use dpwm_trainer::data::Dataset;
 use dpwm_trainer::episode::Slice;
 use dpwm_trainer::object_scores::rgb;
+use dpwm_trainer::play::{self, Script};
 use dpwm_trainer::windows::{Window, batch, model_input, observation};
 use dpwm_trainer::{episode, eval, train};
 
@@ -154,6 +155,28 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
     let eval_obs = |t| rgb_bytes(&observation(&data.eval[0], t, space));
     assert!(frames[..n] == eval_obs(2)[..] && frames[n..2 * n] == eval_obs(3)[..]);
     assert!(std::fs::read(&pictures).unwrap().starts_with(b"\x89PNG"));
+
+    // Play as the page runs it: scripted actions, re-anchored on the model's own frames.
+    let shot = dir.join("play.png");
+    let p = play::play(
+        &moved.model,
+        &data,
+        (3, 20, 8),
+        Script::UpDown,
+        &[10, 20],
+        Some(&shot),
+    );
+    let p = p.unwrap();
+    assert_eq!((p.starts.len(), p.at.len(), p.at[1].t), (3, 2, 20));
+    let share = |f: &play::Found| [f.agent, f.opponent, f.both_paddles, f.ball, f.ball_moving];
+    assert!(
+        p.at.iter()
+            .flat_map(share)
+            .all(|v| (0.0..=1.0).contains(&v))
+    );
+    assert!(std::fs::read(&shot).unwrap().starts_with(b"\x89PNG"));
+    let e = play::play(&moved.model, &data, (3, 60, 8), Script::Up, &[10], None);
+    assert!(e.unwrap_err().to_string().contains("longer than 60 steps"));
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -220,5 +243,63 @@ fn a_run_with_a_skip_path_starts_from_a_model_without_one() {
             .fold(0f32, f32::max)
     };
     assert!(gap(moved.predict(&input, &[&actions]).unwrap()) > 1e-6);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `train.init` from a two-frame model into a run with a ball head (`model.ball`, the demo's
+/// issue-42 fine-tune): step 0 predicts as the init, the head's loss joins the squared error
+/// with its weight, and the weight without a head is refused by name.
+#[test]
+fn a_run_with_a_ball_head_starts_from_a_model_without_one() {
+    let dir = tmp("ball");
+    collect_pong(1, 1, 30, &dir.join("data"));
+    let data = Dataset::load(&dir.join("data")).unwrap();
+    let base_dir = dir.join("base");
+    let base = train::train(&run(&data, 2, 2), &data, &base_dir, &flex(), false, None).unwrap();
+    let with_ball = |weight: f64, out: &str| {
+        let mut c = run(&data, 2, 1);
+        if let Some(ModelConfig::Dpwm(d)) = &mut c.model.config {
+            d.ball = true;
+        }
+        c.train.init = Some(base_dir.join("model.safetensors"));
+        (c.train.lr, c.train.lr_min, c.train.ball_weight) = (1e-30, 1e-30, weight);
+        let t = train::train(&c, &data, &dir.join(out), &flex(), false, None).unwrap();
+        let csv = std::fs::read_to_string(dir.join(out).join("metrics.csv")).unwrap();
+        let loss: f64 = csv
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        (t.model, loss)
+    };
+    let ((plain, mse), (_, with_head)) = (with_ball(0.0, "plain"), with_ball(1.0, "weighted"));
+    assert!(
+        with_head > mse,
+        "the head's loss is added: {with_head} vs {mse}"
+    );
+    let space = data.obs_space;
+    let input = model_input(&data.train[0], 9, space, 2);
+    let actions = [1.0f32, 2.0, 3.0, 0.0];
+    let (p, q) = (
+        plain.predict(&input, &[&actions]),
+        base.model.predict(&input, &[&actions]),
+    );
+    let gap = p
+        .unwrap()
+        .into_iter()
+        .zip(q.unwrap())
+        .map(|(a, b)| (a - b).abs());
+    assert!(gap.fold(0f32, f32::max) < 1e-4);
+
+    let mut c = run(&data, 2, 1);
+    c.train.ball_weight = 1.0;
+    let Err(e) = train::train(&c, &data, &dir.join("refused"), &flex(), false, None) else {
+        panic!("a ball weight without a ball head trains");
+    };
+    assert!(e.to_string().contains("needs model.ball = true"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }

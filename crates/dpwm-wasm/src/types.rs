@@ -63,6 +63,7 @@ export interface DpwmConfig {
   residual_gate?: boolean;
   frames?: number;
   skip?: number;
+  ball?: boolean;
 }
 /** The one-step MLP baseline. */
 export interface OneStepConfig {

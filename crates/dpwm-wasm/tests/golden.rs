@@ -34,7 +34,7 @@ macro_rules! fixture {
 /// A fixture's name and its three files: weights, inputs and fast outputs, exact outputs.
 type Fixture = (&'static str, &'static [u8], &'static [u8], &'static [u8]);
 
-const FIXTURES: [Fixture; 9] = [
+const FIXTURES: [Fixture; 10] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),
@@ -44,6 +44,7 @@ const FIXTURES: [Fixture; 9] = [
     fixture!("skip-dpwm"),
     fixture!("recipe-dpwm"),
     fixture!("recipe-pixel-dpwm"),
+    fixture!("ball-dpwm"),
 ];
 
 /// The fixture's inputs as the JS API takes them.

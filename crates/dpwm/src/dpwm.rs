@@ -4,12 +4,14 @@
 //! `x̂_{t+K} = x_t + g(E(x_t), φ(a))`; its encoding then carries `x_t` beside `E(x_t)`. With
 //! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`. With `skip`, a
 //! pixel model's encoding carries the skip path's `u` beside `E(o_t)` and `D` reads it
-//! (`crate::skip`).
+//! (`crate::skip`). With `ball`, a head on `ŝ_{t+K}` draws Pong's ball where it guesses it
+//! (`crate::ball`).
 
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 
 use crate::action::ActionEncoder;
+use crate::ball::Ball;
 use crate::config::{DpwmConfig, ObsSpace};
 use crate::dynamics::Dynamics;
 use crate::fused;
@@ -32,6 +34,8 @@ pub struct Dpwm {
     /// The path from `E`'s block `skip_block` to `D` (pixels, `model.skip`).
     pub skip: Option<Skip>,
     skip_block: usize,
+    /// The ball head on `ŝ_{t+K}` (pixels, `model.ball`).
+    pub ball: Option<Ball>,
     /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
     obs_channels: usize,
     obs_height: usize,
@@ -67,6 +71,7 @@ impl Dpwm {
             decoder: Decoder::new(c, device),
             skip: (c.skip > 0).then(|| Skip::new(c, device)),
             skip_block: c.skip,
+            ball: c.ball.then(|| Ball::new(c.latent, device)),
             obs_channels,
             obs_height,
             obs_width,
@@ -83,6 +88,14 @@ impl Dpwm {
         let path = Skip::new(c, &device);
         self.skip = Some(crate::init::reinit(path, seed).closed());
         self.skip_block = c.skip;
+        self
+    }
+
+    /// This model with a closed ball head ([`Ball::closed`], drawn from `seed`): it predicts as
+    /// before (within 1e-4) until trained further (a warm start for `model.ball`).
+    pub fn with_ball(mut self, c: &DpwmConfig, seed: u64) -> Self {
+        let device = self.dynamics.devices()[0].clone();
+        self.ball = Some(crate::init::reinit(Ball::new(c.latent, &device), seed).closed());
         self
     }
 
@@ -185,7 +198,12 @@ impl WorldModel for Dpwm {
         let p = horizons.len() / obs.dims()[0];
         let s = repeat_rows(self.encode(obs), p);
         let z = self.action_encoder.prefix_codes(actions, horizons);
-        target.loss(self.predict_from(s, z))
+        self.scored(s, z, target)
+    }
+
+    fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Target) -> Tensor<1> {
+        let z = self.action_encoder.forward(actions);
+        self.scored(self.encode(obs), z, target)
     }
 }
 
@@ -197,31 +215,64 @@ impl Dpwm {
     /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms; with
     /// the skip path `s` is `[E(o_t), u]` and `D` reads `u` too.
     fn predict_from(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
+        self.predict_guessing(s, z).0
+    }
+
+    /// The loss of the prediction from `s` and `z` against `target`: the squared error, plus the
+    /// ball head's against the true ball where the target carries its labels.
+    fn scored(&self, s: Tensor<2>, z: Tensor<2>, mut target: Target) -> Tensor<1> {
+        let labels = target.ball.take();
+        let (pred, guess) = self.predict_guessing(s, z);
+        let loss = target.loss(pred);
+        match (labels, guess) {
+            (Some(labels), Some(guess)) => {
+                loss + labels.loss(guess, self.obs_height, self.obs_width)
+            }
+            _ => loss,
+        }
+    }
+
+    /// [`Dpwm::predict_from`] and, with a ball head, its guess `[π, υ, ξ]` (`crate::ball`).
+    fn predict_guessing(&self, s: Tensor<2>, z: Tensor<2>) -> (Tensor<2>, Option<Tensor<2>>) {
         if self.residual {
             let (width, dim) = (s.dims()[1], self.obs_channels);
             let x = s.clone().narrow(1, width - dim, dim);
             let out = self.dynamics.forward(s.narrow(1, 0, width - dim), z);
-            return match self.residual_gate {
+            let pred = match self.residual_gate {
                 false => x + out,
                 true => {
                     let gate = fused::sigmoid(out.clone().narrow(1, dim, dim) + 3.0);
                     x * gate + out.narrow(1, 0, dim)
                 }
             };
+            return (pred, None);
         }
         let Some(decoder) = &self.decoder else {
-            return self.dynamics.forward(s, z);
+            return (self.dynamics.forward(s, z), None);
         };
-        match &self.skip {
+        let space = self.obs_space();
+        let (s_next, frame) = match &self.skip {
             Some(path) => {
                 let l = self.skip_block;
                 let u_width = path.channels() * (self.obs_height >> l) * (self.obs_width >> l);
                 let latent = s.dims()[1] - u_width;
                 let u = s.clone().narrow(1, latent, u_width);
                 let s_next = self.dynamics.forward(s.narrow(1, 0, latent), z);
-                decoder.forward(s_next, &self.obs_space(), Some((path, self.skip_block, u)))
+                let frame = decoder.forward(s_next.clone(), &space, Some((path, l, u)));
+                (s_next, frame)
             }
-            None => decoder.forward(self.dynamics.forward(s, z), &self.obs_space(), None),
+            None => {
+                let s_next = self.dynamics.forward(s, z);
+                (s_next.clone(), decoder.forward(s_next, &space, None))
+            }
+        };
+        match &self.ball {
+            Some(ball) => {
+                let guess = ball.guess(s_next);
+                let frame = ball.draw(frame, guess.clone(), self.obs_height, self.obs_width);
+                (frame, Some(guess))
+            }
+            None => (frame, None),
         }
     }
 }

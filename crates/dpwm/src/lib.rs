@@ -13,6 +13,7 @@
 pub struct ReadmeDoctests;
 
 pub mod action;
+pub mod ball;
 pub mod baselines;
 pub mod blocks;
 pub mod config;

@@ -35,11 +35,11 @@ impl Network {
     /// This network of `from` as one of `to` (a warm start: the trainer's `train.init`): the same
     /// config, or a DPWM grown to `to` — a one-frame one reading more frames
     /// ([`crate::obs::ObsEncoder::reading_frames`]: it starts where it was), one without a skip
-    /// path given `to`'s, closed ([`Dpwm::with_skip`], drawn from `seed`). `None` where `to` is
-    /// another model.
+    /// path given `to`'s, closed ([`Dpwm::with_skip`], drawn from `seed`), one without a ball head
+    /// given one, closed ([`Dpwm::with_ball`]). `None` where `to` is another model.
     pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
         let mut read_as = from.clone();
-        let (mut widen, mut skip) = (None, None);
+        let (mut widen, mut skip, mut ball) = (None, None, None);
         if let (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) = (&mut read_as, to) {
             if a.frames == 1 && b.frames > 1 {
                 a.frames = b.frames;
@@ -48,6 +48,10 @@ impl Network {
             if a.skip == 0 && b.skip > 0 {
                 a.skip = b.skip;
                 skip = Some(b);
+            }
+            if !a.ball && b.ball {
+                a.ball = true;
+                ball = Some(b);
             }
         }
         if &read_as != to {
@@ -60,6 +64,9 @@ impl Network {
                 }
                 if let Some(c) = skip {
                     d = d.with_skip(c, seed);
+                }
+                if let Some(c) = ball {
+                    d = d.with_ball(c, seed.wrapping_add(1));
                 }
                 Network::Dpwm(d)
             }

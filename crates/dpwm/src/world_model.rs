@@ -2,6 +2,7 @@
 
 use burn::tensor::Tensor;
 
+use crate::ball::Labels;
 use crate::input::{ActionBatch, repeat_rows};
 
 /// What a world model computes, on normalized observations (states) or `[0, 1]` frames.
@@ -57,10 +58,12 @@ pub trait WorldModel {
 }
 
 /// What a prediction is scored against: the true observations and, optionally, a weight per
-/// value (beyond the paper: the trainer's `change_weight` for frames; none is the plain MSE).
+/// value (beyond the paper: the trainer's `change_weight` for frames; none is the plain MSE) and
+/// the ball's labels for a model with a ball head (`crate::ball`, `train.ball_weight`).
 pub struct Target {
     pub values: Tensor<2>,
     pub weight: Option<Tensor<2>>,
+    pub ball: Option<Labels>,
 }
 
 impl Target {
@@ -79,6 +82,7 @@ impl From<Tensor<2>> for Target {
         Self {
             values,
             weight: None,
+            ball: None,
         }
     }
 }

@@ -23,7 +23,9 @@ fn dir() -> PathBuf {
 fn build(name: &str) -> Model {
     let (kind, env) = match name {
         "state-dpwm" | "recipe-dpwm" => ("dpwm", "cheetah-run"),
-        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" | "recipe-pixel-dpwm" => ("dpwm", "pong"),
+        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" | "recipe-pixel-dpwm" | "ball-dpwm" => {
+            ("dpwm", "pong")
+        }
         "adm" => ("adm", "cheetah-run"),
         "one-step" => ("one_step", "cheetah-run"),
         "mosim" => ("mosim", "humanoid-walk"),
@@ -32,7 +34,7 @@ fn build(name: &str) -> Model {
     // The recipe's fixtures: its options (residual gate for states, horizon code, last token,
     // causal window, no dropout) at the fixtures' small sizes; the pixel one as the demo's model
     // (two frames, skip path).
-    let preset = match name.starts_with("recipe") {
+    let preset = match name.starts_with("recipe") || name == "ball-dpwm" {
         true => "cpu-recipe",
         false => "cpu-small",
     };
@@ -46,13 +48,14 @@ fn build(name: &str) -> Model {
             c.action_encoder.d_model = 32;
             c.dynamics.hidden = 64;
             c.dynamics.blocks = 2;
-            let demo = matches!(name, "skip-dpwm" | "recipe-pixel-dpwm");
+            let demo = matches!(name, "skip-dpwm" | "recipe-pixel-dpwm" | "ball-dpwm");
             c.frames = if demo || name == "two-frame-dpwm" {
                 2
             } else {
                 1
             };
             c.skip = if demo { 3 } else { 0 };
+            c.ball = name == "ball-dpwm";
         }
         ModelConfig::Adm(c) => c.hidden = 32,
         ModelConfig::OneStep(c) => c.width = 32,

@@ -155,6 +155,10 @@ pub struct DpwmConfig {
     /// (`crate::skip`), so small objects need not pass the latent.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub skip: usize,
+    /// Beyond the paper (off by default): a pixel model's head on `ŝ_{t+K}` guesses where Pong's
+    /// ball is and draws it there (`crate::ball`).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub ball: bool,
 }
 
 fn paper_latent() -> usize {
@@ -180,6 +184,7 @@ impl DpwmConfig {
             residual_gate: false,
             frames: one_frame(),
             skip: 0,
+            ball: false,
         }
     }
 
@@ -258,6 +263,9 @@ impl DpwmConfig {
         }
         if c.skip > 0 && !matches!(c.obs, ObsSpace::Pixels { .. }) {
             return bad("skip is for pixel observations".into());
+        }
+        if c.ball && !matches!(c.obs, ObsSpace::Pixels { channels: 3, .. }) {
+            return bad("ball is for RGB pixel observations (Pong's ball)".into());
         }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
             let p = &c.pixel_codec;

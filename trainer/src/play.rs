@@ -1,0 +1,179 @@
+//! Play as the demo page runs it (`dpwm play`): from several held-out start frames, a script of
+//! actions played into the model ([`Script`]: the episode's own recorded actions, or a person's
+//! keys held up and down in turn), re-anchored every `every` steps on its own last frames; at a few times `t`, which of Pong's objects the imagined frame still shows
+//! (`dpwm::objects::locate`). No truth is compared: the question is whether play stays Pong.
+
+use std::path::Path;
+
+use anyhow::{Result, bail, ensure};
+use dpwm::objects::locate;
+use dpwm::{Model, ObsSpace};
+use serde::Serialize;
+
+use crate::checkpoint::write_atomic;
+use crate::data::{Dataset, Frames};
+use crate::episode::{predict_slice, write_pictures};
+
+/// The actions played.
+#[derive(Clone, Copy, Debug, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Script {
+    /// The evaluation episode's own actions from the start frame on (the chase-ball heuristic).
+    Recorded,
+    /// Up (ALE action 2) for 40 steps, then down (3) for 40, and so on: keys held in turn.
+    UpDown,
+    /// Up held throughout (the browser test's play).
+    Up,
+}
+
+impl Script {
+    fn actions(self, recorded: &[f32]) -> Vec<f32> {
+        match self {
+            Script::Recorded => recorded.to_vec(),
+            Script::UpDown => (0..recorded.len())
+                .map(|i| [2.0, 3.0][(i / 40) % 2])
+                .collect(),
+            Script::Up => vec![2.0; recorded.len()],
+        }
+    }
+}
+
+/// `play.json`: per time `t`, the share of starts whose imagined frame shows each object.
+#[derive(Debug, Serialize)]
+pub struct Play {
+    pub script: Script,
+    pub every: usize,
+    pub starts: Vec<(usize, usize)>,
+    pub at: Vec<Found>,
+}
+
+/// At step `t`, the shares (of the starts) with the agent's paddle, the opponent's, both (a
+/// paddle drawn as one: 4 to 24 rows over weight ½, a true one has 16; a smear does not count),
+/// and the ball; and with the ball at every step of `t − 9 ..= t` in a different place each step
+/// (`ball_moving`: a ball that moves, not one left drawn).
+#[derive(Clone, Debug, Serialize)]
+pub struct Found {
+    pub t: usize,
+    pub agent: f64,
+    pub opponent: f64,
+    pub both_paddles: f64,
+    pub ball: f64,
+    pub ball_moving: f64,
+}
+
+/// Plays `steps` steps from `n` start frames spread over the evaluation episodes and reports
+/// the objects at `ts`; with `pictures`, a PNG of the first start's frames at `ts` beside the
+/// recorded episode's.
+pub fn play(
+    model: &Model,
+    data: &Dataset,
+    (n, steps, every): (usize, usize, usize),
+    script: Script,
+    ts: &[usize],
+    pictures: Option<&Path>,
+) -> Result<Play> {
+    let ObsSpace::Pixels { height, width, .. } = data.obs_space else {
+        bail!("dpwm play plays frames: {} has states", data.dir.display());
+    };
+    data.check_fits(model.config(), "the model's config")?;
+    ensure!(
+        n >= 1 && !data.eval.is_empty(),
+        "dpwm play needs --starts ≥ 1 and evaluation episodes"
+    );
+    ensure!(
+        ts.iter().all(|&t| (10..=steps).contains(&t)),
+        "--at: each t in 10..={steps}"
+    );
+    let frame = height * width * 3;
+    let before = model.config().frames() - 1;
+    let per_episode = n.div_ceil(data.eval.len());
+    let mut starts = vec![];
+    let mut found: Vec<[usize; 5]> = vec![[0; 5]; ts.len()];
+    for i in 0..n {
+        let ep = &data.eval[i % data.eval.len()];
+        ensure!(
+            ep.steps > steps + before,
+            "evaluation episodes must be longer than {steps} steps"
+        );
+        let span = ep.steps - steps - before;
+        let start = before + (i / data.eval.len()) * span / per_episode;
+        let Frames::U8(all) = &ep.obs else {
+            bail!("frames must be stored as bytes")
+        };
+        let input = &all[(start - before) * frame..(start + 1) * frame];
+        let actions = script.actions(&ep.actions[start..start + steps]);
+        let pred = predict_slice(model, input, &actions, every)?;
+        if let (Some(path), 0) = (pictures, i) {
+            let truth = |t: usize| &all[(start + t) * frame..(start + t + 1) * frame];
+            write_pictures(path, ts, truth, &pred, height, width)?;
+        }
+        let objects = |t: usize| {
+            let rgba = &pred[(t - 1) * height * width * 4..t * height * width * 4];
+            let rgb: Vec<u8> = rgba
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect();
+            locate(&rgb, width)
+        };
+        for (f, &t) in found.iter_mut().zip(ts) {
+            let o = objects(t);
+            let paddle = |p: &Option<dpwm::objects::Paddle>| {
+                p.as_ref().is_some_and(|p| (4..=24).contains(&p.rows.len()))
+            };
+            let (agent, opponent) = (paddle(&o.agent), paddle(&o.opponent));
+            let balls: Vec<_> = (t - 9..=t).map(|u| objects(u).ball).collect();
+            let moving =
+                balls.iter().all(Option::is_some) && balls.windows(2).all(|w| w[0] != w[1]);
+            let hits = [agent, opponent, agent && opponent, o.ball.is_some(), moving];
+            for (c, hit) in f.iter_mut().zip(hits) {
+                *c += hit as usize;
+            }
+        }
+        starts.push((i % data.eval.len(), start));
+    }
+    let share = |c: usize| c as f64 / n as f64;
+    let at = found
+        .iter()
+        .zip(ts)
+        .map(|(f, &t)| Found {
+            t,
+            agent: share(f[0]),
+            opponent: share(f[1]),
+            both_paddles: share(f[2]),
+            ball: share(f[3]),
+            ball_moving: share(f[4]),
+        })
+        .collect();
+    Ok(Play {
+        script,
+        every,
+        starts,
+        at,
+    })
+}
+
+impl Play {
+    /// The markdown table the command prints.
+    pub fn table(&self) -> String {
+        let mut s = String::from(
+            "| t | agent | opponent | both paddles | ball | ball moving (10 steps) |\n|---:|---:|---:|---:|---:|---:|\n",
+        );
+        let pct = |v: f64| format!("{:.0} %", 100.0 * v);
+        for f in &self.at {
+            s += &format!(
+                "| {} | {} | {} | {} | {} | {} |\n",
+                f.t,
+                pct(f.agent),
+                pct(f.opponent),
+                pct(f.both_paddles),
+                pct(f.ball),
+                pct(f.ball_moving)
+            );
+        }
+        s
+    }
+
+    pub fn write(&self, path: &Path) -> Result<()> {
+        write_atomic(path, &serde_json::to_vec_pretty(self)?)
+    }
+}
