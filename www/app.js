@@ -232,6 +232,7 @@ function showMeta(info, episode) {
     parameters: `${(info.parameters / 1e6).toFixed(2)} M`,
     "frames it reads": info.frames,
     "skip path E → D": skipPath(info.config),
+    "ball head (draws the ball it guesses)": info.config.ball ? "yes" : "no",
     "K_max (training)": info.kMax,
     "training steps": info.provenance.steps,
     "longest query": `${info.maxHorizon} actions`,
