@@ -268,6 +268,21 @@ def pong_ball(split):
     return rows(head, ["---", "---:", "---:", "---:", "---:", "---:"], body)
 
 
+def pong_play():
+    """`dpwm play` of the shipped models before and after the ball head (docs/results/pong/play/)."""
+    body = []
+    for stem, label in [("shipped", "before (2026-12-20)"), ("ball", "ball head (shipped 2026-12-21)")]:
+        for script in ("recorded", "up-down", "up"):
+            path = ROOT / "docs" / "results" / "pong" / "play" / f"{stem}-{script}.json"
+            if not path.exists():
+                continue
+            r = json.loads(path.read_text())
+            cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball']:.0f} · {100 * f['ball_moving']:.0f} %"
+            body.append([label, f"`{script}`", *(cell(f) for f in r["at"])])
+    head = ["model", "script", *(f"t = {f['t']}: both paddles · ball · ball moving" for f in r["at"])]
+    return rows(head, ["---", "---", *["---:"] * len(r["at"])], body)
+
+
 def planning():
     """docs/results/planning/cheetah-run/report.md's table (`dpwm plan-report`)."""
     text = (ROOT / "docs" / "results" / "planning" / "cheetah-run" / "report.md").read_text()
@@ -278,7 +293,7 @@ TABLES = {
     "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
                         "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
                         "dmc-ablation-second": ablation_second, "pong-ball-val": lambda: pong_ball(".val"),
-                        "pong-ball": lambda: pong_ball("")},
+                        "pong-ball": lambda: pong_ball(""), "pong-play": pong_play},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }
 
