@@ -100,36 +100,9 @@ enum Command {
         #[arg(long, default_value = "exact")]
         numerics: Numerics,
     },
-    /// Play as the demo page runs it: from held-out start frames, the episodes' recorded actions
-    /// played into the model, re-anchored on its own frames; which objects the frames still show.
-    Play {
-        #[arg(long)]
-        weights: PathBuf,
-        #[arg(long)]
-        data: PathBuf,
-        /// Start frames, spread over the evaluation episodes.
-        #[arg(long, default_value_t = 16)]
-        starts: usize,
-        #[arg(long, default_value_t = 400)]
-        steps: usize,
-        /// Re-anchor every N steps (the page's default: 64).
-        #[arg(long, default_value_t = 64)]
-        every: usize,
-        #[arg(long, value_enum, default_value = "recorded")]
-        script: dpwm_trainer::play::Script,
-        /// The times at which the objects are counted.
-        #[arg(long, value_delimiter = ',', default_value = "100,200,400")]
-        at: Vec<usize>,
-        /// Where to write play.json.
-        #[arg(long)]
-        out: PathBuf,
-        /// Also a PNG: the first start's frames at each t, right, beside the recorded episode's.
-        #[arg(long)]
-        pictures: Option<PathBuf>,
-        /// exact (the page's numerics), or fast.
-        #[arg(long, default_value = "exact")]
-        numerics: Numerics,
-    },
+    /// Play as the demo page runs it: from held-out start frames, a script of actions played
+    /// into the model, re-anchored on its own frames; which objects the frames still show.
+    Play(dpwm_trainer::play::PlayArgs),
     /// MPC in the real simulator: the planner (MPPI over the model) chooses every action;
     /// writes DIR/plan.json and the episodes as a dataset (docs/planning.md).
     Plan {
@@ -326,35 +299,13 @@ fn run(command: Command) -> Result<()> {
             say!("{}", slice.table())?;
             say!("wrote {}/episode.json and frames.rgb.gz", out.display())?;
         }
-        Command::Play {
-            weights,
-            data,
-            starts,
-            steps,
-            every,
-            script,
-            at,
-            out,
-            pictures,
-            numerics,
-        } => {
-            if !(1..=MAX_ANCHOR).contains(&every) {
-                bail!("--every: {every} is outside 1..={MAX_ANCHOR}");
+        Command::Play(args) => {
+            if !(1..=MAX_ANCHOR).contains(&args.every) {
+                bail!("--every: {} is outside 1..={MAX_ANCHOR}", args.every);
             }
-            let mut model = Model::load(&weights, &Device::flex())?;
-            model.set_numerics(numerics)?;
-            let data = Dataset::load(&data)?;
-            let play = dpwm_trainer::play::play(
-                &model,
-                &data,
-                (starts, steps, every),
-                script,
-                &at,
-                pictures.as_deref(),
-            )?;
-            play.write(&out)?;
+            let play = dpwm_trainer::play::command(&args)?;
             say!("{}", play.table())?;
-            say!("wrote {}", out.display())?;
+            say!("wrote {}", args.out.display())?;
         }
         Command::Eval {
             weights,

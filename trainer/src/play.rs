@@ -3,16 +3,66 @@
 //! keys held up and down in turn), re-anchored every `every` steps on its own last frames; at a few times `t`, which of Pong's objects the imagined frame still shows
 //! (`dpwm::objects::locate`). No truth is compared: the question is whether play stays Pong.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail, ensure};
+use burn::tensor::Device;
 use dpwm::objects::locate;
-use dpwm::{Model, ObsSpace};
+use dpwm::{Model, Numerics, ObsSpace};
 use serde::Serialize;
 
 use crate::checkpoint::write_atomic;
 use crate::data::{Dataset, Frames};
 use crate::episode::{predict_slice, write_pictures};
+
+/// `dpwm play`'s arguments.
+#[derive(Debug, clap::Args)]
+pub struct PlayArgs {
+    #[arg(long)]
+    pub weights: PathBuf,
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Start frames, spread over the evaluation episodes.
+    #[arg(long, default_value_t = 16)]
+    pub starts: usize,
+    #[arg(long, default_value_t = 400)]
+    pub steps: usize,
+    /// Re-anchor every N steps (the page's default: 64).
+    #[arg(long, default_value_t = 64)]
+    pub every: usize,
+    #[arg(long, value_enum, default_value = "recorded")]
+    pub script: Script,
+    /// The times at which the objects are counted.
+    #[arg(long, value_delimiter = ',', default_value = "100,200,400")]
+    pub at: Vec<usize>,
+    /// Where to write play.json.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also a PNG: the first start's frames at each t, right, beside the recorded episode's.
+    #[arg(long)]
+    pub pictures: Option<PathBuf>,
+    /// exact (the page's numerics), or fast.
+    #[arg(long, default_value = "exact")]
+    pub numerics: Numerics,
+}
+
+/// `dpwm play`: loads the model and the data, plays, writes `args.out`.
+pub fn command(args: &PlayArgs) -> Result<Play> {
+    let mut model = Model::load(&args.weights, &Device::flex())?;
+    model.set_numerics(args.numerics)?;
+    let data = Dataset::load(&args.data)?;
+    let sizes = (args.starts, args.steps, args.every);
+    let play = play(
+        &model,
+        &data,
+        sizes,
+        args.script,
+        &args.at,
+        args.pictures.as_deref(),
+    )?;
+    play.write(&args.out)?;
+    Ok(play)
+}
 
 /// The actions played.
 #[derive(Clone, Copy, Debug, Serialize, clap::ValueEnum)]

@@ -180,5 +180,20 @@ fn errors_name_the_problem() {
         !ok && (out.contains("backend 'cuda' is not in this build") || out.contains("missing-dir")),
         "{out}"
     );
+    let (ok, out) = dpwm(&[
+        "play",
+        "--weights",
+        bad.to_str().unwrap(),
+        "--data",
+        root.to_str().unwrap(),
+        "--every",
+        "0",
+        "--out",
+        root.join("play.json").to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && out.contains("--every: 0 is outside 1..=128"),
+        "{out}"
+    );
     std::fs::remove_dir_all(root).unwrap();
 }

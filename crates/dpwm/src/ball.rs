@@ -6,9 +6,9 @@
 //! `[π, υ, ξ] = W₂ SiLU(W₁ ŝ + b₁) + b₂`; presence `p = σ(π)`, centre `y = H σ(υ)`, `x = W σ(ξ)`
 //! (pixel indices). The drawn frame: `ô ← ô + m ⊙ (c − ô)` with `c` the ball's colour and
 //! `m(r, q) = p · b₂(r − y) · b₁(q − x)`, `b_h(d) = σ(κ (h + d)) σ(κ (h − d))`: a soft 4 × 2-pixel
-//! box (the ball's size), `κ = 4`. Trained by the frame's squared error and, with `train.ball_weight = λ`, by
-//! `λ [BCE(π, present) + present · (|y − y*| + |x − x*|) / 8]` against the ball the true frame
-//! shows ([`Labels`], located by `crate::objects`). [`Ball::closed`] starts with `p = σ(−10)`:
+//! box (the ball's size), `κ = 4`. Trained by the frame's squared error and, with
+//! `train.ball_weight = λ`, by `λ [BCE(π, present) + present · (|y − y*| + |x − x*|) / 8]` against
+//! the ball the true frame shows ([`Labels`], located by `crate::objects`). [`Ball::closed`] starts with `p = σ(−10)`:
 //! added to a model, it changes its frames by less than 1e-4 (a warm start).
 
 use burn::module::{Module, Param};
@@ -18,6 +18,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use crate::fused;
 use crate::objects::{BALL, locate};
 
+// `draw` takes the ball's colour as one value for R, G and B.
 const _: () = assert!(BALL[0] == BALL[1] && BALL[1] == BALL[2]);
 
 /// The soft box's sharpness `κ` and half-sizes (rows, columns) of the 4 × 2-pixel ball.
