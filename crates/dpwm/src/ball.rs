@@ -16,6 +16,7 @@ use burn::nn::{Linear, LinearConfig};
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::fused;
+use crate::input::chw_to_rgba;
 use crate::objects::{BALL, locate};
 
 // `draw` takes the ball's colour as one value for R, G and B.
@@ -119,13 +120,12 @@ impl Labels {
             .try_into_vec()
             .expect("f32 frames");
         let (mut present, mut centre) = (Vec::with_capacity(n), Vec::with_capacity(2 * n));
-        let mut rgb = vec![0u8; 3 * plane];
         for row in values.chunks_exact(d) {
-            for (i, px) in rgb.chunks_exact_mut(3).enumerate() {
-                for (ch, v) in px.iter_mut().enumerate() {
-                    *v = (row[ch * plane + i] * 255.0).round().clamp(0.0, 255.0) as u8;
-                }
-            }
+            let rgba = chw_to_rgba(row, 3, height, width).expect("one whole frame");
+            let rgb: Vec<u8> = rgba
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect();
             let ball = locate(&rgb, width).ball;
             present.push(ball.is_some() as u8 as f32);
             let (r, c) = ball.unwrap_or((0.0, 0.0));
