@@ -219,6 +219,10 @@ def seeds():
         if len(found) < 2:
             continue
         rs = {m: [json.loads(p.read_text()) for p in f] for m, f in found.items()}
+        hashes = {r["dataset_hash"] for runs in rs.values() for r in runs}
+        if len(hashes) > 1:
+            raise SystemExit(f"results-tables.py: the seeds of {task}/{data} were scored on {len(hashes)} "
+                             "different datasets (dataset_hash); rerun them on one collection")
         for k in [16, 100, 200]:
             v = {m: [math.inf if x is None else x for x in (mse(r, k) for r in runs)] for m, runs in rs.items()}
             mean = {m: statistics.mean(x) for m, x in v.items()}
@@ -268,6 +272,54 @@ def pong_ball(split):
     return rows(head, ["---", "---:", "---:", "---:", "---:", "---:"], body)
 
 
+# The demo's models, by the commit that shipped each (scripts/pong-shipped.sh scores them).
+PONG_SHIPPED = [
+    ("809aaf3", "2026-12-13", "cpu-small, one frame, K_max 100"),
+    ("0927d0a", "2026-12-16", "CPU recipe, K_max 400, step 9000"),
+    ("71be1aa", "2026-12-16", "CPU recipe, step 9750 annealed"),
+    ("f3cd504", "2026-12-19", "two frames"),
+    ("5510402", "2026-12-20", "two frames, skip path"),
+    ("737ee1b", "2026-12-20", "skip path, 6000 steps more"),
+    ("3096554", "2026-12-21", "ball head, λ = 1"),
+]
+# Paper Tab. 5, DPWM_{K=100}, pixel MSE at the K it reports.
+PAPER_PONG = {1: 1.18e-4, 16: 5.55e-4, 100: 5.94e-4, 200: 5.59e-4, 400: 5.98e-4}
+
+
+def pong_shipped():
+    """Every shipped demo model on the held-out episodes, with the references and the paper's Tab. 5."""
+    body, ks, last = [], None, None
+    for commit, date, label in PONG_SHIPPED:
+        path = ROOT / "docs" / "results" / "pong" / "shipped" / f"{commit}.json"
+        if not path.exists():
+            continue
+        last = json.loads(path.read_text())
+        at = {s["k"]: s for s in last["scores"]}
+        ks = sorted(at)
+        objects = lambda k: at[k]["objects"]["model"]
+        body.append([f"{date} (`{commit}`)", label, str(last["train_steps"]),
+                     " / ".join(f"{at[k]['mse_raw'] * 1e4:.2f}" for k in ks),
+                     f"{max(objects(k)['agent_dy_median'] for k in ks):.1f}",
+                     f"{max(objects(k)['opponent_dy_median'] for k in ks if k <= 16):.1f}",
+                     " / ".join(f"{100 * objects(k)['ball_found']:.0f} %" for k in ks if k <= 100)])
+    if last is None:
+        return rows(["model"], ["---"], [["(no model scored yet: bash scripts/pong-shipped.sh)"]])
+    at = {s["k"]: s for s in last["scores"]}
+    for name, field in [("copy `o_t`", "copy"), ("mean training frame", "mean")]:
+        o = lambda k: at[k]["objects"][field]
+        body.append(["reference", name, "",
+                     " / ".join(f"{at[k][f'{field}_mse_raw'] * 1e4:.2f}" for k in ks),
+                     f"{max(o(k)['agent_dy_median'] for k in ks):.1f}",
+                     f"{max(o(k)['opponent_dy_median'] for k in ks if k <= 16):.1f}",
+                     " / ".join(f"{100 * o(k)['ball_found']:.0f} %" for k in ks if k <= 100)])
+    body.append(["paper Tab. 5", "DPWM_{K=100}, its own data", "",
+                 " / ".join(f"{PAPER_PONG[k] * 1e4:.2f}" if k in PAPER_PONG else "–" for k in ks), "", "", ""])
+    head = ["shipped", "model", "steps in all", "pixel MSE ×1e-4, K = " + " / ".join(map(str, ks)),
+            "agent \\|Δy\\| median, worst K", "opponent, worst K ≤ 16",
+            "ball within 4 px, K = " + " / ".join(str(k) for k in ks if k <= 100)]
+    return rows(head, ["---", "---", "---:", "---:", "---:", "---:", "---:"], body)
+
+
 def pong_play():
     """`dpwm play` of the shipped models before and after the ball head (docs/results/pong/play/)."""
     body = []
@@ -292,7 +344,8 @@ def planning():
 TABLES = {
     "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
                         "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
-                        "dmc-ablation-second": ablation_second, "pong-ball-val": lambda: pong_ball(".val"),
+                        "dmc-ablation-second": ablation_second, "pong-shipped": pong_shipped,
+                        "pong-ball-val": lambda: pong_ball(".val"),
                         "pong-ball": lambda: pong_ball(""), "pong-play": pong_play},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }

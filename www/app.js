@@ -219,7 +219,7 @@ function showObjects(o) {
   document.body.dataset.objects = JSON.stringify(o);
 }
 
-// `model.skip` (docs/results.md): D also reads E's features after block `skip`, at that size.
+// `model.skip` (docs/results-history.md, "A skip path"): D also reads E's features after block `skip`, at that size.
 function skipPath(config) {
   const l = config.skip ?? 0, obs = config.obs;
   return l ? `from E's block ${l} (${obs.height >> l}×${obs.width >> l})` : "none";
