@@ -207,27 +207,39 @@ SEED_MODELS = {"dpwm_5min": "DPWM (paper)", "dpwm_recipe": "DPWM (cpu recipe)", 
                "adm3": "ADM_{K=3}", "adm100": "ADM_{K=100}"}
 
 
+def seed_runs(task, data, split):
+    """The runs of every model with all three seeds on one dataset, scored on the held-out
+    episodes (`split = ""`) or the validation ones (`".val"`)."""
+    found = {m: [DMC / "seeds" / task / data / f"{m}-seed{i}{split}.json" for i in range(3)] for m in SEED_MODELS}
+    rs = {m: [json.loads(p.read_text()) for p in f] for m, f in found.items() if all(p.exists() for p in f)}
+    hashes = {r["dataset_hash"] for runs in rs.values() for r in runs}
+    if len(hashes) > 1:
+        raise SystemExit(f"results-tables.py: the seeds of {task}/{data} were scored on {len(hashes)} "
+                         "different datasets (dataset_hash); rerun them on one collection")
+    return rs
+
+
+def seed_winner(rs, k):
+    """Each model's seeds' raw MSE at K (a diverged one: inf), and the winner beyond the spread:
+    the lowest mean with every seed below every seed of every other model, else None."""
+    v = {m: [math.inf if x is None else x for x in (mse(r, k) for r in runs)] for m, runs in rs.items()}
+    mean = {m: statistics.mean(x) for m, x in v.items()}
+    best = min(mean, key=mean.get)
+    beyond = max(v[best]) < min(min(x) for m, x in v.items() if m != best)
+    return v, mean, best, beyond
+
+
 def seeds():
     """Three training seeds per model: mean ± sd of the raw MSE on the held-out episodes, and the
-    model that wins beyond the seeds' spread: the lowest mean, with every seed below every seed of
-    every other model (a seed whose rollout diverges cannot hide behind a huge sd), among the
-    models whose three seeds have all finished ("–": not yet)."""
+    model that wins beyond the seeds' spread (`seed_winner`: a seed whose rollout diverges cannot
+    hide behind a huge sd), among the models whose three seeds have all finished ("–": not yet)."""
     body = []
     for task, data, name in DATASETS:
-        found = {m: sorted((DMC / "seeds" / task / data).glob(f"{m}-seed[0-9].json")) for m in SEED_MODELS}
-        found = {m: f for m, f in found.items() if len(f) == 3}
-        if len(found) < 2:
+        rs = seed_runs(task, data, "")
+        if len(rs) < 2:
             continue
-        rs = {m: [json.loads(p.read_text()) for p in f] for m, f in found.items()}
-        hashes = {r["dataset_hash"] for runs in rs.values() for r in runs}
-        if len(hashes) > 1:
-            raise SystemExit(f"results-tables.py: the seeds of {task}/{data} were scored on {len(hashes)} "
-                             "different datasets (dataset_hash); rerun them on one collection")
         for k in [16, 100, 200]:
-            v = {m: [math.inf if x is None else x for x in (mse(r, k) for r in runs)] for m, runs in rs.items()}
-            mean = {m: statistics.mean(x) for m, x in v.items()}
-            best = min(mean, key=mean.get)
-            beyond = max(v[best]) < min(min(x) for m, x in v.items() if m != best)
+            v, mean, best, beyond = seed_winner(rs, k)
             win = SEED_MODELS[best] if beyond else f"none ({SEED_MODELS[best]} ahead within the spread)"
             def cell(m):
                 if m not in v:
@@ -240,6 +252,29 @@ def seeds():
         return "(no dataset has all three seeds of two models yet)"
     align = ["---", "---:", *["---:"] * len(SEED_MODELS), "---"]
     return rows(["dataset", "K", *SEED_MODELS.values(), "wins beyond the seed spread"], align, body)
+
+
+def seeds_val():
+    """The same runs on the validation episodes: the leader (lowest mean) and whether it wins
+    beyond the spread, beside the held-out one; the cells where the two splits name one leader."""
+    body, same = [], 0
+    for task, data, name in DATASETS:
+        held, val = seed_runs(task, data, ""), seed_runs(task, data, ".val")
+        models = sorted(set(held) & set(val), key=list(SEED_MODELS).index)
+        if len(models) < 2:
+            continue
+        for k in [16, 100, 200]:
+            cells = []
+            for rs in ({m: held[m] for m in models}, {m: val[m] for m in models}):
+                _, mean, best, beyond = seed_winner(rs, k)
+                cells.append((best, f"{SEED_MODELS[best]} {fmt(mean[best])}" + (" (beyond the spread)" if beyond else "")))
+            same += cells[0][0] == cells[1][0]
+            body.append([name, str(k), cells[0][1], cells[1][1], "yes" if cells[0][0] == cells[1][0] else "no"])
+    if not body:
+        return "(no dataset has all three seeds of two models yet)"
+    body.append(["", "", "", "", f"{same} of {len(body)}"])
+    return rows(["dataset", "K", "held-out leader (mean)", "validation leader (mean)", "same"],
+                ["---", "---:", "---", "---", "---"], body)
 
 
 # The ball-head candidates (issue 42): file stem in docs/results/pong/ball/, the row's label.
@@ -343,7 +378,7 @@ def planning():
 
 TABLES = {
     "docs/results.md": {"dmc-tab1": tab1, "dmc-kmax": kmax, "dmc-budget": budget, "dmc-recipe-study": recipe_study,
-                        "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-ablation-alone": ablation_alone,
+                        "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-seeds-val": seeds_val, "dmc-ablation-alone": ablation_alone,
                         "dmc-ablation-second": ablation_second, "pong-shipped": pong_shipped,
                         "pong-ball-val": lambda: pong_ball(".val"),
                         "pong-ball": lambda: pong_ball(""), "pong-play": pong_play},
