@@ -85,11 +85,14 @@ pkg:
 www/pkg:
 	rm -rf www/pkg.tmp && cp -r pkg www/pkg.tmp && rm -rf www/pkg && mv www/pkg.tmp www/pkg
 
-# The planning page's models: the planning weights of docs/planning.md beside the page.
+# The planning page's models: the planning weights of docs/planning.md beside the page, each
+# kind's version that planned best on the validation seeds (DPWM and ADM trained on for 4× a
+# round's time, the one-step model as its last round left it).
+PLANNING := docs/results/weights/cheetah-run/planning
 www/assets/planning:
-	rm -rf $@.tmp && mkdir -p $@.tmp && cp docs/results/weights/cheetah-run/planning/dpwm.safetensors \
-	  docs/results/weights/cheetah-run/planning/one-step.safetensors \
-	  docs/results/weights/cheetah-run/planning/adm-k3.safetensors $@.tmp && rm -rf $@ && mv $@.tmp $@
+	rm -rf $@.tmp && mkdir -p $@.tmp && cp $(PLANNING)/dpwm-long.safetensors $@.tmp/dpwm.safetensors && \
+	  cp $(PLANNING)/adm-k3-long.safetensors $@.tmp/adm-k3.safetensors && \
+	  cp $(PLANNING)/one-step.safetensors $@.tmp && rm -rf $@ && mv $@.tmp $@
 
 demo:
 	bash scripts/setup.sh demo

@@ -12,7 +12,7 @@ import { Episode } from "../../www/planning/loop.js";
 const root = new URL("../../", import.meta.url);
 const files = Object.fromEntries(CHEETAH_FILES.map((f) => [f, readFileSync(new URL(`www/assets/cheetah/${f}`, root), "utf8")]));
 const mujoco = await loadMujoco();
-const weights = readFileSync(new URL("docs/results/weights/cheetah-run/planning/dpwm.safetensors", root));
+const weights = readFileSync(new URL("docs/results/weights/cheetah-run/planning/dpwm-long.safetensors", root)); // the page's DPWM (Makefile, www/assets/planning)
 
 function run(mode, steps) {
   const cheetah = new Cheetah(mujoco, files);

@@ -15,6 +15,9 @@ const STEPS = Number(query.get("steps") ?? 1000);
 const GHOSTS = [5, 15];
 // Plans predicted on one Web Worker per core (at most 4), or on `?workers=N` (0: the page's thread).
 const WORKERS = Number(query.get("workers") ?? Math.min(4, navigator.hardwareConcurrency || 1));
+// The models' numerics: fast (multiply-adds where the engine has relaxed SIMD), as `dpwm plan`
+// runs natively, or `?numerics=exact` (the package's default: the same bits on every target).
+const NUMERICS = query.get("numerics") ?? "fast";
 
 async function bytes(url) {
   const r = await fetch(url);
@@ -81,11 +84,11 @@ async function main() {
   await init();
   const mujoco = await loadMujoco();
   const files = Object.fromEntries(await Promise.all(CHEETAH_FILES.map(async (f) => [f, await (await fetch(`../assets/cheetah/${f}`)).text()])));
-  const models = {
-    dpwm: pkg.WorldModel.fromBytes(await bytes("../assets/planning/dpwm.safetensors")),
-    "one-step": pkg.WorldModel.fromBytes(await bytes("../assets/planning/one-step.safetensors")),
-    "adm-k3": pkg.WorldModel.fromBytes(await bytes("../assets/planning/adm-k3.safetensors")),
-  };
+  const models = {};
+  for (const name of ["dpwm", "one-step", "adm-k3"]) {
+    models[name] = pkg.WorldModel.fromBytes(await bytes(`../assets/planning/${name}.safetensors`));
+    models[name].setNumerics(NUMERICS);
+  }
   const cheetah = new Cheetah(mujoco, files);
   const ghostData = new mujoco.MjData(cheetah.model);
   const ctx = $("view").getContext("2d");
@@ -94,7 +97,8 @@ async function main() {
   $("steps").textContent = STEPS;
   for (const n of [0, 1, 2, 4]) $("workers").append(new Option(n ? `${n} Web Worker${n > 1 ? "s" : ""}` : "the page's thread", n));
   $("workers").value = String(WORKERS);
-  let episode = null, pool = null, running = true, seed = 0, starting = null, stepping = null;
+  // Each start takes the next seed (the start state and the planner's stream), from `?seed=N`.
+  let episode = null, pool = null, running = true, seed = Number(query.get("seed") ?? 0), starting = null, stepping = null;
   const start = async () => {
     const mode = $("mode").value, workers = Number($("workers").value);
     running = false;
@@ -105,7 +109,7 @@ async function main() {
     episode = new Episode({ cheetah, dpwm: pkg, model: models[mode] ?? null, mode, seed: seed++ });
     if (workers > 0 && mode in models) {
       status(`${MODES[mode]}: starting ${workers} Web Worker${workers > 1 ? "s" : ""}…`);
-      pool = await Pool.create(workers, `../assets/planning/${mode}.safetensors`);
+      pool = await Pool.create(workers, `../assets/planning/${mode}.safetensors`, NUMERICS);
     }
     status(`${MODES[mode]}${pool ? `, plans predicted on ${workers} Web Worker${workers > 1 ? "s" : ""}` : ""}: running`);
     running = $("run").textContent === "Pause";
@@ -120,7 +124,7 @@ async function main() {
   starting = start();
   await starting;
   // For tests/browser/planning.test.mjs.
-  window.planning = { episode: () => episode, cheetah, workers: () => pool?.workers.length ?? 0 };
+  window.planning = { episode: () => episode, cheetah, workers: () => pool?.workers.length ?? 0, numerics: NUMERICS };
   document.body.dataset.ready = "true";
   // Drawn once per step (the ghosts cost a prediction); idle, the loop only looks every 100 ms.
   let drawn = null;

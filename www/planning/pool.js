@@ -1,18 +1,18 @@
 // Web Workers that predict a planner's candidate plans in parallel: each worker (worker.js) holds
 // its own model instance, a decision's plans are split into one chunk per worker, and the
 // planner (propose / tell / finish) scores and refits on the main thread. Messages carry copies:
-// no SharedArrayBuffer, so no cross-origin isolation is needed. In exact numerics (the
-// package's default) a prediction has the same bits alone or in any batch, so the pooled
-// decisions are the one-thread decisions bit for bit.
+// no SharedArrayBuffer, so no cross-origin isolation is needed. A prediction has the same bits
+// alone or in any batch (in wasm every product adds in order of k, in either numerics), so the
+// pooled decisions are the one-thread decisions bit for bit.
 
 export class Pool {
-  /** `n` workers, each loading the weights at `weightsUrl`. */
-  static async create(n, weightsUrl) {
+  /** `n` workers, each loading the weights at `weightsUrl` and predicting in `numerics`. */
+  static async create(n, weightsUrl, numerics = "exact") {
     const workers = Array.from({ length: n }, () => new Worker(new URL("./worker.js", import.meta.url), { type: "module" }));
     await Promise.all(workers.map((w) => new Promise((resolve, reject) => {
       w.onmessage = ({ data }) => (data.ready ? resolve() : reject(new Error(`worker: ${data.error}`)));
       w.onerror = (e) => reject(new Error(`worker: ${e.message}`));
-      w.postMessage({ weights: new URL(weightsUrl, location.href).href });
+      w.postMessage({ weights: new URL(weightsUrl, location.href).href, numerics });
     })));
     return new Pool(workers);
   }

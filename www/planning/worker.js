@@ -8,6 +8,7 @@ onmessage = async ({ data }) => {
     try {
       await init();
       model = WorldModel.fromBytes(new Uint8Array(await (await fetch(data.weights)).arrayBuffer()));
+      model.setNumerics(data.numerics);
       postMessage({ ready: true });
     } catch (e) {
       postMessage({ ready: false, error: e.message });

@@ -1,12 +1,13 @@
-//! `x·W + b` for a few rows on burn-flex inference: `g`'s products for one prediction (one row)
-//! and, in wasm, `φ`'s on a short action sequence (up to 32 tokens).
+//! `x·W + b` on burn-flex inference: natively `g`'s products for one prediction (one row), in wasm
+//! every product.
 //!
 //! With a few rows a product is a pass over the weights. Here `W` (`[in, out]`, row-major) is read
 //! in order, eight of its rows per pass over the output rows, each output adding its products in
-//! order of `k`. Natively gemm's AVX-512 kernels win beyond a few rows, in wasm beyond `φ`'s
-//! short sequences: hence the thresholds (measured in docs/benchmarks.md, "Why the fast paths").
-//! In exact mode ([`Numerics::Exact`](super::Numerics)) every product of the models takes this
-//! kernel, whatever its size: one order of the sums on every target.
+//! order of `k`; in wasm (`rows_simd`) tiles of four rows hold their outputs in registers over all
+//! of `k`. Natively gemm's AVX-512 kernels win beyond a few rows, hence the threshold; in wasm the
+//! tiles beat gemm at every size (measured in docs/benchmarks.md, "Why the fast paths"). In exact
+//! mode ([`Numerics::Exact`](super::Numerics)) every product of the models takes this kernel,
+//! whatever its size: one order of the sums on every target.
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
@@ -18,12 +19,9 @@ use burn::tensor::{Tensor, TensorData};
 use super::kernel::wide;
 use super::kernel::{contiguous, exact, on_cpu_inference};
 
-/// At most this many rows take the kernel; gemm's blocked products win on more (natively on
-/// more than a few: AVX-512 with FMA).
-#[cfg(not(target_arch = "wasm32"))]
+/// At most this many rows take the kernel natively; gemm's blocked products (AVX-512 with FMA)
+/// win on more. In wasm every product takes it.
 const MAX_ROWS: usize = 4;
-#[cfg(target_arch = "wasm32")]
-const MAX_ROWS: usize = 32;
 
 /// Rows of `W` per pass over the outputs (docs/benchmarks.md: 16 gained nothing over 8).
 const ROWS_OF_W: usize = 8;
@@ -37,15 +35,18 @@ pub trait LinearOps: Backend {
     }
 }
 
-/// `linear.forward(x)`: the kernel for a few rows (any number in exact mode) on burn-flex
-/// inference, burn's `Linear` otherwise.
+/// `linear.forward(x)`: the kernel on burn-flex inference (natively for a few rows, or any number
+/// in exact mode), burn's `Linear` otherwise.
 pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
     let dims = x.dims();
     let weight = linear.weight.val();
     let [n_in, n_out] = weight.dims();
     let rows = dims[..D - 1].iter().product::<usize>();
     let f32s = x.dtype() == DType::F32 && weight.dtype() == DType::F32;
-    if !on_cpu_inference(&x.device()) || (rows > MAX_ROWS && !exact()) || !f32s {
+    if !on_cpu_inference(&x.device())
+        || (rows > MAX_ROWS && !exact() && !cfg!(target_arch = "wasm32"))
+        || !f32s
+    {
         // One `[rows, in]·[in, out]` product: burn keeps `[B, T, in]` as `B` products (its
         // tiling rule is a GPU's), whose weight gradient is `B` products and a sum over them.
         let mut out = dims;
@@ -102,12 +103,12 @@ impl LinearOps for Flex {
     }
 }
 
-/// `y += x·W`: [`few_rows`] (compiled for AVX-512 where the CPU has it), or in wasm its
-/// explicit-SIMD form (`rows_simd`: the same sums in the same order, or multiply-adds in fast mode
-/// in the relaxed-SIMD build).
+/// `y += x·W`: [`few_rows`] (compiled for AVX-512 where the CPU has it), or in wasm the
+/// explicit-SIMD kernel (`rows_simd`: the same sums in the same order, in tiles of rows, or
+/// multiply-adds in fast mode in the relaxed-SIMD build).
 fn product(x: &[f32], w: &[f32], dims: [usize; 2], y: &mut [f32]) {
     #[cfg(target_arch = "wasm32")]
-    super::rows_simd::few_rows::<ROWS_OF_W>(x, w, dims, y, !exact());
+    super::rows_simd::product::<ROWS_OF_W>(x, w, dims, y, !exact());
     #[cfg(not(target_arch = "wasm32"))]
     wide(
         #[inline(always)]
