@@ -180,8 +180,10 @@ impl WorldModel for Dpwm {
             return per_prefix_horizons(self, obs, actions, horizons);
         }
         let all = every_sample(actions.batch_size(), horizons);
-        let s = repeat_rows(self.encode(obs), horizons.len());
-        self.predict_from(s, self.action_encoder.prefix_codes(actions, &all))
+        self.predict_from(
+            self.encode(obs),
+            self.action_encoder.prefix_codes(actions, &all),
+        )
     }
 
     /// With a causal φ, one pass of `E` and of φ per sample for all its horizons.
@@ -232,7 +234,8 @@ impl Dpwm {
         }
     }
 
-    /// [`Dpwm::predict_from`] and, with a ball head, its guess `[π, υ, ξ]` (`crate::ball`).
+    /// [`Dpwm::predict_from`] and, with a ball head, its guess `[π, υ, ξ]` (`crate::ball`). `s`
+    /// has a row for each of `z`'s, or one row for all of them (`g` takes it as it is).
     fn predict_guessing(&self, s: Tensor<2>, z: Tensor<2>) -> (Tensor<2>, Option<Tensor<2>>) {
         if self.residual {
             let (width, dim) = (s.dims()[1], self.obs_channels);
@@ -249,6 +252,10 @@ impl Dpwm {
         }
         let Some(decoder) = &self.decoder else {
             return (self.dynamics.forward(s, z), None);
+        };
+        let s = match (s.dims()[0], z.dims()[0]) {
+            (1, rows) if rows > 1 => s.repeat_dim(0, rows),
+            _ => s,
         };
         let space = self.obs_space();
         let (s_next, frame) = match &self.skip {

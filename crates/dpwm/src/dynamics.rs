@@ -22,13 +22,14 @@ pub struct FilmBlock {
 }
 
 impl FilmBlock {
-    pub fn forward(&self, h: Tensor<2>, c: Tensor<2>) -> Tensor<2> {
+    /// `c = [s, z]` ([`Dynamics::forward`]).
+    pub fn forward(&self, h: Tensor<2>, (s, z): (Tensor<2>, Tensor<2>)) -> Tensor<2> {
         let [_, width] = h.dims();
         let x = fused::silu(fused::linear(
             &self.linear,
             fused::layer_norm(&self.norm, h.clone()),
         ));
-        let gb = fused::linear(&self.film, c);
+        let gb = fused::linear_cat(&self.film, s, z);
         let gamma = gb.clone().narrow(1, 0, width);
         let beta = gb.narrow(1, width, width);
         h + x * (gamma + 1.0) + beta
@@ -59,12 +60,12 @@ impl Dynamics {
         }
     }
 
-    /// `(s_t: [B, L], z_a: [B, D_a])` → `[B, d_out]`.
+    /// `(s_t: [B, L], z_a: [B, D_a])` → `[B, d_out]`; `s_t` may be one row for all `B` (a
+    /// planner's plans from one state: its part of `c`'s products is then computed once).
     pub fn forward(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
-        let c = Tensor::cat(vec![s, z], 1);
-        let mut h = fused::silu(fused::linear(&self.input, c.clone()));
+        let mut h = fused::silu(fused::linear_cat(&self.input, s.clone(), z.clone()));
         for block in &self.blocks {
-            h = block.forward(h, c.clone());
+            h = block.forward(h, (s.clone(), z.clone()));
         }
         fused::linear(&self.head, h)
     }

@@ -236,7 +236,7 @@ impl Model {
             MAX_CALL_QUERIES,
         )?;
         check_len("observations", obs.len(), self.obs_len())?;
-        let obs = self.observations(obs, 1)?.repeat_dim(0, actions.len());
+        let obs = self.observations(obs, 1)?;
         let pred = with_numerics(self.numerics, || {
             self.network.predict_horizons(obs, &batch, horizons)
         });

@@ -25,8 +25,8 @@ pub trait WorldModel {
         self.rollout(s, actions)
     }
     /// Predictions at the same `P = horizons.len()` horizons of every sample (each within its
-    /// length): row `b · P + p` is sample `b`'s prediction `horizons[p]` steps on, what a
-    /// planner scores. By default one rollout per prefix; the step-wise models read one
+    /// length), all from the one observation `obs` (`[1, ·]`): row `b · P + p` is sample `b`'s
+    /// prediction `horizons[p]` steps on, what a planner scores. By default one rollout per prefix; the step-wise models read one
     /// trajectory, and DPWM with a causal φ encodes every prefix in one pass.
     fn predict_horizons(
         &self,
@@ -112,7 +112,8 @@ pub fn per_prefix_horizons<M: WorldModel + ?Sized>(
     horizons: &[usize],
 ) -> Tensor<2> {
     let all = every_sample(actions.batch_size(), horizons);
-    model.rollout(repeat_rows(obs, horizons.len()), &actions.prefixes_of(&all))
+    let obs = obs.repeat_dim(0, all.len());
+    model.rollout(obs, &actions.prefixes_of(&all))
 }
 
 /// [`WorldModel::horizons_loss`] with one prediction per prefix.

@@ -157,6 +157,7 @@ impl WorldModel for Adm {
         actions: &ActionBatch,
         horizons: &[usize],
     ) -> Tensor<2> {
+        let obs = obs.repeat_dim(0, actions.batch_size());
         trajectory_at(self.trajectory(obs, actions, Backtrack::Longest), horizons)
     }
 }

@@ -111,6 +111,7 @@ impl<M: Stepwise> WorldModel for M {
         actions: &ActionBatch,
         horizons: &[usize],
     ) -> Tensor<2> {
+        let obs = obs.repeat_dim(0, actions.batch_size());
         trajectory_at(trajectory(self, obs, actions), horizons)
     }
 }

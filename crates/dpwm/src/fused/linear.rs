@@ -11,7 +11,7 @@
 
 use burn::backend::flex::{Flex, FlexTensor};
 use burn::backend::tensor::FloatTensor;
-use burn::backend::{Backend, DType, Dispatch, backend_extension};
+use burn::backend::{Backend, DType, Dispatch, TensorMetadata, backend_extension};
 use burn::nn::Linear;
 use burn::tensor::{Tensor, TensorData};
 
@@ -33,6 +33,56 @@ pub trait LinearOps: Backend {
     fn rows_matmul(x: FloatTensor<Self>, weight: FloatTensor<Self>) -> FloatTensor<Self> {
         Self::float_matmul(x, weight)
     }
+
+    /// `[s, x_m]·W` for every row `x_m` of `x: [M, in − L]` after the one row `s: [1, L]` →
+    /// `[M, out]`.
+    fn rows_matmul_shared(
+        s: FloatTensor<Self>,
+        x: FloatTensor<Self>,
+        weight: FloatTensor<Self>,
+    ) -> FloatTensor<Self> {
+        let [rows, _] = x.shape().dims::<2>();
+        Self::float_matmul(
+            Self::float_cat(vec![Self::float_repeat_dim(s, 0, rows), x], 1),
+            weight,
+        )
+    }
+}
+
+/// `linear.forward([s, x])`, `s` with a row for each of `x`'s or one row for all of them (a
+/// planner's plans from one state). With one row, where the kernel runs `s`'s part of each output
+/// is summed once and every row goes on from it: the same sums in the same order as the
+/// concatenation's, so the same bits.
+pub fn linear_cat(linear: &Linear, s: Tensor<2>, x: Tensor<2>) -> Tensor<2> {
+    let ([s_rows, _], [rows, _]) = (s.dims(), x.dims());
+    if s_rows == rows || !kernel_takes(linear, &x, rows) {
+        let s = if s_rows == rows {
+            s
+        } else {
+            s.repeat_dim(0, rows)
+        };
+        return self::linear(linear, Tensor::cat(vec![s, x], 1));
+    }
+    let weight = linear.weight.val().into_dispatch();
+    let y =
+        <Dispatch as LinearOps>::rows_matmul_shared(s.into_dispatch(), x.into_dispatch(), weight);
+    with_bias(linear, Tensor::<2>::from_dispatch(y))
+}
+
+/// Whether `linear`'s product of `rows` rows of `x` takes the kernel: on burn-flex inference,
+/// natively for a few rows or any number in exact mode, in wasm always; f32 only.
+fn kernel_takes<const D: usize>(linear: &Linear, x: &Tensor<D>, rows: usize) -> bool {
+    let f32s = x.dtype() == DType::F32 && linear.weight.val().dtype() == DType::F32;
+    on_cpu_inference(&x.device())
+        && (rows <= MAX_ROWS || exact() || cfg!(target_arch = "wasm32"))
+        && f32s
+}
+
+fn with_bias(linear: &Linear, y: Tensor<2>) -> Tensor<2> {
+    match &linear.bias {
+        Some(b) => y + b.val().unsqueeze(),
+        None => y,
+    }
 }
 
 /// `linear.forward(x)`: the kernel on burn-flex inference (natively for a few rows, or any number
@@ -42,11 +92,7 @@ pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
     let weight = linear.weight.val();
     let [n_in, n_out] = weight.dims();
     let rows = dims[..D - 1].iter().product::<usize>();
-    let f32s = x.dtype() == DType::F32 && weight.dtype() == DType::F32;
-    if !on_cpu_inference(&x.device())
-        || (rows > MAX_ROWS && !exact() && !cfg!(target_arch = "wasm32"))
-        || !f32s
-    {
+    if !kernel_takes(linear, &x, rows) {
         // One `[rows, in]·[in, out]` product: burn keeps `[B, T, in]` as `B` products (its
         // tiling rule is a GPU's), whose weight gradient is `B` products and a sum over them.
         let mut out = dims;
@@ -55,11 +101,7 @@ pub fn linear<const D: usize>(linear: &Linear, x: Tensor<D>) -> Tensor<D> {
     }
     let x = x.reshape([rows, n_in]).into_dispatch();
     let y = <Dispatch as LinearOps>::rows_matmul(x, weight.into_dispatch());
-    let y = Tensor::<2>::from_dispatch(y);
-    let y = match &linear.bias {
-        Some(b) => y + b.val().unsqueeze(),
-        None => y,
-    };
+    let y = with_bias(linear, Tensor::<2>::from_dispatch(y));
     let mut out = dims;
     out[D - 1] = n_out;
     y.reshape(out)
@@ -99,6 +141,19 @@ impl LinearOps for Flex {
         let ws = &w.storage::<f32>()[..n_in * n_out];
         let mut y = vec![0.0f32; rows * n_out];
         product(xs, ws, [n_in, n_out], &mut y);
+        FlexTensor::from_data(TensorData::new(y, [rows, n_out]))
+    }
+
+    fn rows_matmul_shared(s: FlexTensor, x: FlexTensor, w: FlexTensor) -> FlexTensor {
+        let (s, x, w) = (contiguous(s), contiguous(x), contiguous(w));
+        let n_s = s.layout().shape().dims::<2>()[1];
+        let [rows, n_x] = x.layout().shape().dims::<2>();
+        let n_out = w.layout().shape().dims::<2>()[1];
+        let (w_s, w_x) = w.storage::<f32>()[..(n_s + n_x) * n_out].split_at(n_s * n_out);
+        let mut first = vec![0.0f32; n_out];
+        product(&s.storage::<f32>()[..n_s], w_s, [n_s, n_out], &mut first);
+        let mut y = first.repeat(rows);
+        product(&x.storage::<f32>()[..rows * n_x], w_x, [n_x, n_out], &mut y);
         FlexTensor::from_data(TensorData::new(y, [rows, n_out]))
     }
 }

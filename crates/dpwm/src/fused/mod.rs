@@ -46,7 +46,7 @@ pub use gelu::{GeluOps, gelu};
 pub use group_norm::{GroupNormKernels, GroupNormOps, group_norm_silu};
 pub use kernel::{Numerics, with_numerics};
 pub use layer_norm::{LayerNormKernels, LayerNormOps, layer_norm};
-pub use linear::{LinearOps, linear, matmul};
+pub use linear::{LinearOps, linear, linear_cat, matmul};
 pub use mask::{dropout, training};
 pub use rope::{Rope, RopeOps, Rotation, rope, rope_plain, rope_tables};
 pub use rows::{Rows, pool};
