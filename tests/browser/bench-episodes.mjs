@@ -2,15 +2,15 @@
 // over DPWM, one Web Worker per core, fast numerics): the return, the distance run and the
 // decisions per second of each, one page per seed. docs/planning.md's numbers:
 //   cd tests/browser && CHROMIUM=$(bash ../../scripts/setup.sh browser) node bench-episodes.mjs [EPISODES] [QUERY]
-// QUERY: more of the page's options, e.g. `numerics=exact&workers=0`.
+// QUERY: more of the page's options, e.g. `numerics=exact&workers=0`; FIRST_SEED=N starts at seed N.
 import { open } from "./serve.mjs";
 
-const episodes = Number(process.argv[2] ?? 3);
+const episodes = Number(process.argv[2] ?? 3), first = Number(process.env.FIRST_SEED ?? 0);
 const extra = process.argv[3] ? `&${process.argv[3]}` : "";
 const { browser, url, close } = await open(8186, "planning/");
 console.log("| seed | return | torso x (m) | decisions/s | workers |\n|---:|---:|---:|---:|---:|");
 const returns = [];
-for (let seed = 0; seed < episodes; seed++) {
+for (let seed = first; seed < first + episodes; seed++) {
   const page = await browser.newPage();
   await page.goto(`${url}?seed=${seed}${extra}`);
   await page.waitForSelector("body[data-ready]", { timeout: 120_000 });

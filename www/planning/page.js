@@ -4,7 +4,7 @@
 import init, * as pkg from "../pkg/dpwm.js";
 import loadMujoco from "./node_modules/@mujoco/mujoco/mujoco.js";
 import { Cheetah, CHEETAH_FILES } from "./physics.js";
-import { Episode, MODES } from "./loop.js";
+import { Episode, MODES, SETTINGS } from "./loop.js";
 import { Pool, decideWithPool } from "./pool.js";
 
 const $ = (id) => document.getElementById(id);
@@ -18,6 +18,9 @@ const WORKERS = Number(query.get("workers") ?? Math.min(4, navigator.hardwareCon
 // The models' numerics: fast (multiply-adds where the engine has relaxed SIMD), as `dpwm plan`
 // runs natively, or `?numerics=exact` (the package's default: the same bits on every target).
 const NUMERICS = query.get("numerics") ?? "fast";
+// The planner's settings: the page's (loop.js), or `?samples=N` plans per iteration (the
+// planner's own default is 64).
+const SAMPLES = Number(query.get("samples") ?? SETTINGS.samples);
 
 async function bytes(url) {
   const r = await fetch(url);
@@ -106,7 +109,10 @@ async function main() {
     episode?.free();
     pool?.terminate();
     pool = null;
-    episode = new Episode({ cheetah, dpwm: pkg, model: models[mode] ?? null, mode, seed: seed++ });
+    const settings = { ...SETTINGS, samples: SAMPLES };
+    episode = new Episode({ cheetah, dpwm: pkg, model: models[mode] ?? null, mode, seed: seed++, settings });
+    const p = episode.planner?.settings;
+    if (p) $("settings").textContent = `${p.samples} plans × ${p.iterations} iterations of ${p.horizon} steps`;
     if (workers > 0 && mode in models) {
       status(`${MODES[mode]}: starting ${workers} Web Worker${workers > 1 ? "s" : ""}…`);
       pool = await Pool.create(workers, `../assets/planning/${mode}.safetensors`, NUMERICS);
