@@ -183,3 +183,33 @@ fn linear_matches_burn() {
         assert!(diff < 1e-5, "{rows}×{n_in} by {n_in}×{n_out}: {diff:e}");
     }
 }
+
+/// `linear_cat` with one row of `s` for every row of `x` (a planner's plans from one state) gives
+/// the concatenation's bits where its kernel runs: exact mode at any rows, fast mode at up to four
+/// (natively; wasm takes the kernel at every size, `tests/node/planner.test.mjs`).
+#[test]
+fn linear_cat_with_one_shared_row_keeps_the_bits() {
+    let mut rng = Rng::new(37);
+    let cases = [(fused::Numerics::Exact, 37), (fused::Numerics::Fast, 3)];
+    for ((numerics, rows), (n_s, n_x, n_out)) in
+        cases.into_iter().zip([(128, 272, 512), (5, 9, 33)])
+    {
+        let mut linear = LinearConfig::new(n_s + n_x, n_out).init(&device());
+        let w = values(&mut rng, (n_s + n_x) * n_out);
+        let w = TensorData::new(w, [n_s + n_x, n_out]);
+        linear.weight = Param::from_tensor(Tensor::from_data(w, &device()));
+        let s = Tensor::<2>::from_data(TensorData::new(values(&mut rng, n_s), [1, n_s]), &device());
+        let x = values(&mut rng, rows * n_x);
+        let x = Tensor::<2>::from_data(TensorData::new(x, [rows, n_x]), &device());
+        let bits = |t: Tensor<2>| -> Vec<u32> {
+            let v: Vec<f32> = t.into_data().try_into_vec().unwrap();
+            v.iter().map(|v| v.to_bits()).collect()
+        };
+        fused::with_numerics(numerics, || {
+            let shared = fused::linear_cat(&linear, s.clone(), x.clone());
+            let cat = Tensor::cat(vec![s.clone().repeat_dim(0, rows), x.clone()], 1);
+            let whole = fused::linear(&linear, cat);
+            assert_eq!(bits(shared), bits(whole), "{numerics:?}, {rows} rows");
+        });
+    }
+}
