@@ -25,6 +25,7 @@ test("settings and inputs are refused by name", async () => {
   const model = WorldModel.fromBytes(await readFile(new URL("state-dpwm.safetensors", golden)));
   assert.throws(() => new Planner(model, { samples: 1 }), /planner: samples = 1 is outside/);
   assert.throws(() => new Planner(model, { sampels: 8 }), /planner settings: .*sampels/);
+  assert.throws(() => new Planner(model, { samples: NaN, horizon: 8 }), /planner settings: samples: invalid type: null, expected usize$/);
   assert.throws(() => new Planner(model, { minNoise: 3 }), /min_noise = 3 is outside/);
   const planner = new Planner(model, { samples: 8, horizon: 4, elites: 2 });
   assert.throws(() => planner.decide(model, new Float32Array(5)), /observations: expected 18/);

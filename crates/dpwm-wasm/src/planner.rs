@@ -160,8 +160,31 @@ fn parse(settings: &JsValue) -> Result<dpwm::PlanSettings, JsError> {
         .ok()
         .and_then(|s| s.as_string())
         .ok_or_else(|| "not a plain object".to_string())
-        .and_then(|s| serde_json::from_str(&s).map_err(|e| e.to_string()))
+        .and_then(|s| serde_json::from_str(&s).map_err(|e| named(settings, e)))
         .map_err(|e| JsError::new(&format!("planner settings: {e}")))
+}
+
+/// `e` with the name of the first setting that fails alone (a value of the wrong type: `NaN` and
+/// `undefined` reach JSON as `null`), or as it is.
+fn named(settings: &JsValue, e: serde_json::Error) -> String {
+    let alone = |entry: JsValue| {
+        let (key, value) = (
+            Reflect::get_u32(&entry, 0).ok()?,
+            Reflect::get_u32(&entry, 1).ok()?,
+        );
+        let one = Object::new();
+        Reflect::set(&one, &key, &value).ok()?;
+        let json = js_sys::JSON::stringify(&one).ok()?.as_string()?;
+        let err = serde_json::from_str::<dpwm::PlanSettings>(&json)
+            .err()?
+            .to_string();
+        // Its position is in a JSON text the caller never wrote.
+        let err = err.split(" at line ").next().unwrap_or_default();
+        Some(format!("{}: {err}", key.as_string()?))
+    };
+    let entries = settings.dyn_ref::<Object>().map(Object::entries);
+    let entries = entries.map(|e| e.to_vec()).unwrap_or_default();
+    (entries.into_iter().find_map(alone)).unwrap_or_else(|| e.to_string())
 }
 
 /// A decision as the JS object `Decision`.
