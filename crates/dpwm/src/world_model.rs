@@ -26,8 +26,9 @@ pub trait WorldModel {
     }
     /// Predictions at the same `P = horizons.len()` horizons of every sample (each within its
     /// length), all from the one observation `obs` (`[1, ·]`): row `b · P + p` is sample `b`'s
-    /// prediction `horizons[p]` steps on, what a planner scores. By default one rollout per prefix; the step-wise models read one
-    /// trajectory, and DPWM with a causal φ encodes every prefix in one pass.
+    /// prediction `horizons[p]` steps on, what a planner scores. By default one rollout per
+    /// prefix; the step-wise models read one trajectory, and DPWM with a causal φ encodes every
+    /// prefix in one pass.
     fn predict_horizons(
         &self,
         obs: Tensor<2>,
