@@ -59,6 +59,7 @@ export interface DpwmConfig {
     frames?: number;
     skip?: number;
     ball?: boolean;
+    ball_track?: boolean;
 }
 /** The one-step MLP baseline. */
 export interface OneStepConfig {

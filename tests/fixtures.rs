@@ -27,8 +27,9 @@ use safetensors::{Dtype, SafeTensors, tensor::TensorView};
 /// `recipe-dpwm` and `recipe-pixel-dpwm` have the `cpu-recipe` preset's options (the state one's
 /// gated residual, the horizon code, the last token, the causal window), the pixel one also the
 /// demo's two frames and skip path. `ball-dpwm` is `recipe-pixel-dpwm` with a ball head
-/// (`ball = true`, drawn at its seeded guess).
-pub const NAMES: [&str; 10] = [
+/// (`ball = true`, drawn at its seeded guess); `track-dpwm` that head reading the ball's course
+/// (`ball_track = true`).
+pub const NAMES: [&str; 11] = [
     "state-dpwm",
     "pixel-dpwm",
     "adm",
@@ -39,6 +40,7 @@ pub const NAMES: [&str; 10] = [
     "recipe-dpwm",
     "recipe-pixel-dpwm",
     "ball-dpwm",
+    "track-dpwm",
 ];
 /// Endpoint horizons of every fixture: below, at and well above the attention window.
 pub const HORIZONS: [usize; 4] = [1, 7, 20, 100];

@@ -4,7 +4,7 @@ import { readFile } from "node:fs/promises";
 import { HORIZONS, parseSafetensors } from "./exact.mjs";
 
 export { HORIZONS, parseSafetensors };
-export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim", "two-frame-dpwm", "skip-dpwm", "recipe-dpwm", "recipe-pixel-dpwm", "ball-dpwm"];
+export const NAMES = ["state-dpwm", "pixel-dpwm", "adm", "one-step", "mosim", "two-frame-dpwm", "skip-dpwm", "recipe-dpwm", "recipe-pixel-dpwm", "ball-dpwm", "track-dpwm"];
 const goldenDir = new URL("../golden/", import.meta.url);
 
 /**

@@ -35,8 +35,8 @@ pub struct ModelSpec {
     pub config: Option<ModelConfig>,
     /// DPWM options beyond the paper, over the preset (docs/results.md, "CPU recipe"): the
     /// residual state output (and its gate), the horizon code's width, the last-token readout,
-    /// the causal window, φ's dropout, the frames a pixel model reads, its skip path and its
-    /// ball head.
+    /// the causal window, φ's dropout, the frames a pixel model reads, its skip path, its
+    /// ball head and the ball's course that head reads.
     pub residual: Option<bool>,
     pub residual_gate: Option<bool>,
     pub horizon_code: Option<usize>,
@@ -46,6 +46,7 @@ pub struct ModelSpec {
     pub frames: Option<usize>,
     pub skip: Option<usize>,
     pub ball: Option<bool>,
+    pub ball_track: Option<bool>,
 }
 
 fn paper() -> String {
@@ -92,6 +93,9 @@ pub struct TrainConfig {
     /// With `model.ball` (beyond the paper; 0 by default): the weight `λ` of the ball head's loss
     /// against the ball located in each true frame (`dpwm::ball::Labels`).
     pub ball_weight: f64,
+    /// With `model.ball` (beyond the paper; 1 by default): the ball head's learning rate as a
+    /// multiple of `lr` (a head grown onto a trained model starts far from where it goes).
+    pub ball_lr_scale: f64,
 }
 
 impl Default for TrainConfig {
@@ -114,6 +118,7 @@ impl Default for TrainConfig {
             init_normalizer: false,
             change_weight: 0.0,
             ball_weight: 0.0,
+            ball_lr_scale: 1.0,
         }
     }
 }
@@ -197,6 +202,12 @@ impl RunConfig {
         if !(0.0..=1000.0).contains(&t.ball_weight) {
             bail!("train.ball_weight = {} is outside 0..=1000", t.ball_weight);
         }
+        if !(t.ball_lr_scale > 0.0 && t.ball_lr_scale <= 1000.0) {
+            bail!(
+                "train.ball_lr_scale = {} is outside (0, 1000]",
+                t.ball_lr_scale
+            );
+        }
         if !(t.lr > 0.0 && t.lr <= 1.0 && t.lr_min >= 0.0 && t.lr_min <= t.lr) {
             bail!(
                 "train.lr must be in (0, 1] and train.lr_min in [0, lr] (got {} and {})",
@@ -240,6 +251,7 @@ impl RunConfig {
                 d.frames = m.frames.unwrap_or(d.frames);
                 d.skip = m.skip.unwrap_or(d.skip);
                 d.ball = m.ball.unwrap_or(d.ball);
+                d.ball_track = m.ball_track.unwrap_or(d.ball_track);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
                 a.last_token = m.last_token.unwrap_or(a.last_token);
@@ -254,10 +266,11 @@ impl RunConfig {
                 || m.dropout.is_some()
                 || m.frames.is_some()
                 || m.skip.is_some()
-                || m.ball.is_some() =>
+                || m.ball.is_some()
+                || m.ball_track.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip and model.ball are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball and model.ball_track are DPWM options"
                 )
             }
             _ => {}

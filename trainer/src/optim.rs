@@ -29,6 +29,10 @@ pub struct Adam {
     pub t: u64,
     /// First and second moments, flattened, by parameter path.
     pub moments: BTreeMap<String, (Tensor<1>, Tensor<1>)>,
+    /// Beyond the paper: the parameters of a module of one of these names (a segment of their
+    /// path, e.g. `ball` in `Dpwm.ball.out.bias`) learn at the rate times its factor (the
+    /// trainer's `train.ball_lr_scale`; set per run, not saved).
+    pub lr_scales: Vec<(String, f64)>,
 }
 
 impl Default for Adam {
@@ -39,6 +43,7 @@ impl Default for Adam {
             eps: 1e-8,
             t: 0,
             moments: BTreeMap::new(),
+            lr_scales: Vec::new(),
         }
     }
 }
@@ -124,7 +129,8 @@ impl ParamMapper for Update<'_> {
         let dims = tensor.dims();
         let a = &mut *self.adam;
         let moments = a.moments.remove(&key);
-        let hyper = Hyper::new(a, self.lr, self.scale);
+        let factor = (a.lr_scales.iter()).find(|(name, _)| key.split('.').any(|s| s == name));
+        let hyper = Hyper::new(a, self.lr * factor.map_or(1.0, |f| f.1), self.scale);
         let flat = tensor.inner().reshape([dims.iter().product::<usize>()]);
         let [p, m, v] = match flat.device() == Device::flex() {
             true => hyper.update_host(flat, grad.clone(), moments),
@@ -248,9 +254,46 @@ impl Adam {
 
 #[cfg(test)]
 mod tests {
+    use burn::module::Module;
+    use burn::nn::{Linear, LinearConfig};
     use burn::tensor::{Device, Distribution, Tensor};
 
-    use super::{Adam, Hyper};
+    use super::{Adam, Grads, Hyper};
+
+    #[derive(Module, Debug)]
+    struct Two {
+        ball: Linear,
+        rest: Linear,
+    }
+
+    /// `lr_scales` scales the step of the parameters under a module of that name, and only theirs:
+    /// Adam's first step moves every value by `lr` (times the factor).
+    #[test]
+    fn a_named_module_learns_at_its_own_rate() {
+        let device = Device::flex();
+        let net = Two {
+            ball: LinearConfig::new(3, 2).init(&device),
+            rest: LinearConfig::new(3, 2).init(&device),
+        };
+        let values = |t: Tensor<2>| t.into_data().try_into_vec::<f32>().unwrap();
+        let before = (values(net.ball.weight.val()), values(net.rest.weight.val()));
+        let mut grads = Grads::default();
+        for key in ["ball.weight", "rest.weight"] {
+            grads.0.insert(key.into(), Tensor::ones([6], &device));
+        }
+        let mut adam = Adam {
+            lr_scales: vec![("ball".into(), 10.0)],
+            ..Adam::default()
+        };
+        let (net, _) = adam.step(net, &grads, 1e-3, 1e9);
+        let moved = |a: Vec<f32>, b: &[f32]| a.iter().zip(b).map(|(x, y)| x - y).sum::<f32>() / 6.0;
+        let ball = moved(values(net.ball.weight.val()), &before.0);
+        let rest = moved(values(net.rest.weight.val()), &before.1);
+        assert!(
+            (ball + 1e-2).abs() < 1e-5 && (rest + 1e-3).abs() < 1e-6,
+            "{ball} {rest}"
+        );
+    }
 
     /// The one-pass update gives the tensor ops' bits: the first step (no moments) and a later
     /// one, with and without clipping.

@@ -247,6 +247,11 @@ pub fn train(
     if t.ball_weight > 0.0 && !ball_head {
         anyhow::bail!("train.ball_weight weighs the ball head's loss: it needs model.ball = true");
     }
+    if t.ball_lr_scale != 1.0 && !ball_head {
+        anyhow::bail!(
+            "train.ball_lr_scale is the ball head's learning rate: it needs model.ball = true"
+        );
+    }
     let device = device.clone().autodiff();
     let normalizer = match (&t.init, t.init_normalizer) {
         (Some(path), true) => {
@@ -289,6 +294,7 @@ pub fn train(
             (net, Adam::default(), 0, base)
         }
     };
+    adam.lr_scales = vec![("ball".into(), t.ball_lr_scale)];
     let mut metrics = checkpoint::metrics_file(dir, start)?;
     let end = stop_after.unwrap_or(t.steps).min(t.steps);
     let bar = ProgressBar::new(t.steps).with_position(start);

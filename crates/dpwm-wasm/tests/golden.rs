@@ -34,7 +34,7 @@ macro_rules! fixture {
 /// A fixture's name and its three files: weights, inputs and fast outputs, exact outputs.
 type Fixture = (&'static str, &'static [u8], &'static [u8], &'static [u8]);
 
-const FIXTURES: [Fixture; 10] = [
+const FIXTURES: [Fixture; 11] = [
     fixture!("state-dpwm"),
     fixture!("pixel-dpwm"),
     fixture!("adm"),
@@ -45,6 +45,7 @@ const FIXTURES: [Fixture; 10] = [
     fixture!("recipe-dpwm"),
     fixture!("recipe-pixel-dpwm"),
     fixture!("ball-dpwm"),
+    fixture!("track-dpwm"),
 ];
 
 /// The fixture's inputs as the JS API takes them.

@@ -3,7 +3,8 @@
 //! through the latent as a position rather than as 8 of a frame's 25 600 pixels, and drawn
 //! wherever it went rather than only within the skip path's reach.
 //!
-//! `[π, υ, ξ] = W₂ SiLU(W₁ ŝ + b₁) + b₂`; presence `p = σ(π)`, centre `y = H σ(υ)`, `x = W σ(ξ)`
+//! `[π, υ, ξ] = W₂ SiLU(W₁ ŝ + b₁) + b₂` (with `model.ball_track`, `W₁ [ŝ, c] + b₁` plus the
+//! straight line's logits, `c` the ball's course: `crate::track`); presence `p = σ(π)`, centre `y = H σ(υ)`, `x = W σ(ξ)`
 //! (pixel indices). The drawn frame: `ô ← ô + m ⊙ (c − ô)` with `c` the ball's colour and
 //! `m(r, q) = p · b₂(r − y) · b₁(q − x)`, `b_h(d) = σ(κ (h + d)) σ(κ (h − d))`: a soft 4 × 2-pixel
 //! box (the ball's size), `κ = 4`. Trained by the frame's squared error and, with
@@ -16,8 +17,8 @@ use burn::nn::{Linear, LinearConfig};
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::fused;
-use crate::input::chw_to_rgba;
-use crate::objects::{BALL, locate};
+use crate::objects::BALL;
+use crate::track::{Course, FEATURES, ball_in};
 
 // `draw` takes the ball's colour as one value for R, G and B.
 const _: () = assert!(BALL[0] == BALL[1] && BALL[1] == BALL[2]);
@@ -37,9 +38,11 @@ pub struct Ball {
 }
 
 impl Ball {
-    pub fn new(latent: usize, device: &Device) -> Self {
+    /// The head on `ŝ_{t+K}`, and with `track` on the ball's course beside it (`crate::track`).
+    pub fn new(latent: usize, track: bool, device: &Device) -> Self {
+        let input = latent + if track { FEATURES } else { 0 };
         Self {
-            hidden: LinearConfig::new(latent, latent).init(device),
+            hidden: LinearConfig::new(input, latent).init(device),
             out: LinearConfig::new(latent, 3).init(device),
         }
     }
@@ -54,10 +57,19 @@ impl Ball {
         self
     }
 
-    /// `[N, latent]` → `[N, 3]`: the logits `[π, υ, ξ]`.
-    pub fn guess(&self, s_next: Tensor<2>) -> Tensor<2> {
-        let h = fused::silu(fused::linear(&self.hidden, s_next));
-        fused::linear(&self.out, h)
+    /// `[N, latent]` (and the course) → `[N, 3]`: the logits `[π, υ, ξ]`, with the course the
+    /// straight line's logits plus the head's.
+    pub fn guess(&self, s_next: Tensor<2>, course: Option<Course>) -> Tensor<2> {
+        let (input, line) = match course {
+            Some(c) => (Tensor::cat(vec![s_next, c.features], 1), Some(c.line)),
+            None => (s_next, None),
+        };
+        let h = fused::silu(fused::linear(&self.hidden, input));
+        let guess = fused::linear(&self.out, h);
+        match line {
+            Some(line) => guess + line,
+            None => guess,
+        }
     }
 
     /// `frame: [N, 3·H·W]` (CHW, `[0, 1]`) with the guessed ball drawn in (every product between
@@ -121,12 +133,7 @@ impl Labels {
             .expect("f32 frames");
         let (mut present, mut centre) = (Vec::with_capacity(n), Vec::with_capacity(2 * n));
         for row in values.chunks_exact(d) {
-            let rgba = chw_to_rgba(row, 3, height, width).expect("one whole frame");
-            let rgb: Vec<u8> = rgba
-                .chunks_exact(4)
-                .flat_map(|p| [p[0], p[1], p[2]])
-                .collect();
-            let ball = locate(&rgb, width).ball;
+            let ball = ball_in(row, height, width);
             present.push(ball.is_some() as u8 as f32);
             let (r, c) = ball.unwrap_or((0.0, 0.0));
             centre.extend([r, c]);

@@ -5,7 +5,8 @@
 //! `residual_gate` too, `g` gives `[Δ, γ]` and `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`. With `skip`, a
 //! pixel model's encoding carries the skip path's `u` beside `E(o_t)` and `D` reads it
 //! (`crate::skip`). With `ball`, a head on `ŝ_{t+K}` draws Pong's ball where it guesses it
-//! (`crate::ball`).
+//! (`crate::ball`); with `ball_track` too, the encoding carries the ball's course `b` seen in
+//! the input frames and the head reads it (`crate::track`).
 
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
@@ -18,6 +19,7 @@ use crate::fused;
 use crate::input::{ActionBatch, repeat_rows};
 use crate::obs::{Decoder, ObsEncoder};
 use crate::skip::Skip;
+use crate::track;
 use crate::world_model::{Target, WorldModel, every_sample, per_prefix_horizons, per_prefix_loss};
 
 /// Queries per forward pass in [`WorldModel::prefixes`], bounding the `[B, H, T, T]` scores and
@@ -36,6 +38,8 @@ pub struct Dpwm {
     skip_block: usize,
     /// The ball head on `ŝ_{t+K}` (pixels, `model.ball`).
     pub ball: Option<Ball>,
+    /// The encoding ends in the ball's course `b` and the head reads it (`model.ball_track`).
+    ball_track: bool,
     /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
     obs_channels: usize,
     obs_height: usize,
@@ -71,7 +75,8 @@ impl Dpwm {
             decoder: Decoder::new(c, device),
             skip: (c.skip > 0).then(|| Skip::new(c, device)),
             skip_block: c.skip,
-            ball: c.ball.then(|| Ball::new(c.latent, device)),
+            ball: c.ball.then(|| Ball::new(c.latent, c.ball_track, device)),
+            ball_track: c.ball_track,
             obs_channels,
             obs_height,
             obs_width,
@@ -95,7 +100,9 @@ impl Dpwm {
     /// before (within 1e-4) until trained further (a warm start for `model.ball`).
     pub fn with_ball(mut self, c: &DpwmConfig, seed: u64) -> Self {
         let device = self.dynamics.devices()[0].clone();
-        self.ball = Some(crate::init::reinit(Ball::new(c.latent, &device), seed).closed());
+        let head = Ball::new(c.latent, c.ball_track, &device);
+        self.ball = Some(crate::init::reinit(head, seed).closed());
+        self.ball_track = c.ball_track;
         self
     }
 
@@ -124,23 +131,31 @@ impl WorldModel for Dpwm {
         self.forward(obs, actions)
     }
 
-    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`; with `skip`, `[E(o_t), u]`.
+    /// `s_t = E(o_t)`; with `residual`, `[E(x_t), x_t]`; with `skip`, `[E(o_t), u]`; with
+    /// `ball_track`, `b` after them.
     fn encode(&self, obs: Tensor<2>) -> Tensor<2> {
         let space = self.obs_space();
         let (s, kept) = self
             .obs_encoder
             .forward_keeping(obs.clone(), &space, self.skip_block);
-        match (&self.skip, kept) {
+        let s = match (&self.skip, kept) {
             (Some(path), Some(e)) => Tensor::cat(vec![s, path.features(e)], 1),
-            _ if self.residual => Tensor::cat(vec![s, obs], 1),
+            _ if self.residual => Tensor::cat(vec![s, obs.clone()], 1),
             _ => s,
+        };
+        match self.ball_track {
+            true => Tensor::cat(
+                vec![s, track::observed(&obs, self.obs_height, self.obs_width)],
+                1,
+            ),
+            false => s,
         }
     }
 
     /// `D(g(s_t, φ(a_{t:t+K−1})))`; with `residual`, `x_t + g(s_t, φ(a_{t:t+K−1}))` (or its gated
     /// form, module docs).
     fn rollout_encoded(&self, s: Tensor<2>, actions: &ActionBatch) -> Tensor<2> {
-        self.predict_from(s, self.action_encoder.forward(actions))
+        self.predict_from(s, self.action_encoder.forward(actions), &actions.lengths)
     }
 
     /// Every prefix `a_{0:t}` is an independent query from the same `o_0` (the paper's Pong
@@ -159,7 +174,10 @@ impl WorldModel for Dpwm {
             let n = end - start + 1;
             let s = s.clone().repeat_dim(0, n);
             out.push(match &z {
-                Some(z) => self.predict_from(s, z.clone().narrow(0, start - 1, n)),
+                Some(z) => {
+                    let ks: Vec<usize> = (start..=end).collect();
+                    self.predict_from(s, z.clone().narrow(0, start - 1, n), &ks)
+                }
                 None => {
                     let chunk = actions.slice_steps(0..end).repeat((start..=end).collect());
                     self.rollout_encoded(s, &chunk)
@@ -183,6 +201,7 @@ impl WorldModel for Dpwm {
         self.predict_from(
             self.encode(obs),
             self.action_encoder.prefix_codes(actions, &all),
+            &all,
         )
     }
 
@@ -200,12 +219,12 @@ impl WorldModel for Dpwm {
         let p = horizons.len() / obs.dims()[0];
         let s = repeat_rows(self.encode(obs), p);
         let z = self.action_encoder.prefix_codes(actions, horizons);
-        self.scored(s, z, target)
+        self.scored(s, z, horizons, target)
     }
 
     fn endpoint_loss(&self, obs: Tensor<2>, actions: &ActionBatch, target: Target) -> Tensor<1> {
         let z = self.action_encoder.forward(actions);
-        self.scored(self.encode(obs), z, target)
+        self.scored(self.encode(obs), z, &actions.lengths, target)
     }
 }
 
@@ -214,17 +233,17 @@ impl Dpwm {
         self.action_encoder.reach.1 == 0
     }
 
-    /// The prediction from `s = encode(o_t)` and `z_a`: `D(g(s, z_a))`, or the residual forms; with
-    /// the skip path `s` is `[E(o_t), u]` and `D` reads `u` too.
-    fn predict_from(&self, s: Tensor<2>, z: Tensor<2>) -> Tensor<2> {
-        self.predict_guessing(s, z).0
+    /// The prediction from `s = encode(o_t)` and `z_a` (row `i` at horizon `ks[i]`): `D(g(s,
+    /// z_a))`, or the residual forms; with the skip path `s` is `[E(o_t), u]` and `D` reads `u`.
+    fn predict_from(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize]) -> Tensor<2> {
+        self.predict_guessing(s, z, ks).0
     }
 
     /// The loss of the prediction from `s` and `z` against `target`: the squared error, plus the
     /// ball head's against the true ball where the target carries its labels.
-    fn scored(&self, s: Tensor<2>, z: Tensor<2>, mut target: Target) -> Tensor<1> {
+    fn scored(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize], mut target: Target) -> Tensor<1> {
         let labels = target.ball.take();
-        let (pred, guess) = self.predict_guessing(s, z);
+        let (pred, guess) = self.predict_guessing(s, z, ks);
         let loss = target.loss(pred);
         match (labels, guess) {
             (Some(labels), Some(guess)) => {
@@ -236,7 +255,12 @@ impl Dpwm {
 
     /// [`Dpwm::predict_from`] and, with a ball head, its guess `[π, υ, ξ]` (`crate::ball`). `s`
     /// has a row for each of `z`'s, or one row for all of them (`g` takes it as it is).
-    fn predict_guessing(&self, s: Tensor<2>, z: Tensor<2>) -> (Tensor<2>, Option<Tensor<2>>) {
+    fn predict_guessing(
+        &self,
+        s: Tensor<2>,
+        z: Tensor<2>,
+        ks: &[usize],
+    ) -> (Tensor<2>, Option<Tensor<2>>) {
         if self.residual {
             let (width, dim) = (s.dims()[1], self.obs_channels);
             let x = s.clone().narrow(1, width - dim, dim);
@@ -257,6 +281,15 @@ impl Dpwm {
             (1, rows) if rows > 1 => s.repeat_dim(0, rows),
             _ => s,
         };
+        let (s, course) = match self.ball_track {
+            true => {
+                let width = s.dims()[1] - track::OBSERVED;
+                let b = s.clone().narrow(1, width, track::OBSERVED);
+                let c = track::course(b, ks, self.obs_height, self.obs_width);
+                (s.narrow(1, 0, width), Some(c))
+            }
+            false => (s, None),
+        };
         let space = self.obs_space();
         let (s_next, frame) = match &self.skip {
             Some(path) => {
@@ -275,7 +308,7 @@ impl Dpwm {
         };
         match &self.ball {
             Some(ball) => {
-                let guess = ball.guess(s_next);
+                let guess = ball.guess(s_next, course);
                 let frame = ball.draw(frame, guess.clone(), self.obs_height, self.obs_width);
                 (frame, Some(guess))
             }

@@ -34,6 +34,7 @@ pub mod planner;
 pub mod reward;
 pub mod rng;
 pub mod skip;
+pub mod track;
 pub mod weights;
 pub mod world_model;
 

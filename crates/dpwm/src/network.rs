@@ -36,7 +36,8 @@ impl Network {
     /// config, or a DPWM grown to `to` — a one-frame one reading more frames
     /// ([`crate::obs::ObsEncoder::reading_frames`]: it starts where it was), one without a skip
     /// path given `to`'s, closed ([`Dpwm::with_skip`], drawn from `seed`), one without a ball head
-    /// given one, closed ([`Dpwm::with_ball`]). `None` where `to` is another model.
+    /// given one, or one whose head does not read the ball's course given `to`'s that does: a
+    /// new head, closed ([`Dpwm::with_ball`]). `None` where `to` is another model.
     pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
         let mut read_as = from.clone();
         let (mut widen, mut skip, mut ball) = (None, None, None);
@@ -51,6 +52,11 @@ impl Network {
             }
             if !a.ball && b.ball {
                 a.ball = true;
+                a.ball_track = b.ball_track;
+                ball = Some(b);
+            }
+            if a.ball && !a.ball_track && b.ball_track {
+                a.ball_track = true;
                 ball = Some(b);
             }
         }

@@ -20,12 +20,8 @@ pub const OPPONENT_COLUMNS: std::ops::Range<usize> = 16..20;
 /// `w` of `pixel` for `colour`: its projection on background → colour, in `[0, 1]`, or 0 when
 /// the pixel lies farther from that line than a third of the colour's distance.
 pub fn weight(pixel: &[u8], colour: [u8; 3]) -> f32 {
-    let d: Vec<f32> = (0..3)
-        .map(|c| colour[c] as f32 - BACKGROUND[c] as f32)
-        .collect();
-    let p: Vec<f32> = (0..3)
-        .map(|c| pixel[c] as f32 - BACKGROUND[c] as f32)
-        .collect();
+    let d: [f32; 3] = std::array::from_fn(|c| colour[c] as f32 - BACKGROUND[c] as f32);
+    let p: [f32; 3] = std::array::from_fn(|c| pixel[c] as f32 - BACKGROUND[c] as f32);
     let dd: f32 = d.iter().map(|x| x * x).sum();
     let w = (p.iter().zip(&d).map(|(a, b)| a * b).sum::<f32>() / dd).clamp(0.0, 1.0);
     let off: f32 = p.iter().zip(&d).map(|(a, b)| (a - w * b).powi(2)).sum();
@@ -74,18 +70,23 @@ fn paddle(
     (!rows.is_empty()).then_some(Paddle { rows })
 }
 
-/// Locates the paddles and the ball in an `H×W×3` RGB frame.
-pub fn locate(rgb: &[u8], width: usize) -> Objects {
+/// The ball's centre `(row, column)` in an `H×W×3` RGB frame: the mean of its pixels over ½.
+pub fn locate_ball(rgb: &[u8], width: usize) -> Option<(f32, f32)> {
     let (mut n, mut sum_r, mut sum_c) = (0usize, 0usize, 0usize);
     for (i, px) in rgb.chunks_exact(3).enumerate() {
         if weight(px, BALL) > 0.5 {
             (n, sum_r, sum_c) = (n + 1, sum_r + i / width, sum_c + i % width);
         }
     }
+    (n > 0).then(|| (sum_r as f32 / n as f32, sum_c as f32 / n as f32))
+}
+
+/// Locates the paddles and the ball in an `H×W×3` RGB frame.
+pub fn locate(rgb: &[u8], width: usize) -> Objects {
     Objects {
         agent: paddle(rgb, width, AGENT_COLUMNS, AGENT),
         opponent: paddle(rgb, width, OPPONENT_COLUMNS, OPPONENT),
-        ball: (n > 0).then(|| (sum_r as f32 / n as f32, sum_c as f32 / n as f32)),
+        ball: locate_ball(rgb, width),
     }
 }
 

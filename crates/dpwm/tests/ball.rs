@@ -9,6 +9,7 @@ use common::*;
 use dpwm::ball::{Ball, Labels};
 use dpwm::objects::{BACKGROUND, locate};
 use dpwm::rng::Rng;
+use dpwm::track;
 use dpwm::{DpwmConfig, Model, ModelConfig, Network};
 
 const H: usize = 160;
@@ -59,7 +60,7 @@ fn dpwm_config(c: &ModelConfig) -> &DpwmConfig {
 
 #[test]
 fn the_drawn_ball_is_found_where_the_head_guessed_it_and_labelled_there() {
-    let head = Ball::new(8, &device());
+    let head = Ball::new(8, false, &device());
     for (row, col) in [(40.5, 77.5), (3.5, 150.5), (120.0, 20.0)] {
         let frame = head.draw(court(), guess_at(12.0, row, col), H, W);
         let found = locate(&rgb(frame.clone()), W)
@@ -82,7 +83,7 @@ fn the_drawn_ball_is_found_where_the_head_guessed_it_and_labelled_there() {
 
 #[test]
 fn the_head_loss_counts_presence_and_the_distance_in_cells() {
-    let frame = Ball::new(8, &device()).draw(court(), guess_at(12.0, 60.5, 90.5), H, W);
+    let frame = Ball::new(8, false, &device()).draw(court(), guess_at(12.0, 60.5, 90.5), H, W);
     let loss = |g: Tensor<2>, w: f64| {
         let l = Labels::of_frames(&frame, H, W, w).loss(g, H, W);
         l.into_scalar::<f32>()
@@ -135,4 +136,122 @@ fn a_closed_head_leaves_the_frames_as_they_were_and_is_saved_with_the_model() {
         loaded.predict(&obs, &[&a]).unwrap(),
         closed.predict(&obs, &[&a]).unwrap()
     );
+}
+
+/// Two frames back to back, `[1, 2·3·H·W]`, with the ball drawn at `before` and `now` (`None`:
+/// not drawn).
+fn two_frames(before: Option<(f32, f32)>, now: Option<(f32, f32)>) -> Tensor<2> {
+    let head = Ball::new(8, false, &device());
+    let frame = |at: Option<(f32, f32)>| match at {
+        Some((r, c)) => head.draw(court(), guess_at(12.0, r, c), H, W),
+        None => court(),
+    };
+    Tensor::cat(vec![frame(before), frame(now)], 1)
+}
+
+fn row(t: Tensor<2>) -> Vec<f32> {
+    t.into_data().try_into_vec().unwrap()
+}
+
+#[test]
+fn the_course_is_where_the_two_frames_show_the_ball_and_its_straight_line() {
+    let frames = two_frames(Some((40.5, 60.5)), Some((44.5, 66.5)));
+    let v = row(frames.clone());
+    let (before, now) = v.split_at(3 * H * W);
+    let ((y0, x0), (y, x)) = (
+        track::ball_in(before, H, W).unwrap(),
+        track::ball_in(now, H, W).unwrap(),
+    );
+    assert!((y - 44.5).abs() <= 0.5 && (x - 66.5).abs() <= 0.5 && (y0 - 40.5).abs() <= 0.5);
+    let b = track::observed(&frames, H, W);
+    let (vy, vx) = (y - y0, x - x0);
+    let want = [1.0, 1.0, y / 160.0, x / 160.0, vy / 8.0, vx / 8.0];
+    assert_eq!(row(b.clone()), want);
+    // At K = 10 the straight line is 10 steps of the velocity on; at K = 100 its row is
+    // reflected at the bottom row and again at the top, its column clamped at 2W.
+    let course = track::course(b.repeat_dim(0, 2), &[10, 100], H, W);
+    let c = row(course.features.clone());
+    let (k10, k100) = c.split_at(track::FEATURES);
+    let line = [
+        (y + 10.0 * vy) / 160.0,
+        (x + 10.0 * vx) / 160.0,
+        libm::logf(10.0) / 8.0,
+    ];
+    assert!(max_abs_diff(&k10[6..], &line) < 1e-6, "{k10:?}");
+    // About 444 rows down: 318 − 444 off the bottom row, then its negative off the top.
+    let bounced = -(318.0 - (y + 100.0 * vy));
+    assert!((0.0..159.0).contains(&bounced), "{bounced}");
+    let line = [bounced / 160.0, 2.0, libm::logf(100.0) / 8.0];
+    assert!(max_abs_diff(&k100[6..], &line) < 1e-5, "{k100:?}");
+    // A closed head guesses the straight line (clamped into the frame), the ball absent.
+    let head = Ball::new(8, true, &device()).closed();
+    let guess = head.guess(Tensor::zeros([2, 8], &device()), Some(course));
+    let g = row(dpwm::fused::sigmoid(guess));
+    let want = [y + 10.0 * vy, x + 10.0 * vx, bounced, 159.5];
+    let got = [g[1] * 160.0, g[2] * 160.0, g[4] * 160.0, g[5] * 160.0];
+    assert!(max_abs_diff(&got, &want) < 1e-3, "{got:?}");
+    assert!(g[0] < 1e-4 && g[3] < 1e-4);
+    // A ball that only the last frame shows has no velocity; none at all, no course.
+    let b = row(track::observed(&two_frames(None, Some((44.5, 66.5))), H, W));
+    assert_eq!(b, [1.0, 0.0, y / 160.0, x / 160.0, 0.0, 0.0]);
+    let b = row(track::observed(&two_frames(None, None), H, W));
+    assert_eq!(b, [0.0; 6]);
+}
+
+#[test]
+fn a_head_grown_to_read_the_course_starts_closed_and_is_saved_with_it() {
+    let (from, mut to) = (pong(true), pong(true));
+    let ModelConfig::Dpwm(d) = &mut to else {
+        unreachable!()
+    };
+    d.ball_track = true;
+    let base = Model::new(from.clone(), "pong", 3, &device()).unwrap();
+    let grown = base.network.clone().grown_to(&from, &to, 3).unwrap();
+    let mut meta = base.meta.clone();
+    meta.config = to.clone();
+    let tracked = Model::from_parts(grown, meta, device());
+    let shapes = tracked.tensor_shapes();
+    let hidden = shapes
+        .iter()
+        .find(|(n, _)| n == "ball.hidden.weight")
+        .unwrap();
+    let latent = dpwm_config(&to).latent;
+    assert_eq!(hidden.1, [latent, latent + track::FEATURES]);
+    // Its base without the (seeded, open) head: what the closed head must leave as it was.
+    let Network::Dpwm(mut plain) = base.network.clone() else {
+        unreachable!()
+    };
+    plain.ball = None;
+    let mut meta = base.meta.clone();
+    meta.config = pong(false);
+    let plain = Model::from_parts(Network::Dpwm(plain), meta, device());
+    let obs: Vec<f32> = row(two_frames(Some((40.5, 60.5)), Some((44.5, 66.5))));
+    let mut rng = Rng::new(6);
+    for k in [1, 9, 60] {
+        let a = discrete(&mut rng, k, 4);
+        let (p, q) = (
+            tracked.predict(&obs, &[&a]).unwrap(),
+            plain.predict(&obs, &[&a]).unwrap(),
+        );
+        assert!(
+            max_abs_diff(&p, &q) < 1e-4,
+            "K = {k}: {}",
+            max_abs_diff(&p, &q)
+        );
+    }
+    let loaded = Model::from_bytes(&tracked.to_bytes().unwrap(), &device()).unwrap();
+    let a = discrete(&mut rng, 7, 4);
+    assert_eq!(
+        loaded.predict(&obs, &[&a]).unwrap(),
+        tracked.predict(&obs, &[&a]).unwrap()
+    );
+    // The course needs the ball head and the frames that show its velocity.
+    let ModelConfig::Dpwm(d) = &mut to else {
+        unreachable!()
+    };
+    d.frames = 1;
+    let err = Model::new(to, "pong", 3, &device())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("ball_track needs"), "{err}");
 }

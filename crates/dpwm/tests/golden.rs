@@ -23,9 +23,8 @@ fn dir() -> PathBuf {
 fn build(name: &str) -> Model {
     let (kind, env) = match name {
         "state-dpwm" | "recipe-dpwm" => ("dpwm", "cheetah-run"),
-        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" | "recipe-pixel-dpwm" | "ball-dpwm" => {
-            ("dpwm", "pong")
-        }
+        "pixel-dpwm" | "two-frame-dpwm" | "skip-dpwm" | "recipe-pixel-dpwm" | "ball-dpwm"
+        | "track-dpwm" => ("dpwm", "pong"),
         "adm" => ("adm", "cheetah-run"),
         "one-step" => ("one_step", "cheetah-run"),
         "mosim" => ("mosim", "humanoid-walk"),
@@ -34,7 +33,8 @@ fn build(name: &str) -> Model {
     // The recipe's fixtures: its options (residual gate for states, horizon code, last token,
     // causal window, no dropout) at the fixtures' small sizes; the pixel one as the demo's model
     // (two frames, skip path).
-    let preset = match name.starts_with("recipe") || name == "ball-dpwm" {
+    let ball = matches!(name, "ball-dpwm" | "track-dpwm");
+    let preset = match name.starts_with("recipe") || ball {
         true => "cpu-recipe",
         false => "cpu-small",
     };
@@ -48,14 +48,15 @@ fn build(name: &str) -> Model {
             c.action_encoder.d_model = 32;
             c.dynamics.hidden = 64;
             c.dynamics.blocks = 2;
-            let demo = matches!(name, "skip-dpwm" | "recipe-pixel-dpwm" | "ball-dpwm");
+            let demo = ball || matches!(name, "skip-dpwm" | "recipe-pixel-dpwm");
             c.frames = if demo || name == "two-frame-dpwm" {
                 2
             } else {
                 1
             };
             c.skip = if demo { 3 } else { 0 };
-            c.ball = name == "ball-dpwm";
+            c.ball = ball;
+            c.ball_track = name == "track-dpwm";
         }
         ModelConfig::Adm(c) => c.hidden = 32,
         ModelConfig::OneStep(c) => c.width = 32,

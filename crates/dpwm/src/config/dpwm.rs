@@ -159,6 +159,10 @@ pub struct DpwmConfig {
     /// ball is and draws it there (`crate::ball`).
     #[serde(default, skip_serializing_if = "is_false")]
     pub ball: bool,
+    /// Beyond the paper (off by default), with `ball` and two or more frames: the ball head also
+    /// reads the ball's course as the last two input frames show it (`crate::track`).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub ball_track: bool,
 }
 
 fn paper_latent() -> usize {
@@ -185,6 +189,7 @@ impl DpwmConfig {
             frames: one_frame(),
             skip: 0,
             ball: false,
+            ball_track: false,
         }
     }
 
@@ -266,6 +271,11 @@ impl DpwmConfig {
         }
         if c.ball && !matches!(c.obs, ObsSpace::Pixels { channels: 3, .. }) {
             return bad("ball is for RGB pixel observations (Pong's ball)".into());
+        }
+        if c.ball_track && !(c.ball && c.frames >= 2) {
+            return bad(
+                "ball_track needs ball = true and frames >= 2 (the ball's velocity)".into(),
+            );
         }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
             let p = &c.pixel_codec;
