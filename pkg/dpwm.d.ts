@@ -131,6 +131,16 @@ export interface ObjectScores {
     ball: number | null;
 }
 
+/**
+ * `locateObjects`' result: each paddle's centre row and the ball's centre `[row, column]` (px);
+ * `null` where the frame shows none.
+ */
+export interface ObjectPlaces {
+    agent: number | null;
+    opponent: number | null;
+    ball: [number, number] | null;
+}
+
 /** The planner's settings (docs/planning.md): those given in `new Planner`, all from `settings`. */
 export interface PlanSettings {
     samples?: number;
@@ -293,11 +303,25 @@ export class WorldModel {
 }
 
 /**
+ * The action (ALE Pong's: 0 no-op, 2 up, 3 down) that moves the agent's paddle towards the ball
+ * this frame shows, as the datasets' `chase-ball` player does (`dpwm::objects::chase`): a player
+ * for the model's imagined frames.
+ */
+export function chaseBall(frame: Uint8Array | Uint8ClampedArray, height: number, width: number): number;
+
+/**
  * Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
  * (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
  * the object. Frames as `height × width` RGB or RGBA bytes.
  */
 export function compareObjects(pred: Uint8Array | Uint8ClampedArray, truth: Uint8Array | Uint8ClampedArray, height: number, width: number): ObjectScores;
+
+/**
+ * Pong's objects in one frame (`dpwm::objects`, as `compareObjects` finds them): each paddle's
+ * centre row and the ball's centre `[row, column]` (px), `null` where the frame shows none — e.g.
+ * in a frame the model imagined. A frame as `height × width` RGB or RGBA bytes.
+ */
+export function locateObjects(frame: Uint8Array | Uint8ClampedArray, height: number, width: number): ObjectPlaces;
 
 /**
  * Whether this module is the relaxed-SIMD build (`dpwm_relaxed_bg.wasm`, which `wasmFile()`
@@ -319,8 +343,10 @@ export interface InitOutput {
     readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
     readonly __wbg_planner_free: (a: number, b: number) => void;
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
+    readonly chaseBall: (a: unknown, b: number, c: number) => [number, number, number];
     readonly compareObjects: (a: unknown, b: unknown, c: number, d: number) => [number, number, number];
     readonly encodedobservation_length: (a: number) => number;
+    readonly locateObjects: (a: unknown, b: number, c: number) => [number, number, number];
     readonly planner_decide: (a: number, b: number, c: unknown) => [number, number, number];
     readonly planner_decideWith: (a: number, b: unknown, c: unknown) => [number, number, number];
     readonly planner_finish: (a: number) => [number, number, number];

@@ -344,6 +344,23 @@ export class WorldModel {
 if (Symbol.dispose) WorldModel.prototype[Symbol.dispose] = WorldModel.prototype.free;
 
 /**
+ * The action (ALE Pong's: 0 no-op, 2 up, 3 down) that moves the agent's paddle towards the ball
+ * this frame shows, as the datasets' `chase-ball` player does (`dpwm::objects::chase`): a player
+ * for the model's imagined frames.
+ * @param {Uint8Array | Uint8ClampedArray} frame
+ * @param {number} height
+ * @param {number} width
+ * @returns {number}
+ */
+export function chaseBall(frame, height, width) {
+    const ret = wasm.chaseBall(frame, height, width);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return ret[0];
+}
+
+/**
  * Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
  * (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks
  * the object. Frames as `height × width` RGB or RGBA bytes.
@@ -355,6 +372,23 @@ if (Symbol.dispose) WorldModel.prototype[Symbol.dispose] = WorldModel.prototype.
  */
 export function compareObjects(pred, truth, height, width) {
     const ret = wasm.compareObjects(pred, truth, height, width);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
+}
+
+/**
+ * Pong's objects in one frame (`dpwm::objects`, as `compareObjects` finds them): each paddle's
+ * centre row and the ball's centre `[row, column]` (px), `null` where the frame shows none — e.g.
+ * in a frame the model imagined. A frame as `height × width` RGB or RGBA bytes.
+ * @param {Uint8Array | Uint8ClampedArray} frame
+ * @param {number} height
+ * @param {number} width
+ * @returns {ObjectPlaces}
+ */
+export function locateObjects(frame, height, width) {
+    const ret = wasm.locateObjects(frame, height, width);
     if (ret[2]) {
         throw takeFromExternrefTable0(ret[1]);
     }

@@ -1,9 +1,14 @@
-"""How far one frame determines where Pong's ball is one step later (issue 23's ball bar).
+"""How far one frame determines where Pong's ball is one step later (issue 23's ball bar), and how
+far two frames determine it K steps later (issue 42's reference for `model.ball_track`).
 
-Reads the first 10 training episodes of data/pong, finds the ball by its colour (dpwm::objects'
-BALL) in consecutive frames, and reports its displacement per step and how well a single guess
-from the ball's position alone (its 16-px cell: the most frequent direction there, moved by that
-direction's median step) lands within 4 px. `.venv/bin/python scripts/pong-ball.py [DATA]`.
+Reads the first 10 training episodes of DATA (default data/pong), finds the ball by its colour
+(dpwm::objects' BALL) in consecutive frames, and reports its displacement per step and how well a
+single guess from the ball's position alone (its 16-px cell: the most frequent direction there,
+moved by that direction's median step) lands within 4 px. Then, on 1000 windows per K drawn
+(seed 0) from DATA's evaluation episodes, how often the straight line of `dpwm::track` from
+`o_{t−1}, o_t` (`p_t + K v`, its row reflected at rows 0 and H − 1) lands within 4 px of the
+ball at `t + K`, among the windows whose `o_{t+K}` shows one (no model: the course alone).
+`.venv/bin/python scripts/pong-ball.py [DATA]`.
 """
 import glob
 import sys
@@ -40,5 +45,34 @@ def main():
     print(f"one guess from the ball's position alone within 4 px: {hit / len(steps):.0%}")
 
 
+def fold(y, top):
+    u = y % (2 * top)
+    return 2 * top - u if u > top else u
+
+
+def straight_line(data, ks=(1, 2, 4, 16, 100), windows=1000):
+    episodes = [np.load(f)["obs"] for f in sorted(glob.glob(f"{data}/eval/*.npz"))]
+    rng = np.random.default_rng(0)
+    top = episodes[0].shape[1] - 1
+    shares = []
+    for k in ks:
+        hit = shown = 0
+        for _ in range(windows):
+            obs = episodes[rng.integers(len(episodes))]
+            t = int(rng.integers(1, len(obs) - k))
+            before, now, then = ball(obs[t - 1]), ball(obs[t]), ball(obs[t + k])
+            if then is None:
+                continue
+            shown += 1
+            if now is None:
+                continue
+            v = (now[0] - before[0], now[1] - before[1]) if before is not None else (0.0, 0.0)
+            y, x = fold(now[0] + k * v[0], top), now[1] + k * v[1]
+            hit += np.hypot(y - then[0], x - then[1]) <= 4
+        shares.append(f"K = {k}: {hit / shown:.0%}")
+    print(f"the straight line from two frames within 4 px ({data}/eval): " + ", ".join(shares))
+
+
 if __name__ == "__main__":
     main()
+    straight_line(sys.argv[1] if len(sys.argv) > 1 else "data/pong")

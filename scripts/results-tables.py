@@ -284,6 +284,8 @@ PONG_BALL = [
     ("ball-w4", "+ ball head, λ = 4, 6000 steps (`dpwm-ball-w4.toml`)"),
     ("ball-w1-then-w1", "λ = 1, + 6000 steps (`dpwm-ball-w1-then-w1.toml`)"),
     ("ball-w4-then-w4", "λ = 4, + 6000 steps (`dpwm-ball-w4-then-w4.toml`)"),
+    ("track-w1", "a new head reading the ball's course, λ = 1, 5000 steps from the λ = 1 row above (`dpwm-track-w1.toml`)"),
+    ("track-w4", "a new head reading the ball's course, λ = 4, 5000 steps from the λ = 1 row above (`dpwm-track-w4.toml`)"),
 ]
 
 
@@ -355,19 +357,27 @@ def pong_shipped():
     return rows(head, ["---", "---", "---:", "---:", "---:", "---:", "---:"], body)
 
 
-def pong_play():
-    """`dpwm play` of the shipped models before and after the ball head (docs/results/pong/play/)."""
-    body = []
-    for stem, label in [("shipped", "before (2026-12-20)"), ("ball", "ball head (shipped 2026-12-21)")]:
-        for script in ("recorded", "up-down", "up"):
-            path = ROOT / "docs" / "results" / "pong" / "play" / f"{stem}-{script}.json"
-            if not path.exists():
-                continue
-            r = json.loads(path.read_text())
-            cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball']:.0f} · {100 * f['ball_moving']:.0f} %"
-            body.append([label, f"`{script}`", *(cell(f) for f in r["at"])])
-    head = ["model", "script", *(f"t = {f['t']}: both paddles · ball · ball moving" for f in r["at"])]
-    return rows(head, ["---", "---", *["---:"] * len(r["at"])], body)
+# `dpwm play` runs (docs/results/pong/play/): the model's stem and label; each file is
+# `{stem}-{script}.json`, or `{stem}-{script}-every{N}.json` re-anchored every N steps (else 64).
+PONG_PLAY = [("shipped", "before (2026-12-20)"), ("ball", "ball head (2026-12-21)"),
+             ("track", "ball's course (shipped 2026-12-21, evening)")]
+
+
+def pong_play(split=""):
+    """`dpwm play` of the shipped models, held-out starts (`split = ""`) or validation ones (".val")."""
+    body, r = [], None
+    for stem, label in PONG_PLAY:
+        for script in ("recorded", "up-down", "up", "chase"):
+            for every in (64, 32, 16, 8, 4):
+                name = f"{stem}-{script}" + ("" if every == 64 else f"-every{every}") + split
+                path = ROOT / "docs" / "results" / "pong" / "play" / f"{name}.json"
+                if not path.exists():
+                    continue
+                r = json.loads(path.read_text())
+                cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball']:.0f} · {100 * f['ball_moving']:.0f} %"
+                body.append([label, f"`{script}`", str(r["every"]), *(cell(f) for f in r["at"])])
+    head = ["model", "script", "re-anchored every", *(f"t = {f['t']}: both paddles · ball · ball moving" for f in r["at"])]
+    return rows(head, ["---", "---", "---:", *["---:"] * len(r["at"])], body)
 
 
 def planning():
@@ -381,7 +391,8 @@ TABLES = {
                         "dmc-recipe": recipe, "dmc-recipe-val": recipe_val, "dmc-seeds": seeds, "dmc-seeds-val": seeds_val, "dmc-ablation-alone": ablation_alone,
                         "dmc-ablation-second": ablation_second, "pong-shipped": pong_shipped,
                         "pong-ball-val": lambda: pong_ball(".val"),
-                        "pong-ball": lambda: pong_ball(""), "pong-play": pong_play},
+                        "pong-ball": lambda: pong_ball(""), "pong-play": pong_play,
+                        "pong-play-val": lambda: pong_play(".val")},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }
 

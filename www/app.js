@@ -1,6 +1,6 @@
 // The Pong demo: loads the npm package (./pkg, built by `make demo`), the trained weights and a
 // held-out episode slice (./assets), then replays and plays the episode inside the model.
-import init, { WorldModel, compareObjects } from "./pkg/dpwm.js";
+import init, { WorldModel, compareObjects, locateObjects, chaseBall } from "./pkg/dpwm.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -135,6 +135,8 @@ async function main() {
   // `recent`: the last `reads` frames (RGBA), the input a re-anchoring encodes.
   const first = () => Array.from({ length: reads }, (_, i) => rgba(input0.subarray(i * n, (i + 1) * n)));
   let played = [], start = s0, anchored = 0, steps = 0, recent = first();
+  // The ball the imagined frames show: where, and for how many steps in a row it has moved.
+  let ball = null, moving = 0;
   let held = 0, running = false;
   const gameTick = rate();
   const limit = model.info.maxHorizon;
@@ -161,8 +163,10 @@ async function main() {
     if (start !== s0) start.free();
     played = [];
     start = s0;
-    anchored = steps = 0;
+    anchored = steps = moving = 0;
     recent = first();
+    ball = locateObjects(recent[reads - 1], h, w).ball;
+    showBall();
     $("game-t").textContent = "0";
     draw($("dream"), rgba(o0), w, h);
     describeMode();
@@ -184,17 +188,28 @@ async function main() {
       }
       played = [];
     }
-    played.push(held);
+    played.push($("game-auto").checked ? chaseBall(recent[reads - 1], h, w) : held);
     steps++;
     const t0 = performance.now();
     const pred = model.predictEncoded(start, Uint8Array.from(played));
     $("game-ms").textContent = (performance.now() - t0).toFixed(1);
     recent = [...recent.slice(1), pred];
     draw($("dream"), pred, w, h);
+    const now = locateObjects(pred, h, w).ball;
+    moving = now && ball && (now[0] !== ball[0] || now[1] !== ball[1]) ? moving + 1 : 0;
+    ball = now;
+    showBall();
     $("game-t").textContent = steps;
     $("game-fps").textContent = gameTick().toFixed(1);
     describeMode();
   });
+  function showBall() {
+    $("game-ball").textContent = ball
+      ? `at row ${ball[0].toFixed(1)}, column ${ball[1].toFixed(1)} (moving for ${moving} steps)`
+      : "not drawn";
+    document.body.dataset.gameBall = JSON.stringify(ball);
+    document.body.dataset.gameBallMoving = String(moving);
+  }
   for (const id of ["game-mode", "game-n"]) $(id).addEventListener("change", reset);
   $("game-toggle").addEventListener("click", () => {
     running = !running;

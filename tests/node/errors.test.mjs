@@ -2,7 +2,7 @@
 import { readFileSync } from "node:fs";
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { WorldModel, compareObjects } from "./setup.mjs";
+import { WorldModel, compareObjects, locateObjects, chaseBall } from "./setup.mjs";
 import { fixture, scaledDiff } from "./fixtures.mjs";
 
 const state = await fixture("state-dpwm");
@@ -101,4 +101,30 @@ test("compareObjects: frames of the given size, named when they are not", () => 
   rejects(() => compareObjects(frame, frame, 0, 160), /pred: expected a 0×160 RGB or RGBA frame/);
   rejects(() => compareObjects(frame, frame, 2 ** 31, 2 ** 31), /expected a 2147483648×2147483648 RGB or RGBA frame/);
   rejects(() => compareObjects({}, frame, 160, 160), /pred: expected a Uint8Array or Uint8ClampedArray frame, got an object/);
+});
+
+test("locateObjects and chaseBall: the ball and the paddles where a frame draws them, null where it does not; the paddle sent after the ball", () => {
+  // Pong's court (dpwm::objects' colours) with a 4 × 2 ball at rows 40–43, columns 60–61 and the
+  // agent's paddle at rows 100–115 of its columns 140–143; no opponent.
+  const frame = new Uint8Array(160 * 160 * 4);
+  for (let i = 0; i < 160 * 160; i++) frame.set([144, 72, 17, 255], 4 * i);
+  const paint = (rows, cols, rgb) => {
+    for (let r = rows[0]; r < rows[1]; r++) for (let c = cols[0]; c < cols[1]; c++) frame.set(rgb, 4 * (160 * r + c));
+  };
+  paint([40, 44], [60, 62], [236, 236, 236]);
+  paint([100, 116], [140, 144], [92, 186, 92]);
+  assert.deepEqual(locateObjects(frame, 160, 160), { agent: 107.5, opponent: null, ball: [41.5, 60.5] });
+  const rgb = frame.filter((_, i) => i % 4 !== 3);
+  assert.deepEqual(locateObjects(rgb, 160, 160), locateObjects(frame, 160, 160));
+  rejects(() => locateObjects(new Uint8Array(5), 160, 160), /frame: expected a 160×160 RGB or RGBA frame, got 5 values/);
+  rejects(() => locateObjects([1, 2, 3], 1, 1), /frame: expected a Uint8Array or Uint8ClampedArray frame, got an Array/);
+  // The ball 66 rows above the paddle's centre: up (ALE's 2); below it, down (3); level, no-op.
+  assert.equal(chaseBall(frame, 160, 160), 2);
+  paint([40, 44], [60, 62], [144, 72, 17]);
+  paint([130, 134], [60, 62], [236, 236, 236]);
+  assert.equal(chaseBall(frame, 160, 160), 3);
+  paint([130, 134], [60, 62], [144, 72, 17]);
+  paint([106, 110], [60, 62], [236, 236, 236]);
+  assert.equal(chaseBall(frame, 160, 160), 0);
+  rejects(() => chaseBall(new Uint8Array(5), 160, 160), /frame: expected a 160×160 RGB or RGBA frame/);
 });

@@ -4,7 +4,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
-import { Planner, WorldModel, compareObjects } from "./setup.mjs";
+import { Planner, WorldModel, compareObjects, locateObjects } from "./setup.mjs";
 
 const dts = await readFile(new URL("../../pkg/dpwm.d.ts", import.meta.url), "utf8");
 const root = new URL("../../", import.meta.url);
@@ -29,6 +29,7 @@ const CONFIG = { dpwm: "DpwmConfig", one_step: "OneStepConfig", adm: "AdmConfig"
 const models = [
   "tests/golden/state-dpwm.safetensors", "tests/golden/pixel-dpwm.safetensors",
   "tests/golden/one-step.safetensors", "tests/golden/adm.safetensors", "tests/golden/mosim.safetensors",
+  "tests/golden/track-dpwm.safetensors",
   "www/assets/pong.safetensors", "docs/results/weights/cheetah-run/planning/dpwm.safetensors",
 ];
 
@@ -58,8 +59,9 @@ for (const path of models) {
   });
 }
 
-test("compareObjects gives ObjectScores, the planner Decisions and PlanSettings", async () => {
+test("compareObjects gives ObjectScores, locateObjects ObjectPlaces, the planner Decisions and PlanSettings", async () => {
   conforms(compareObjects(new Uint8Array(160 * 160 * 3), new Uint8Array(160 * 160 * 3), 160, 160), "ObjectScores");
+  conforms(locateObjects(new Uint8Array(160 * 160 * 3), 160, 160), "ObjectPlaces");
   const model = WorldModel.fromBytes(await readFile(new URL("tests/golden/one-step.safetensors", root)));
   const planner = new Planner(model, { samples: 8, horizon: 4, elites: 2 });
   conforms(planner.decide(model, new Float32Array(18)), "Decision");

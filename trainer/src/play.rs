@@ -1,13 +1,13 @@
 //! Play as the demo page runs it (`dpwm play`): from several held-out start frames, a script of
-//! actions played into the model ([`Script`]: the episode's own recorded actions, or a person's
-//! keys held up and down in turn), re-anchored every `every` steps on its own last frames; at a few times `t`, which of Pong's objects the imagined frame still shows
+//! actions played into the model ([`Script`]: the episode's own recorded actions, a person's
+//! keys held up and down in turn, or a player chasing the imagined ball), re-anchored every `every` steps on its own last frames; at a few times `t`, which of Pong's objects the imagined frame still shows
 //! (`dpwm::objects::locate`). No truth is compared: the question is whether play stays Pong.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail, ensure};
 use burn::tensor::Device;
-use dpwm::objects::locate;
+use dpwm::objects::{chase, locate, locate_bytes};
 use dpwm::{Model, Numerics, ObsSpace};
 use serde::Serialize;
 
@@ -72,8 +72,11 @@ pub enum Script {
     Recorded,
     /// Up (ALE action 2) for 40 steps, then down (3) for 40, and so on: keys held in turn.
     UpDown,
-    /// Up held throughout (the browser test's play).
+    /// Up held throughout.
     Up,
+    /// The agent's paddle sent after the ball each imagined frame shows (`dpwm::objects::chase`,
+    /// the datasets' player; the page's "autoplay" and the browser test's play).
+    Chase,
 }
 
 impl Script {
@@ -84,8 +87,39 @@ impl Script {
                 .map(|i| [2.0, 3.0][(i / 40) % 2])
                 .collect(),
             Script::Up => vec![2.0; recorded.len()],
+            Script::Chase => unreachable!("chasing reads the imagined frames: `chasing`"),
         }
     }
+}
+
+/// `steps` frames of play from `start` (the model's input frames, RGB), re-anchored every
+/// `every` steps on its own last frames as [`predict_slice`] is, each action chosen by
+/// `dpwm::objects::chase` from the frame before it, one step at a time as the page plays.
+fn chasing(
+    model: &Model,
+    start: &[u8],
+    steps: usize,
+    every: usize,
+    height: usize,
+    width: usize,
+) -> Result<Vec<u8>> {
+    let (rgb, rgba) = (height * width * 3, height * width * 4);
+    let mut seen = start.to_vec();
+    let (mut pred, mut actions) = (vec![], vec![]);
+    let mut s = model.encode(&model.observation(dpwm::Observation::U8(start))?)?;
+    for t in 0..steps {
+        if t > 0 && t % every.max(1) == 0 {
+            let anchor = &seen[seen.len() - start.len()..];
+            s = model.encode(&model.observation(dpwm::Observation::U8(anchor))?)?;
+            actions.clear();
+        }
+        let last = &seen[seen.len() - rgb..];
+        actions.push(chase(&locate_bytes(last, height, width)?) as f32);
+        let frame = model.frames_rgba(&model.predict_encoded(&s, &[&actions])?)?;
+        seen.extend(frame.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]));
+        pred.extend_from_slice(&frame[..rgba]);
+    }
+    Ok(pred)
 }
 
 /// `play.json`: per time `t`, the share of starts whose imagined frame shows each object.
@@ -151,8 +185,15 @@ pub fn play(
             bail!("frames must be stored as bytes")
         };
         let input = &all[(start - before) * frame..(start + 1) * frame];
-        let actions = script.actions(&ep.actions[start..start + steps]);
-        let pred = predict_slice(model, input, &actions, every)?;
+        let pred = match script {
+            Script::Chase => chasing(model, input, steps, every, height, width)?,
+            _ => predict_slice(
+                model,
+                input,
+                &script.actions(&ep.actions[start..start + steps]),
+                every,
+            )?,
+        };
         if let (Some(path), 0) = (pictures, i) {
             let truth = |t: usize| &all[(start + t) * frame..(start + t + 1) * frame];
             write_pictures(path, ts, truth, &pred, height, width)?;

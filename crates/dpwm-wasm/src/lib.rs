@@ -25,17 +25,9 @@ pub fn compare_objects(
     height: usize,
     width: usize,
 ) -> Result<JsValue, JsError> {
-    let frame = |v: &JsValue, what: &str| {
-        js::bytes(v, what, MAX_CALL_VALUES)?.ok_or_else(|| {
-            JsError::new(&format!(
-                "{what}: expected a Uint8Array or Uint8ClampedArray frame, got {}",
-                js::describe(v)
-            ))
-        })
-    };
     let scores = dpwm::objects::compare_bytes(
-        &frame(&pred, "pred")?,
-        &frame(&truth, "truth")?,
+        &frame_bytes(&pred, "pred")?,
+        &frame_bytes(&truth, "truth")?,
         height,
         width,
     )
@@ -43,6 +35,46 @@ pub fn compare_objects(
     scores
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(js_err)
+}
+
+/// Pong's objects in one frame (`dpwm::objects`, as `compareObjects` finds them): each paddle's
+/// centre row and the ball's centre `[row, column]` (px), `null` where the frame shows none — e.g.
+/// in a frame the model imagined. A frame as `height × width` RGB or RGBA bytes.
+#[wasm_bindgen(js_name = locateObjects, unchecked_return_type = "ObjectPlaces")]
+pub fn locate_objects(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | Uint8ClampedArray")] frame: JsValue,
+    height: usize,
+    width: usize,
+) -> Result<JsValue, JsError> {
+    let bytes = frame_bytes(&frame, "frame")?;
+    let places = dpwm::objects::locate_bytes(&bytes, height, width).map_err(js_err)?;
+    places
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(js_err)
+}
+
+/// The action (ALE Pong's: 0 no-op, 2 up, 3 down) that moves the agent's paddle towards the ball
+/// this frame shows, as the datasets' `chase-ball` player does (`dpwm::objects::chase`): a player
+/// for the model's imagined frames.
+#[wasm_bindgen(js_name = chaseBall)]
+pub fn chase_ball(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | Uint8ClampedArray")] frame: JsValue,
+    height: usize,
+    width: usize,
+) -> Result<u8, JsError> {
+    let bytes = frame_bytes(&frame, "frame")?;
+    let places = dpwm::objects::locate_bytes(&bytes, height, width).map_err(js_err)?;
+    Ok(dpwm::objects::chase(&places))
+}
+
+/// The bytes of a frame argument, or an error naming `what` and what it got.
+fn frame_bytes(v: &JsValue, what: &str) -> Result<Vec<u8>, JsError> {
+    js::bytes(v, what, MAX_CALL_VALUES)?.ok_or_else(|| {
+        JsError::new(&format!(
+            "{what}: expected a Uint8Array or Uint8ClampedArray frame, got {}",
+            js::describe(v)
+        ))
+    })
 }
 
 /// Whether this module is the relaxed-SIMD build (`dpwm_relaxed_bg.wasm`, which `wasmFile()`

@@ -136,6 +136,16 @@ export interface ObjectScores {
   ball: number | null;
 }
 
+/**
+ * `locateObjects`' result: each paddle's centre row and the ball's centre `[row, column]` (px);
+ * `null` where the frame shows none.
+ */
+export interface ObjectPlaces {
+  agent: number | null;
+  opponent: number | null;
+  ball: [number, number] | null;
+}
+
 /** The planner's settings (docs/planning.md): those given in `new Planner`, all from `settings`. */
 export interface PlanSettings {
   samples?: number;

@@ -190,6 +190,58 @@ impl From<Comparison> for Scores {
     }
 }
 
+/// Where [`locate`] finds the objects, as the page and the JS API show them: each paddle's centre
+/// row and the ball's centre `[row, column]`, `null` where the frame lacks one.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Places {
+    pub agent: Option<f32>,
+    pub opponent: Option<f32>,
+    pub ball: Option<[f32; 2]>,
+}
+
+impl From<Objects> for Places {
+    fn from(o: Objects) -> Self {
+        Self {
+            agent: o.agent.map(|p| p.centre()),
+            opponent: o.opponent.map(|p| p.centre()),
+            ball: o.ball.map(|(r, c)| [r, c]),
+        }
+    }
+}
+
+/// How far the ball may be from the agent's paddle's centre (rows) before [`chase`] moves it.
+pub const DEAD_ZONE: f32 = 4.0;
+
+/// The action (ALE Pong's) that moves the agent's paddle towards the ball, as the datasets'
+/// `chase-ball` player does: 2 (up) where the ball's centre is more than [`DEAD_ZONE`] rows above
+/// the paddle's, 3 (down) where it is as far below, else 0 (no-op), and 0 where either is not found.
+pub fn chase(p: &Places) -> u8 {
+    match (p.agent, p.ball) {
+        (Some(paddle), Some([row, _])) if row < paddle - DEAD_ZONE => 2,
+        (Some(paddle), Some([row, _])) if row > paddle + DEAD_ZONE => 3,
+        _ => 0,
+    }
+}
+
+/// `v`, a `height × width` RGB or RGBA frame (the channels from its length), as RGB bytes.
+fn rgb_bytes(what: &str, v: &[u8], height: usize, width: usize) -> crate::error::Result<Vec<u8>> {
+    let plane = height.checked_mul(width).filter(|&p| p > 0);
+    match plane.map(|p| (v.len() / p, v.len() % p)) {
+        Some((3, 0)) => Ok(v.to_vec()),
+        Some((4, 0)) => Ok(v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()),
+        _ => Err(crate::error::Error::Shape {
+            what: what.into(),
+            expected: format!("a {height}×{width} RGB or RGBA frame"),
+            got: format!("{} values", v.len()),
+        }),
+    }
+}
+
+/// [`locate`] in a frame of `height × width` RGB or RGBA bytes.
+pub fn locate_bytes(frame: &[u8], height: usize, width: usize) -> crate::error::Result<Places> {
+    Ok(locate(&rgb_bytes("frame", frame, height, width)?, width).into())
+}
+
 /// [`compare`] of two frames of `height × width` RGB or RGBA bytes (the channels from their
 /// lengths).
 pub fn compare_bytes(
@@ -198,15 +250,9 @@ pub fn compare_bytes(
     height: usize,
     width: usize,
 ) -> crate::error::Result<Scores> {
-    let plane = height.checked_mul(width).filter(|&p| p > 0);
-    let rgb = |what: &str, v: &[u8]| match plane.map(|p| (v.len() / p, v.len() % p)) {
-        Some((3, 0)) => Ok(v.to_vec()),
-        Some((4, 0)) => Ok(v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()),
-        _ => Err(crate::error::Error::Shape {
-            what: what.into(),
-            expected: format!("a {height}×{width} RGB or RGBA frame"),
-            got: format!("{} values", v.len()),
-        }),
-    };
-    Ok(compare(&rgb("pred", pred)?, &rgb("truth", truth)?, width).into())
+    let (pred, truth) = (
+        rgb_bytes("pred", pred, height, width)?,
+        rgb_bytes("truth", truth, height, width)?,
+    );
+    Ok(compare(&pred, &truth, width).into())
 }

@@ -1,7 +1,9 @@
 //! Pong's object metrics on synthetic frames: exact objects are found, a blurred paddle or ball
 //! is not (a centred smear scores as badly as a missing object), a shifted one by its shift.
 
-use dpwm::objects::{AGENT, BACKGROUND, BALL, OPPONENT, compare, locate, weight};
+use dpwm::objects::{
+    AGENT, BACKGROUND, BALL, OPPONENT, chase, compare, locate, locate_bytes, weight,
+};
 
 const W: usize = 160;
 
@@ -98,4 +100,27 @@ fn a_shift_scores_its_size_and_a_blur_scores_as_a_miss() {
     paint(&mut no_ball, 60..64, 70..72, BACKGROUND);
     assert_eq!(compare(&truth, &no_ball, W).ball, None);
     assert_eq!(compare(&truth, &no_ball, W).ball_peak, None);
+}
+
+#[test]
+fn the_chasing_player_sends_the_paddle_after_the_ball_and_waits_without_one() {
+    // The agent's paddle at rows 60–75 (centre 67.5).
+    let at = |ball: (usize, usize)| chase(&locate_bytes(&scene(60, 100, ball), W, W).unwrap());
+    assert_eq!(at((20, 70)), 2, "the ball above: up");
+    assert_eq!(at((120, 70)), 3, "the ball below: down");
+    assert_eq!(at((66, 70)), 0, "the ball level with it: no-op");
+    let places = locate_bytes(&frame(), W, W).unwrap();
+    assert_eq!((places.agent, places.ball), (None, None));
+    assert_eq!(chase(&places), 0, "nothing found: no-op");
+    // RGBA frames give the same places.
+    let rgb = scene(60, 100, (20, 70));
+    let rgba: Vec<u8> = rgb
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
+    assert_eq!(
+        locate_bytes(&rgba, W, W).unwrap(),
+        locate_bytes(&rgb, W, W).unwrap()
+    );
+    assert!(locate_bytes(&rgb[1..], W, W).is_err());
 }
