@@ -7,7 +7,8 @@ single guess from the ball's position alone (its 16-px cell: the most frequent d
 moved by that direction's median step) lands within 4 px. Then, on 1000 windows per K drawn
 (seed 0) from DATA's evaluation episodes, how often the straight line of `dpwm::track` from
 `o_{t−1}, o_t` (`p_t + K v`, its row reflected at rows 0 and H − 1) lands within 4 px of the
-ball at `t + K`, among the windows whose `o_{t+K}` shows one (no model: the course alone).
+ball at `t + K`, among the windows whose `o_{t+K}` shows one (no model: the course alone); and
+the same with its column reflected at the paddles' faces as well.
 `.venv/bin/python scripts/pong-ball.py [DATA]`.
 """
 import glob
@@ -50,7 +51,7 @@ def fold(y, top):
     return 2 * top - u if u > top else u
 
 
-def straight_line(data, ks=(1, 2, 4, 16, 100), windows=1000):
+def straight_line(data, ks=(1, 2, 4, 16, 100), windows=1000, paddles=None):
     episodes = [np.load(f)["obs"] for f in sorted(glob.glob(f"{data}/eval/*.npz"))]
     rng = np.random.default_rng(0)
     top = episodes[0].shape[1] - 1
@@ -68,11 +69,17 @@ def straight_line(data, ks=(1, 2, 4, 16, 100), windows=1000):
                 continue
             v = (now[0] - before[0], now[1] - before[1]) if before is not None else (0.0, 0.0)
             y, x = fold(now[0] + k * v[0], top), now[1] + k * v[1]
+            if paddles is not None:  # the column reflected at the paddles' faces too
+                x = paddles[0] + fold(x - paddles[0], paddles[1] - paddles[0])
             hit += np.hypot(y - then[0], x - then[1]) <= 4
         shares.append(f"K = {k}: {hit / shown:.0%}")
-    print(f"the straight line from two frames within 4 px ({data}/eval): " + ", ".join(shares))
+    what = "" if paddles is None else f", its column reflected at columns {paddles[0]} and {paddles[1]}"
+    print(f"the straight line from two frames{what}, within 4 px ({data}/eval): " + ", ".join(shares))
 
 
 if __name__ == "__main__":
     main()
-    straight_line(sys.argv[1] if len(sys.argv) > 1 else "data/pong")
+    data = sys.argv[1] if len(sys.argv) > 1 else "data/pong"
+    straight_line(data)
+    # The paddles' faces (dpwm::objects' columns 16..20 and 140..144) less half the ball's width.
+    straight_line(data, paddles=(20.5, 139.5))

@@ -136,7 +136,7 @@ async function main() {
   const first = () => Array.from({ length: reads }, (_, i) => rgba(input0.subarray(i * n, (i + 1) * n)));
   let played = [], start = s0, anchored = 0, steps = 0, recent = first();
   // The ball the imagined frames show: where, and for how many steps in a row it has moved.
-  let ball = null, moving = 0;
+  let ball = null, moving = 0, longest = 0;
   let held = 0, running = false;
   const gameTick = rate();
   const limit = model.info.maxHorizon;
@@ -163,7 +163,7 @@ async function main() {
     if (start !== s0) start.free();
     played = [];
     start = s0;
-    anchored = steps = moving = 0;
+    anchored = steps = moving = longest = 0;
     recent = first();
     ball = locateObjects(recent[reads - 1], h, w).ball;
     showBall();
@@ -197,6 +197,7 @@ async function main() {
     draw($("dream"), pred, w, h);
     const now = locateObjects(pred, h, w).ball;
     moving = now && ball && (now[0] !== ball[0] || now[1] !== ball[1]) ? moving + 1 : 0;
+    longest = Math.max(longest, moving);
     ball = now;
     showBall();
     $("game-t").textContent = steps;
@@ -207,8 +208,9 @@ async function main() {
     $("game-ball").textContent = ball
       ? `at row ${ball[0].toFixed(1)}, column ${ball[1].toFixed(1)} (moving for ${moving} steps)`
       : "not drawn";
+    $("game-ball-longest").textContent = longest;
     document.body.dataset.gameBall = JSON.stringify(ball);
-    document.body.dataset.gameBallMoving = String(moving);
+    document.body.dataset.gameBallLongest = String(longest);
   }
   for (const id of ["game-mode", "game-n"]) $(id).addEventListener("change", reset);
   $("game-toggle").addEventListener("click", () => {
@@ -247,7 +249,9 @@ function showMeta(info, episode) {
     parameters: `${(info.parameters / 1e6).toFixed(2)} M`,
     "frames it reads": info.frames,
     "skip path E → D": skipPath(info.config),
-    "ball head (draws the ball it guesses)": info.config.ball ? "yes" : "no",
+    "ball head (draws the ball it guesses)": info.config.ball
+      ? (info.config.ball_track ? "yes, reading the ball's course in the two frames" : "yes")
+      : "no",
     "K_max (training)": info.kMax,
     "training steps": info.provenance.steps,
     "longest query": `${info.maxHorizon} actions`,
