@@ -318,6 +318,7 @@ PONG_SHIPPED = [
     ("5510402", "2026-12-20", "two frames, skip path"),
     ("737ee1b", "2026-12-20", "skip path, 6000 steps more"),
     ("3096554", "2026-12-21", "ball head, λ = 1"),
+    ("e219090", "2026-12-21", "ball head reading the ball's course"),
 ]
 # Paper Tab. 5, DPWM_{K=100}, pixel MSE at the K it reports.
 PAPER_PONG = {1: 1.18e-4, 16: 5.55e-4, 100: 5.94e-4, 200: 5.59e-4, 400: 5.98e-4}
