@@ -159,10 +159,13 @@ pub fn scaled_diff(a: &[f32], b: &[f32]) -> f32 {
 }
 
 /// Allowed `scaled_diff` between targets for fixture `name` after `steps` actions: 1e-6 for
-/// DPWM's single forward pass; 1e-6 per step for the autoregressive models, whose rollouts
-/// carry (and may amplify) each step's rounding.
+/// DPWM's single forward pass (1e-5 for `track-dpwm`, whose seeded head puts the drawn ball's
+/// steep soft box, 4·H per unit of the guess's logit, on pixels of the frame); 1e-6 per step for
+/// the autoregressive models, whose rollouts carry (and may amplify) each step's rounding.
 pub fn tolerance(name: &str, steps: usize) -> f32 {
-    if name.ends_with("dpwm") {
+    if name == "track-dpwm" {
+        1e-5
+    } else if name.ends_with("dpwm") {
         1e-6
     } else {
         1e-6 * steps as f32

@@ -19,8 +19,9 @@ export async function fixture(name, dir = goldenDir) {
   return { weights, io, exact };
 }
 
-/** As `tolerance` in tests/fixtures.rs: 1e-6 for DPWM, 1e-6 per step for rollout models. */
+/** As `tolerance` in tests/fixtures.rs: 1e-6 for DPWM (1e-5 for track-dpwm), 1e-6 per step for rollout models. */
 export function tolerance(name, steps) {
+  if (name === "track-dpwm") return 1e-5;
   return name.endsWith("dpwm") ? 1e-6 : 1e-6 * steps;
 }
 
