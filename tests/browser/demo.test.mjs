@@ -104,7 +104,9 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   await page.click("#game-toggle");
   for (const at of [10, 25, 50, 100]) {
     await page.waitForFunction((n) => Number(document.getElementById("game-t").textContent) >= n, at, { timeout: 60_000 });
+    await page.click("#game-toggle"); // paused for the picture (its step is on it)
     await page.locator("#game").screenshot({ path: new URL(`demo-autoplay-t${at}.png`, shots).pathname });
+    await page.click("#game-toggle");
   }
   await page.click("#game-toggle");
   const longest = Number(await page.getAttribute("body", "data-game-ball-longest"));
