@@ -3,6 +3,7 @@
 //! every check of a value lives in the `dpwm` crate, the same code as native.
 
 use dpwm::model::MAX_CALL_VALUES;
+use dpwm::objects::Places;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -46,9 +47,7 @@ pub fn locate_objects(
     height: usize,
     width: usize,
 ) -> Result<JsValue, JsError> {
-    let bytes = frame_bytes(&frame, "frame")?;
-    let places = dpwm::objects::locate_bytes(&bytes, height, width).map_err(js_err)?;
-    places
+    places(&frame, height, width)?
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(js_err)
 }
@@ -62,9 +61,13 @@ pub fn chase_ball(
     height: usize,
     width: usize,
 ) -> Result<u8, JsError> {
-    let bytes = frame_bytes(&frame, "frame")?;
-    let places = dpwm::objects::locate_bytes(&bytes, height, width).map_err(js_err)?;
-    Ok(dpwm::objects::chase(&places))
+    Ok(dpwm::objects::chase(&places(&frame, height, width)?))
+}
+
+/// Where `dpwm::objects` finds Pong's objects in the frame argument `frame`.
+fn places(frame: &JsValue, height: usize, width: usize) -> Result<Places, JsError> {
+    let bytes = frame_bytes(frame, "frame")?;
+    dpwm::objects::locate_bytes(&bytes, height, width).map_err(js_err)
 }
 
 /// The bytes of a frame argument, or an error naming `what` and what it got.

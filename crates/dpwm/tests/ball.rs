@@ -58,6 +58,19 @@ fn dpwm_config(c: &ModelConfig) -> &DpwmConfig {
     d
 }
 
+/// `a` and `b` predict the same frames from `obs` (within 1e-4) at K = 1, 9 and 60.
+fn predicts_alike(a: &Model, b: &Model, obs: &[f32], rng: &mut Rng) {
+    for k in [1, 9, 60] {
+        let actions = discrete(rng, k, 4);
+        let (p, q) = (
+            a.predict(obs, &[&actions]).unwrap(),
+            b.predict(obs, &[&actions]).unwrap(),
+        );
+        let d = max_abs_diff(&p, &q);
+        assert!(d < 1e-4, "K = {k}: {d}");
+    }
+}
+
 #[test]
 fn the_drawn_ball_is_found_where_the_head_guessed_it_and_labelled_there() {
     let head = Ball::new(8, false, &device());
@@ -108,18 +121,7 @@ fn a_closed_head_leaves_the_frames_as_they_were_and_is_saved_with_the_model() {
     let closed = Model::from_parts(Network::Dpwm(net), meta, device());
     let mut rng = Rng::new(5);
     let obs: Vec<f32> = (0..2 * 3 * H * W).map(|_| rng.uniform() as f32).collect();
-    for k in [1, 9, 60] {
-        let a = discrete(&mut rng, k, 4);
-        let (p, q) = (
-            closed.predict(&obs, &[&a]).unwrap(),
-            base.predict(&obs, &[&a]).unwrap(),
-        );
-        assert!(
-            max_abs_diff(&p, &q) < 1e-4,
-            "K = {k}: {}",
-            max_abs_diff(&p, &q)
-        );
-    }
+    predicts_alike(&closed, &base, &obs, &mut rng);
     let names: Vec<String> = closed.tensor_shapes().into_iter().map(|(n, _)| n).collect();
     for name in [
         "ball.hidden.weight",
@@ -227,18 +229,7 @@ fn a_head_grown_to_read_the_course_starts_closed_and_is_saved_with_it() {
     let plain = Model::from_parts(Network::Dpwm(plain), meta, device());
     let obs: Vec<f32> = row(two_frames(Some((40.5, 60.5)), Some((44.5, 66.5))));
     let mut rng = Rng::new(6);
-    for k in [1, 9, 60] {
-        let a = discrete(&mut rng, k, 4);
-        let (p, q) = (
-            tracked.predict(&obs, &[&a]).unwrap(),
-            plain.predict(&obs, &[&a]).unwrap(),
-        );
-        assert!(
-            max_abs_diff(&p, &q) < 1e-4,
-            "K = {k}: {}",
-            max_abs_diff(&p, &q)
-        );
-    }
+    predicts_alike(&tracked, &plain, &obs, &mut rng);
     let loaded = Model::from_bytes(&tracked.to_bytes().unwrap(), &device()).unwrap();
     let a = discrete(&mut rng, 7, 4);
     assert_eq!(
