@@ -47,6 +47,7 @@ pub struct ModelSpec {
     pub skip: Option<usize>,
     pub ball: Option<bool>,
     pub ball_track: Option<bool>,
+    pub ball_bounce: Option<bool>,
 }
 
 fn paper() -> String {
@@ -252,6 +253,7 @@ impl RunConfig {
                 d.skip = m.skip.unwrap_or(d.skip);
                 d.ball = m.ball.unwrap_or(d.ball);
                 d.ball_track = m.ball_track.unwrap_or(d.ball_track);
+                d.ball_bounce = m.ball_bounce.unwrap_or(d.ball_bounce);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
                 a.last_token = m.last_token.unwrap_or(a.last_token);
@@ -267,10 +269,11 @@ impl RunConfig {
                 || m.frames.is_some()
                 || m.skip.is_some()
                 || m.ball.is_some()
-                || m.ball_track.is_some() =>
+                || m.ball_track.is_some()
+                || m.ball_bounce.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball and model.ball_track are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball, model.ball_track and model.ball_bounce are DPWM options"
                 )
             }
             _ => {}

@@ -65,6 +65,7 @@ export interface DpwmConfig {
   skip?: number;
   ball?: boolean;
   ball_track?: boolean;
+  ball_bounce?: boolean;
 }
 /** The one-step MLP baseline. */
 export interface OneStepConfig {

@@ -40,6 +40,8 @@ pub struct Dpwm {
     pub ball: Option<Ball>,
     /// The encoding ends in the ball's course `b` and the head reads it (`model.ball_track`).
     ball_track: bool,
+    /// The course's line is reflected at the paddles' faces too (`model.ball_bounce`).
+    ball_bounce: bool,
     /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
     obs_channels: usize,
     obs_height: usize,
@@ -77,6 +79,7 @@ impl Dpwm {
             skip_block: c.skip,
             ball: c.ball.then(|| Ball::new(c.latent, c.ball_track, device)),
             ball_track: c.ball_track,
+            ball_bounce: c.ball_bounce,
             obs_channels,
             obs_height,
             obs_width,
@@ -103,6 +106,14 @@ impl Dpwm {
         let head = Ball::new(c.latent, c.ball_track, &device);
         self.ball = Some(crate::init::reinit(head, seed).closed());
         self.ball_track = c.ball_track;
+        self.ball_bounce = c.ball_bounce;
+        self
+    }
+
+    /// This model with its ball head reading the line reflected at the paddles' faces too
+    /// (`model.ball_bounce`), its weights as they were (a warm start).
+    pub fn bouncing(mut self) -> Self {
+        self.ball_bounce = true;
         self
     }
 
@@ -285,7 +296,8 @@ impl Dpwm {
             true => {
                 let width = s.dims()[1] - track::OBSERVED;
                 let b = s.clone().narrow(1, width, track::OBSERVED);
-                let c = track::course(b, ks, self.obs_height, self.obs_width);
+                let (h, w) = (self.obs_height, self.obs_width);
+                let c = track::course(b, ks, h, w, self.ball_bounce);
                 (s.narrow(1, 0, width), Some(c))
             }
             false => (s, None),

@@ -37,10 +37,11 @@ impl Network {
     /// ([`crate::obs::ObsEncoder::reading_frames`]: it starts where it was), one without a skip
     /// path given `to`'s, closed ([`Dpwm::with_skip`], drawn from `seed`), one without a ball head
     /// given one, or one whose head does not read the ball's course given `to`'s that does: a
-    /// new head, closed ([`Dpwm::with_ball`]). `None` where `to` is another model.
+    /// new head, closed ([`Dpwm::with_ball`]); a head that reads the course keeps its weights
+    /// given `to`'s bouncing line ([`Dpwm::bouncing`]). `None` where `to` is another model.
     pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
         let mut read_as = from.clone();
-        let (mut widen, mut skip, mut ball) = (None, None, None);
+        let (mut widen, mut skip, mut ball, mut bounce) = (None, None, None, false);
         if let (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) = (&mut read_as, to) {
             if a.frames == 1 && b.frames > 1 {
                 a.frames = b.frames;
@@ -57,7 +58,12 @@ impl Network {
             }
             if a.ball && !a.ball_track && b.ball_track {
                 a.ball_track = true;
+                a.ball_bounce = b.ball_bounce;
                 ball = Some(b);
+            }
+            if a.ball_track && !a.ball_bounce && b.ball_bounce {
+                a.ball_bounce = true;
+                bounce = true;
             }
         }
         if &read_as != to {
@@ -73,6 +79,9 @@ impl Network {
                 }
                 if let Some(c) = ball {
                     d = d.with_ball(c, seed.wrapping_add(1));
+                }
+                if bounce {
+                    d = d.bouncing();
                 }
                 Network::Dpwm(d)
             }

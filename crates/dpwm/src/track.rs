@@ -9,7 +9,9 @@
 //! its row reflected into the frame at the top and bottom rows (`0, H − 1`: the walls) and its
 //! column clamped to `[−W, 2W]`: where the ball would be without paddles. The head learns the
 //! rest (bounces off paddles, serves) from `ŝ_{t+K}`, which carries the paddles: its position
-//! logits are offsets from the straight line's (`Course::line`).
+//! logits are offsets from the straight line's (`Course::line`). With `model.ball_bounce` the
+//! line's column is reflected at the paddles' faces ([`FACES`]) instead, as if each paddle
+//! returned the ball: the head then learns the misses.
 
 use burn::tensor::{Device, Tensor, TensorData};
 
@@ -22,6 +24,9 @@ pub const OBSERVED: usize = 6;
 pub const FEATURES: usize = OBSERVED + 3;
 /// The velocity's unit (pixels per step).
 const SPEED: f32 = 8.0;
+/// Where the ball's centre turns at the paddles' faces in a 160-wide Pong frame (columns; the
+/// opponent's paddle on the left, the agent's on the right), scaled to the frame's width.
+pub const FACES: [f32; 2] = [20.5, 139.5];
 
 /// The ball's centre in one `3·H·W` frame (CHW, `[0, 1]`), as [`locate_ball`] finds it in the
 /// frame's RGB bytes.
@@ -71,8 +76,9 @@ pub struct Course {
     pub line: Tensor<2>,
 }
 
-/// The [`Course`] of `b: [N, OBSERVED]` with row `i` at horizon `ks[i]`.
-pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize) -> Course {
+/// The [`Course`] of `b: [N, OBSERVED]` with row `i` at horizon `ks[i]`; with `bounce` the
+/// line's column reflected into the paddles' faces ([`FACES`]).
+pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize, bounce: bool) -> Course {
     let n = b.dims()[0];
     assert_eq!(ks.len(), n, "one horizon per row");
     let device: Device = b.device();
@@ -86,7 +92,14 @@ pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize) -> Course
     for (b, &k) in values.chunks_exact(OBSERVED).zip(ks) {
         let k = k as f32;
         let (y, x) = (b[2] * h + k * (b[4] * SPEED), b[3] * w + k * (b[5] * SPEED));
-        let (ly, lx) = (fold(y, h - 1.0) / h, x.clamp(-w, 2.0 * w) / w);
+        let x = match bounce {
+            true => {
+                let [left, right] = FACES.map(|f| f * w / 160.0);
+                left + fold(x - left, right - left)
+            }
+            false => x.clamp(-w, 2.0 * w),
+        };
+        let (ly, lx) = (fold(y, h - 1.0) / h, x / w);
         features.extend_from_slice(b);
         features.extend([ly, lx, libm::logf(k) / 8.0]);
         line.extend([0.0, logit(ly, h), logit(lx, w)]);

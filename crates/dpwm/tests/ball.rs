@@ -171,7 +171,7 @@ fn the_course_is_where_the_two_frames_show_the_ball_and_its_straight_line() {
     assert_eq!(row(b.clone()), want);
     // At K = 10 the straight line is 10 steps of the velocity on; at K = 100 its row is
     // reflected at the bottom row and again at the top, its column clamped at 2W.
-    let course = track::course(b.repeat_dim(0, 2), &[10, 100], H, W);
+    let course = track::course(b.clone().repeat_dim(0, 2), &[10, 100], H, W, false);
     let c = row(course.features.clone());
     let (k10, k100) = c.split_at(track::FEATURES);
     let line = [
@@ -185,6 +185,24 @@ fn the_course_is_where_the_two_frames_show_the_ball_and_its_straight_line() {
     assert!((0.0..159.0).contains(&bounced), "{bounced}");
     let line = [bounced / 160.0, 2.0, libm::logf(100.0) / 8.0];
     assert!(max_abs_diff(&k100[6..], &line) < 1e-5, "{k100:?}");
+    // Reflected at the paddles' faces (columns 20.5 and 139.5) too, the column at K = 100 turns
+    // off the right face, the left one, the right one again and ends between them; at K = 10
+    // the line meets no paddle and the rows are the same.
+    let bounced_course = track::course(b.repeat_dim(0, 2), &[10, 100], H, W, true);
+    let f = row(bounced_course.features);
+    assert_eq!(f[..track::FEATURES], *k10);
+    let (x100, span) = (x + 100.0 * vx - 20.5, 119.0);
+    let u = x100.rem_euclid(2.0 * span);
+    let column = 20.5 + if u > span { 2.0 * span - u } else { u };
+    assert!(
+        x100 > 2.0 * span && (20.5..139.5).contains(&column),
+        "{x100} {column}"
+    );
+    let want = [bounced / 160.0, column / 160.0, libm::logf(100.0) / 8.0];
+    assert!(
+        max_abs_diff(&f[track::FEATURES + 6..], &want) < 1e-5,
+        "{f:?}"
+    );
     // A closed head guesses the straight line (clamped into the frame), the ball absent.
     let head = Ball::new(8, true, &device()).closed();
     let guess = head.guess(Tensor::zeros([2, 8], &device()), Some(course));
@@ -245,4 +263,30 @@ fn a_head_grown_to_read_the_course_starts_closed_and_is_saved_with_it() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("ball_track needs"), "{err}");
+    // The bouncing line keeps the head's weights (a warm start) and needs the course.
+    let mut bouncing = pong(true);
+    let ModelConfig::Dpwm(d) = &mut bouncing else {
+        unreachable!()
+    };
+    d.ball_bounce = true;
+    let err = Model::new(bouncing.clone(), "pong", 3, &device())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("ball_bounce needs ball_track"), "{err}");
+    let ModelConfig::Dpwm(d) = &mut bouncing else {
+        unreachable!()
+    };
+    d.ball_track = true;
+    let tracked_config = tracked.meta.config.clone();
+    let grown = tracked
+        .network
+        .clone()
+        .grown_to(&tracked_config, &bouncing, 3)
+        .unwrap();
+    let mut meta = tracked.meta.clone();
+    meta.config = bouncing;
+    let bounces = Model::from_parts(grown, meta, device());
+    assert_eq!(bounces.tensor_shapes(), tracked.tensor_shapes());
+    let saved = Model::from_bytes(&bounces.to_bytes().unwrap(), &device()).unwrap();
+    assert_eq!(saved.meta.config, bounces.meta.config);
 }

@@ -163,6 +163,11 @@ pub struct DpwmConfig {
     /// reads the ball's course as the last two input frames show it (`crate::track`).
     #[serde(default, skip_serializing_if = "is_false")]
     pub ball_track: bool,
+    /// Beyond the paper (off by default), with `ball_track`: the straight line's column is also
+    /// reflected at the paddles' faces (`crate::track::FACES`), as if every paddle returned the
+    /// ball; the head learns the misses.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub ball_bounce: bool,
 }
 
 fn paper_latent() -> usize {
@@ -190,6 +195,7 @@ impl DpwmConfig {
             skip: 0,
             ball: false,
             ball_track: false,
+            ball_bounce: false,
         }
     }
 
@@ -276,6 +282,9 @@ impl DpwmConfig {
             return bad(
                 "ball_track needs ball = true and frames >= 2 (the ball's velocity)".into(),
             );
+        }
+        if c.ball_bounce && !c.ball_track {
+            return bad("ball_bounce needs ball_track = true (the line it reflects)".into());
         }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
             let p = &c.pixel_codec;
