@@ -60,6 +60,7 @@ export interface DpwmConfig {
     skip?: number;
     ball?: boolean;
     ball_track?: boolean;
+    ball_bounce?: boolean;
 }
 /** The one-step MLP baseline. */
 export interface OneStepConfig {
@@ -167,6 +168,20 @@ export interface Decision {
 
 
 /**
+ * φ's codes of every prefix of one action sequence (`model.encodeActions`), for
+ * `model.predictCoded`.
+ */
+export class EncodedActions {
+    private constructor();
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * `T`, the number of actions (the longest prefix) it holds.
+     */
+    readonly length: number;
+}
+
+/**
  * Observations through the model's encoder (`model.encode`), for `model.predictEncoded`.
  */
 export class EncodedObservation {
@@ -248,6 +263,12 @@ export class WorldModel {
     free(): void;
     [Symbol.dispose](): void;
     /**
+     * φ's codes of every prefix of one action sequence, computed in one pass, for
+     * `predictCoded`: many predictions along one sequence (a replay) then cost `g` and `D`
+     * alone, whatever their `K`. A DPWM with a causal φ only (the CPU recipe's).
+     */
+    encodeActions(actions: Actions): EncodedActions;
+    /**
      * `E(o)` for one observation or several back to back, computed once for repeated predictions
      * (`predictEncoded`): a replay or a planner that queries the same start again and again.
      */
@@ -264,6 +285,12 @@ export class WorldModel {
      * predictions back to back.
      */
     predictBatch(obs: Observation, sequences: Array<Actions>): Prediction;
+    /**
+     * The prediction after the first `k` actions of `codes` from one encoded observation:
+     * `predictEncoded(encoded, actions.subarray(0, k · step))`'s values (in exact numerics its
+     * bits).
+     */
+    predictCoded(encoded: EncodedObservation, codes: EncodedActions, k: number): Prediction;
     /**
      * `predict` (one action sequence) or `predictBatch` (an array of them) from `encode`'s
      * result: one encoded observation shared by every sequence, or one per sequence. The same
@@ -340,11 +367,13 @@ export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembl
 
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
+    readonly __wbg_encodedactions_free: (a: number, b: number) => void;
     readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
     readonly __wbg_planner_free: (a: number, b: number) => void;
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
     readonly chaseBall: (a: unknown, b: number, c: number) => [number, number, number];
     readonly compareObjects: (a: unknown, b: unknown, c: number, d: number) => [number, number, number];
+    readonly encodedactions_length: (a: number) => number;
     readonly encodedobservation_length: (a: number) => number;
     readonly locateObjects: (a: unknown, b: number, c: number) => [number, number, number];
     readonly planner_decide: (a: number, b: number, c: unknown) => [number, number, number];
@@ -360,11 +389,13 @@ export interface InitOutput {
     readonly relaxedSimd: () => number;
     readonly taskReward: (a: number, b: number, c: unknown) => [number, number, number];
     readonly worldmodel_encode: (a: number, b: unknown) => [number, number, number];
+    readonly worldmodel_encodeActions: (a: number, b: unknown) => [number, number, number];
     readonly worldmodel_fromBytes: (a: unknown) => [number, number, number];
     readonly worldmodel_info: (a: number) => [number, number, number];
     readonly worldmodel_numerics: (a: number) => [number, number];
     readonly worldmodel_predict: (a: number, b: unknown, c: unknown) => [number, number, number];
     readonly worldmodel_predictBatch: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly worldmodel_predictCoded: (a: number, b: number, c: number, d: number) => [number, number, number];
     readonly worldmodel_predictEncoded: (a: number, b: number, c: unknown) => [number, number, number];
     readonly worldmodel_predictHorizons: (a: number, b: unknown, c: unknown, d: number, e: number) => [number, number, number];
     readonly worldmodel_predictPrefixes: (a: number, b: unknown, c: unknown) => [number, number, number];

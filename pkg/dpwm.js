@@ -1,6 +1,38 @@
 /* @ts-self-types="./dpwm.d.ts" */
 
 /**
+ * φ's codes of every prefix of one action sequence (`model.encodeActions`), for
+ * `model.predictCoded`.
+ */
+export class EncodedActions {
+    static __wrap(ptr) {
+        const obj = Object.create(EncodedActions.prototype);
+        HANDLES.set(obj, { klass: EncodedActions, ptr: ptr });
+        EncodedActionsFinalization.register(obj, handle(obj, EncodedActions), obj);
+        return obj;
+    }
+    __destroy_into_raw() {
+        const ptr = release(this, EncodedActions);
+        EncodedActionsFinalization.unregister(this);
+        return ptr;
+    }
+    free() {
+        const ptr = release(this, EncodedActions);
+        EncodedActionsFinalization.unregister(this);
+        if (ptr !== 0) wasm.__wbg_encodedactions_free(ptr, 0);
+    }
+    /**
+     * `T`, the number of actions (the longest prefix) it holds.
+     * @returns {number}
+     */
+    get length() {
+        const ret = wasm.encodedactions_length(handle(this, EncodedActions));
+        return ret >>> 0;
+    }
+}
+if (Symbol.dispose) EncodedActions.prototype[Symbol.dispose] = EncodedActions.prototype.free;
+
+/**
  * Observations through the model's encoder (`model.encode`), for `model.predictEncoded`.
  */
 export class EncodedObservation {
@@ -199,6 +231,20 @@ export class WorldModel {
         if (ptr !== 0) wasm.__wbg_worldmodel_free(ptr, 0);
     }
     /**
+     * φ's codes of every prefix of one action sequence, computed in one pass, for
+     * `predictCoded`: many predictions along one sequence (a replay) then cost `g` and `D`
+     * alone, whatever their `K`. A DPWM with a causal φ only (the CPU recipe's).
+     * @param {Actions} actions
+     * @returns {EncodedActions}
+     */
+    encodeActions(actions) {
+        const ret = wasm.worldmodel_encodeActions(handle(this, WorldModel), actions);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return EncodedActions.__wrap(ret[0]);
+    }
+    /**
      * `E(o)` for one observation or several back to back, computed once for repeated predictions
      * (`predictEncoded`): a replay or a planner that queries the same start again and again.
      * @param {Observation} obs
@@ -264,6 +310,22 @@ export class WorldModel {
      */
     predictBatch(obs, sequences) {
         const ret = wasm.worldmodel_predictBatch(handle(this, WorldModel), obs, sequences);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * The prediction after the first `k` actions of `codes` from one encoded observation:
+     * `predictEncoded(encoded, actions.subarray(0, k · step))`'s values (in exact numerics its
+     * bits).
+     * @param {EncodedObservation} encoded
+     * @param {EncodedActions} codes
+     * @param {number} k
+     * @returns {Prediction}
+     */
+    predictCoded(encoded, codes, k) {
+        const ret = wasm.worldmodel_predictCoded(handle(this, WorldModel), handle(encoded, EncodedObservation), handle(codes, EncodedActions), k);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -679,6 +741,9 @@ function __wbg_get_imports() {
     };
 }
 
+const EncodedActionsFinalization = (typeof FinalizationRegistry === 'undefined')
+    ? { register: () => {}, unregister: () => {} }
+    : new FinalizationRegistry(ptr => wasm.__wbg_encodedactions_free(ptr, 1));
 const EncodedObservationFinalization = (typeof FinalizationRegistry === 'undefined')
     ? { register: () => {}, unregister: () => {} }
     : new FinalizationRegistry(ptr => wasm.__wbg_encodedobservation_free(ptr, 1));

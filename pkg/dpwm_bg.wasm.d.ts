@@ -1,11 +1,13 @@
 /* tslint:disable */
 /* eslint-disable */
 export const memory: WebAssembly.Memory;
+export const __wbg_encodedactions_free: (a: number, b: number) => void;
 export const __wbg_encodedobservation_free: (a: number, b: number) => void;
 export const __wbg_planner_free: (a: number, b: number) => void;
 export const __wbg_worldmodel_free: (a: number, b: number) => void;
 export const chaseBall: (a: any, b: number, c: number) => [number, number, number];
 export const compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
+export const encodedactions_length: (a: number) => number;
 export const encodedobservation_length: (a: number) => number;
 export const locateObjects: (a: any, b: number, c: number) => [number, number, number];
 export const planner_decide: (a: number, b: number, c: any) => [number, number, number];
@@ -21,11 +23,13 @@ export const planner_tell: (a: number, b: any) => [number, number];
 export const relaxedSimd: () => number;
 export const taskReward: (a: number, b: number, c: any) => [number, number, number];
 export const worldmodel_encode: (a: number, b: any) => [number, number, number];
+export const worldmodel_encodeActions: (a: number, b: any) => [number, number, number];
 export const worldmodel_fromBytes: (a: any) => [number, number, number];
 export const worldmodel_info: (a: number) => [number, number, number];
 export const worldmodel_numerics: (a: number) => [number, number];
 export const worldmodel_predict: (a: number, b: any, c: any) => [number, number, number];
 export const worldmodel_predictBatch: (a: number, b: any, c: any) => [number, number, number];
+export const worldmodel_predictCoded: (a: number, b: number, c: number, d: number) => [number, number, number];
 export const worldmodel_predictEncoded: (a: number, b: number, c: any) => [number, number, number];
 export const worldmodel_predictHorizons: (a: number, b: any, c: any, d: number, e: number) => [number, number, number];
 export const worldmodel_predictPrefixes: (a: number, b: any, c: any) => [number, number, number];

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Issue 42's third round (docs/results.md, "The ball's course"): scores the two ball_track
-# candidates (trainer/configs/pong/dpwm-track-w{1,4}.toml, trained into runs/) on the validation
-# episodes (data/pong-val) and the held-out ones (data/pong), 256 windows per K, into
-# docs/results/pong/ball/, and regenerates the tables. `bash scripts/pong-track.sh`.
+# Issue 42's third and fourth rounds (docs/results.md, "The ball's course"): scores ball_track
+# candidates (trainer/configs/pong/dpwm-NAME.toml, trained into runs/pong-dpwm-NAME/) on the
+# validation episodes (data/pong-val) and the held-out ones (data/pong), 256 windows per K, into
+# docs/results/pong/ball/, and regenerates the tables. `bash scripts/pong-track.sh [NAME...]`
+# (the third round's track-w1 track-w4 by default; the fourth's: bounce-w1 track-w1-more).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=target/release/dpwm
@@ -16,7 +17,9 @@ score() {  # NAME DATA SUFFIX
     --windows 256 --out "$out" --name "$1" > /dev/null
   cp "$out/eval.json" "$json.tmp" && mv "$json.tmp" "$json"
 }
-for m in track-w1 track-w4; do
+names=("$@")
+[ $# -gt 0 ] || names=(track-w1 track-w4)
+for m in "${names[@]}"; do
   score $m data/pong-val .val & score $m data/pong "" & wait
 done
 .venv/bin/python scripts/results-tables.py

@@ -286,6 +286,8 @@ PONG_BALL = [
     ("ball-w4-then-w4", "λ = 4, + 6000 steps (`dpwm-ball-w4-then-w4.toml`)"),
     ("track-w1", "a new head reading the ball's course, λ = 1, 5000 steps from the λ = 1 row above (`dpwm-track-w1.toml`)"),
     ("track-w4", "a new head reading the ball's course, λ = 4, 5000 steps from the λ = 1 row above (`dpwm-track-w4.toml`)"),
+    ("track-w1-more", "the course's λ = 1 row (shipped), + 5000 steps as it is (`dpwm-track-w1-more.toml`)"),
+    ("bounce-w1", "the course's λ = 1 row (shipped), its line also turned at the paddles' faces, + 5000 steps (`dpwm-bounce-w1.toml`)"),
 ]
 
 

@@ -95,13 +95,18 @@ async function main() {
   if (reads > 1) $("reads").textContent = reads === 2 ? " (and the frame before it: this model reads two)" : ` (and the ${reads - 1} frames before it: this model reads ${reads})`;
   showMeta(model.info, episode);
 
-  // Replay: frame t is predict(o_0, a_{0:t}).
+  // Replay: frame t is predict(o_0, a_{0:t}). With a causal φ (the CPU recipe's) the codes of
+  // every prefix come from one pass (model.encodeActions): a frame then costs g and D alone,
+  // whatever its t, with the same bits.
+  const causal = model.info.kind === "dpwm" && model.info.config.action_encoder.causal;
+  const codes = causal ? model.encodeActions(actions) : null;
+  const predictAt = (t) => (codes ? model.predictCoded(s0, codes, t) : model.predictEncoded(s0, actions.subarray(0, t)));
   const slider = $("t");
   slider.max = String(actions.length);
   const tick = rate();
   function show(t) {
     const start = performance.now();
-    const pred = model.predictEncoded(s0, actions.subarray(0, t));
+    const pred = predictAt(t);
     const ms = performance.now() - start;
     draw($("pred"), pred, w, h);
     draw($("truth"), rgba(frame(t)), w, h);

@@ -87,6 +87,27 @@ test("encoded observations: another model's, a freed one, not one, the wrong cou
   other.free();
 });
 
+test("encoded actions: a model without prefix codes, another model's, k out of range", () => {
+  rejects(() => stateModel.encodeActions(a7), /encodeActions needs a causal φ \(action_encoder.causal\)/);
+  const adm = WorldModel.fromBytes(readFileSync(new URL("../golden/adm.safetensors", import.meta.url)));
+  rejects(() => adm.encodeActions(a7.subarray(0, 4)), /encodeActions is for a DPWM with a causal φ; this model is adm/);
+  adm.free();
+  const recipe = WorldModel.fromBytes(readFileSync(new URL("../golden/recipe-dpwm.safetensors", import.meta.url)));
+  const [start, codes] = [recipe.encode(obs), recipe.encodeActions(a7)];
+  assert.equal(codes.length, 7);
+  for (const k of [0, 8, 2.5, -1, NaN]) rejects(() => recipe.predictCoded(start, codes, k), new RegExp(`k: expected a whole number of actions in 1..=7, got ${k}`));
+  rejects(() => recipe.encodeActions(new Float32Array(6).fill(NaN)), /not finite/);
+  rejects(() => recipe.predictCoded(stateModel.encode(obs), codes, 1), /encoded by another model/);
+  rejects(() => stateModel.predictCoded(stateModel.encode(obs), codes, 1), /encoded by another model/);
+  rejects(() => recipe.predictCoded(codes, codes, 1), /EncodedObservation/);
+  rejects(() => recipe.predictCoded(start, start, 1), /EncodedActions/);
+  assert.equal(recipe.predictCoded(start, codes, 7).length, 18);
+  codes.free();
+  rejects(() => recipe.predictCoded(start, codes, 1), /this object was freed/);
+  start.free();
+  recipe.free();
+});
+
 test("the model still predicts after every error", () => {
   const out = stateModel.predict(obs, a7);
   assert.ok(scaledDiff(state.io["pred.K7"], out) <= 1e-6);

@@ -75,6 +75,24 @@ test("predictBatch equals one predict per sequence", async () => {
   });
 });
 
+test("predictCoded gives predictEncoded's bits on every prefix, for causal DPWMs of states and frames", async () => {
+  for (const name of ["recipe-dpwm", "recipe-pixel-dpwm", "track-dpwm"]) {
+    const { weights, io } = await fixture(name);
+    const model = WorldModel.fromBytes(weights);
+    assert.ok(model.info.config.action_encoder.causal, name);
+    const actions = actionsFor(model, io["actions.prefix"]);
+    const step = model.info.actionSpace.type === "continuous" ? model.info.actionSpace.dim : 1;
+    const [start, codes] = [model.encode(io.obs), model.encodeActions(actions)];
+    assert.equal(codes.length, actions.length / step);
+    for (let k = 1; k <= codes.length; k++) {
+      assert.deepEqual(model.predictCoded(start, codes, k), model.predictEncoded(start, actions.subarray(0, k * step)), `${name} K = ${k}`);
+    }
+    codes.free();
+    start.free();
+    model.free();
+  }
+});
+
 test("predictEncoded equals predict and predictBatch, for states and frames", async () => {
   for (const name of ["state-dpwm", "pixel-dpwm", "two-frame-dpwm"]) {
     const { weights, io } = await fixture(name);

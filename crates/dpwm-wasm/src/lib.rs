@@ -7,14 +7,16 @@ use dpwm::objects::Places;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+mod encoded;
 mod js;
 mod planner;
 mod types;
 mod world_model;
 
+pub use encoded::{EncodedActions, EncodedObservation};
 use js::js_err;
 pub use planner::{Planner, task_reward};
-pub use world_model::{EncodedObservation, WorldModel};
+pub use world_model::WorldModel;
 
 /// Pong's objects in a predicted frame against the true one (`dpwm::objects`): the paddles' `|Δy|`
 /// (px) and row IoU, and the ball's distance (`-1`: not drawn); `null` where the true frame lacks

@@ -1,5 +1,5 @@
-//! `WorldModel` and `EncodedObservation`: a weights file loaded, its predictions, with the JS
-//! values converted ([`crate::js`]) and every error named.
+//! `WorldModel`: a weights file loaded, its predictions, with the JS values converted
+//! ([`crate::js`]) and every error named.
 
 use burn::module::Module;
 use burn::tensor::Device;
@@ -10,6 +10,7 @@ use js_sys::{Float32Array, Uint8ClampedArray};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use crate::encoded::{EncodedActions, EncodedObservation};
 use crate::js::{self, js_err};
 
 /// The compute backend: burn-flex (its convolutions are far faster than burn-ndarray's,
@@ -30,21 +31,6 @@ fn device() -> Device {
 #[wasm_bindgen]
 pub struct WorldModel {
     pub(crate) model: Model,
-}
-
-/// Observations through the model's encoder (`model.encode`), for `model.predictEncoded`.
-#[wasm_bindgen]
-pub struct EncodedObservation {
-    encoded: dpwm::Encoded,
-}
-
-#[wasm_bindgen]
-impl EncodedObservation {
-    /// The number of observations it holds.
-    #[wasm_bindgen(getter)]
-    pub fn length(&self) -> usize {
-        self.encoded.len()
-    }
 }
 
 /// What `model.info` returns.
@@ -251,6 +237,44 @@ impl WorldModel {
         let pred = self
             .model
             .predict_encoded(&encoded.encoded, &refs)
+            .map_err(js_err)?;
+        self.output(pred)
+    }
+
+    /// φ's codes of every prefix of one action sequence, computed in one pass, for
+    /// `predictCoded`: many predictions along one sequence (a replay) then cost `g` and `D`
+    /// alone, whatever their `K`. A DPWM with a causal φ only (the CPU recipe's).
+    #[wasm_bindgen(js_name = encodeActions)]
+    pub fn encode_actions(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Actions")] actions: JsValue,
+    ) -> Result<EncodedActions, JsError> {
+        let actions = actions_from_js(&actions, self.model.config().actions(), "actions")?;
+        let codes = self.model.encode_actions(&actions).map_err(js_err)?;
+        Ok(EncodedActions { codes })
+    }
+
+    /// The prediction after the first `k` actions of `codes` from one encoded observation:
+    /// `predictEncoded(encoded, actions.subarray(0, k · step))`'s values (in exact numerics its
+    /// bits).
+    #[wasm_bindgen(js_name = predictCoded, unchecked_return_type = "Prediction")]
+    pub fn predict_coded(
+        &self,
+        encoded: &EncodedObservation,
+        codes: &EncodedActions,
+        k: f64,
+    ) -> Result<JsValue, JsError> {
+        let t = codes.codes.len();
+        if k.fract() != 0.0 || !(1.0..=t as f64).contains(&k) {
+            return Err(js_err(dpwm::Error::Shape {
+                what: "k".into(),
+                expected: format!("a whole number of actions in 1..={t}"),
+                got: k.to_string(),
+            }));
+        }
+        let pred = self
+            .model
+            .predict_coded(&encoded.encoded, &codes.codes, &[k as usize])
             .map_err(js_err)?;
         self.output(pred)
     }

@@ -240,13 +240,13 @@ impl WorldModel for Dpwm {
 }
 
 impl Dpwm {
-    fn causal(&self) -> bool {
+    pub(crate) fn causal(&self) -> bool {
         self.action_encoder.reach.1 == 0
     }
 
     /// The prediction from `s = encode(o_t)` and `z_a` (row `i` at horizon `ks[i]`): `D(g(s,
     /// z_a))`, or the residual forms; with the skip path `s` is `[E(o_t), u]` and `D` reads `u`.
-    fn predict_from(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize]) -> Tensor<2> {
+    pub(crate) fn predict_from(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize]) -> Tensor<2> {
         self.predict_guessing(s, z, ks).0
     }
 

@@ -16,6 +16,7 @@ pub mod action;
 pub mod ball;
 pub mod baselines;
 pub mod blocks;
+pub mod codes;
 pub mod config;
 pub mod dpwm;
 pub mod dropout;
@@ -38,6 +39,7 @@ pub mod track;
 pub mod weights;
 pub mod world_model;
 
+pub use codes::EncodedActions;
 pub use config::MAX_HORIZON;
 pub use config::{
     ActionSpace, AdmConfig, DpwmConfig, ModelConfig, ObsSpace, OneStepConfig, env_spaces,

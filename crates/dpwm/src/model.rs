@@ -32,11 +32,11 @@ pub const MAX_CALL_VALUES: usize = 1 << 24;
 #[derive(Clone, Debug)]
 pub struct Encoded {
     /// `[N, latent]`.
-    latent: Tensor<2>,
+    pub(crate) latent: Tensor<2>,
     /// The encoding model's [`Model::fingerprint`], to refuse another model's encodings.
-    fingerprint: u64,
+    pub(crate) fingerprint: u64,
     /// The encoding model's name, for the message that refuses them.
-    name: String,
+    pub(crate) name: String,
 }
 
 impl Encoded {
@@ -252,7 +252,7 @@ impl Model {
     /// At least one sequence, validated, as a batch (`ActionBatch::new` refuses an empty one),
     /// for endpoint queries or (`prefixes`) every prefix of one sequence; the work limits are
     /// checked before anything is allocated.
-    fn actions(&self, actions: &[&[f32]], prefixes: bool) -> Result<ActionBatch> {
+    pub(crate) fn actions(&self, actions: &[&[f32]], prefixes: bool) -> Result<ActionBatch> {
         let space = self.config().actions();
         let longest = actions.iter().map(|a| a.len()).max().unwrap_or(0) / space.step_len();
         if longest > MAX_HORIZON {
@@ -307,7 +307,7 @@ impl Model {
     }
 
     /// Raw predictions, refused if any is not finite (never a silent NaN).
-    fn outputs(&self, pred: Tensor<2>) -> Result<Vec<f32>> {
+    pub(crate) fn outputs(&self, pred: Tensor<2>) -> Result<Vec<f32>> {
         let pred = match &self.meta.normalizer {
             Some(n) => n.denormalize(pred),
             None => pred,
