@@ -9,8 +9,6 @@ use core::arch::wasm32::{f32x4_add, f32x4_mul, f32x4_splat, v128, v128_load, v12
 
 /// Rows of `x` per tile: from this many on, a product takes [`tile`].
 const TILE: usize = 4;
-/// Outputs per tile row: `2 · TILE` vectors of accumulators.
-const WIDTH: usize = 8;
 
 /// `y += x·W` (`x`: rows of `n_in`, `W`: `[n_in, n_out]` row-major), `R` rows of `W` per pass
 /// where `W` is streamed; multiply-adds where `fused` and the module has relaxed SIMD, a product
@@ -48,25 +46,13 @@ fn rows<const R: usize>(
     step: impl Fn(v128, v128, v128) -> v128 + Copy,
 ) {
     let [n_in, n_out] = dims;
-    let tiled = x.len() / (TILE * n_in) * TILE;
-    let (x_tiles, x_rest) = x.split_at(tiled * n_in);
-    let (y_tiles, y_rest) = y.split_at_mut(tiled * n_out);
-    // Each strip of `W` (8 outputs over all of `k`) stays in L1 over every tile of rows.
-    for o in (0..n_out / WIDTH * WIDTH).step_by(WIDTH) {
-        let ys = y_tiles.chunks_exact_mut(TILE * n_out);
-        for (xt, yt) in x_tiles.chunks_exact(TILE * n_in).zip(ys) {
-            tile(xt, w, dims, o, yt, step);
-        }
+    let xs = x.chunks_exact(TILE * n_in);
+    let x_rest = xs.remainder();
+    let mut ys = y.chunks_exact_mut(TILE * n_out);
+    for (xt, yt) in xs.zip(&mut ys) {
+        tile(xt, w, dims, yt, step);
     }
-    for (xr, yr) in x_tiles
-        .chunks_exact(n_in)
-        .zip(y_tiles.chunks_exact_mut(n_out))
-    {
-        for (o, y) in yr.iter_mut().enumerate().skip(n_out / WIDTH * WIDTH) {
-            *y = (0..n_in).fold(*y, |acc, k| acc + xr[k] * w[k * n_out + o]);
-        }
-    }
-    stream::<R>(x_rest, w, dims, y_rest, step);
+    stream::<R>(x_rest, w, dims, ys.into_remainder(), step);
 }
 
 /// A few rows: `W` read in order, `R` of its rows per pass over each output row, 16 outputs at a
@@ -109,41 +95,50 @@ fn stream<const R: usize>(
     }
 }
 
-/// `TILE` rows' outputs `o..o + WIDTH`, held in `2 · TILE` vectors over all of `k`.
+/// `TILE` rows, 8 outputs per step held in `2 · TILE` vectors over all of `k`; the outputs past
+/// the last whole step one at a time, in the same order of `k`.
 #[inline(always)]
 fn tile(
     x: &[f32],
     w: &[f32],
     [n_in, n_out]: [usize; 2],
-    o: usize,
     y: &mut [f32],
     step: impl Fn(v128, v128, v128) -> v128,
 ) {
     const T: usize = TILE;
-    const V: usize = WIDTH / 4;
+    const V: usize = 2;
     assert!(x.len() == T * n_in && y.len() == T * n_out && w.len() >= n_in * n_out);
-    assert!(o + WIDTH <= n_out);
-    // SAFETY: `o + WIDTH ≤ n_out`, so every load and store lies in row `t < T` of `y`
-    // (`T · n_out` values) or row `k < n_in` of `W`, and `x`'s reads in its `T · n_in` values.
-    unsafe {
-        let at = |p: *const f32, j: usize| p.add(o + 4 * j) as *const v128;
-        let yp = y.as_mut_ptr();
-        let mut acc: [[v128; V]; T] =
-            std::array::from_fn(|t| std::array::from_fn(|j| v128_load(at(yp.add(t * n_out), j))));
-        for k in 0..n_in {
-            let wk = w.as_ptr().add(k * n_out);
-            let wv: [v128; V] = std::array::from_fn(|j| v128_load(at(wk, j)));
-            for (t, acc) in acc.iter_mut().enumerate() {
-                let xs = f32x4_splat(*x.get_unchecked(t * n_in + k));
-                for (acc, &wv) in acc.iter_mut().zip(&wv) {
-                    *acc = step(xs, wv, *acc);
+    let width = 4 * V;
+    let wide = n_out / width * width;
+    for o in (0..wide).step_by(width) {
+        // SAFETY: `o + width ≤ n_out`, so every load and store lies in row `t < T` of `y`
+        // (`T · n_out` values) or row `k < n_in` of `W`, and `x`'s reads in its `T · n_in` values.
+        unsafe {
+            let at = |p: *const f32, j: usize| p.add(o + 4 * j) as *const v128;
+            let yp = y.as_mut_ptr();
+            let mut acc: [[v128; V]; T] = std::array::from_fn(|t| {
+                std::array::from_fn(|j| v128_load(at(yp.add(t * n_out), j)))
+            });
+            for k in 0..n_in {
+                let wk = w.as_ptr().add(k * n_out);
+                let wv: [v128; V] = std::array::from_fn(|j| v128_load(at(wk, j)));
+                for (t, acc) in acc.iter_mut().enumerate() {
+                    let xs = f32x4_splat(*x.get_unchecked(t * n_in + k));
+                    for (acc, &wv) in acc.iter_mut().zip(&wv) {
+                        *acc = step(xs, wv, *acc);
+                    }
+                }
+            }
+            for (t, acc) in acc.into_iter().enumerate() {
+                for (j, acc) in acc.into_iter().enumerate() {
+                    v128_store(at(yp.add(t * n_out), j) as *mut v128, acc);
                 }
             }
         }
-        for (t, acc) in acc.into_iter().enumerate() {
-            for (j, acc) in acc.into_iter().enumerate() {
-                v128_store(at(yp.add(t * n_out), j) as *mut v128, acc);
-            }
+    }
+    for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
+        for (o, y) in yr.iter_mut().enumerate().skip(wide) {
+            *y = (0..n_in).fold(*y, |acc, k| acc + xr[k] * w[k * n_out + o]);
         }
     }
 }
