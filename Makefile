@@ -160,6 +160,7 @@ bench: pkg $(REF_STAMP) bench-models
 	cd benches/node && ONNXRUNTIME_NODE_INSTALL=skip npm install --no-audit --no-fund --no-package-lock --silent
 	node benches/node/predict.mjs $(BENCH)/state-paper.safetensors $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/size.mjs pkg
+	node benches/node/replay.mjs pkg
 	node benches/node/onnx.mjs $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
 	cargo bench -p dpwm --bench onnx -- $(BENCH)/state-paper.safetensors $(BENCH)/state-paper.onnx
 	$(MAKE) --no-print-directory bench-numerics
@@ -173,4 +174,5 @@ bench-smoke: pkg bench-models
 	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg $(BENCH)/pong-cpu-small.safetensors
 	node benches/node/ab.mjs --reps 1 --warmup-ms 0 pkg pkg docs/results/weights/cheetah-run/planning/dpwm.safetensors
 	node benches/node/size.mjs --reps 1 pkg
+	node benches/node/replay.mjs --rounds 1 --stride 100 pkg
 	$(MAKE) --no-print-directory bench-numerics NUMERICS_ARGS="--rounds 1"
