@@ -48,6 +48,7 @@ pub struct ModelSpec {
     pub ball: Option<bool>,
     pub ball_track: Option<bool>,
     pub ball_bounce: Option<bool>,
+    pub ball_sharp: Option<f32>,
 }
 
 fn paper() -> String {
@@ -254,6 +255,7 @@ impl RunConfig {
                 d.ball = m.ball.unwrap_or(d.ball);
                 d.ball_track = m.ball_track.unwrap_or(d.ball_track);
                 d.ball_bounce = m.ball_bounce.unwrap_or(d.ball_bounce);
+                d.ball_sharp = m.ball_sharp.unwrap_or(d.ball_sharp);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
                 a.last_token = m.last_token.unwrap_or(a.last_token);
@@ -270,10 +272,11 @@ impl RunConfig {
                 || m.skip.is_some()
                 || m.ball.is_some()
                 || m.ball_track.is_some()
-                || m.ball_bounce.is_some() =>
+                || m.ball_bounce.is_some()
+                || m.ball_sharp.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball, model.ball_track and model.ball_bounce are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball, model.ball_track, model.ball_bounce and model.ball_sharp are DPWM options"
                 )
             }
             _ => {}

@@ -73,18 +73,25 @@ impl Ball {
     }
 
     /// `frame: [N, 3·H·W]` (CHW, `[0, 1]`) with the guessed ball drawn in (every product between
-    /// tensors of one shape, the box as the outer product of its rows and columns).
+    /// tensors of one shape, the box as the outer product of its rows and columns); with
+    /// `sharp = Some(θ)` drawn whole (`p = 1`) where `p ≥ θ` and not at all below
+    /// (`model.ball_sharp`).
     pub fn draw(
         &self,
         frame: Tensor<2>,
         guess: Tensor<2>,
         height: usize,
         width: usize,
+        sharp: Option<f32>,
     ) -> Tensor<2> {
         let n = frame.dims()[0];
         let device = frame.device();
         let g = fused::sigmoid(guess);
         let p = g.clone().narrow(1, 0, 1);
+        let p = match sharp {
+            Some(at) => p.greater_equal_elem(at).float(),
+            None => p,
+        };
         let y = g.clone().narrow(1, 1, 1) * height as f32;
         let x = g.narrow(1, 2, 1) * width as f32;
         let soft_box = |at: Tensor<2>, len: usize, half: f32| {

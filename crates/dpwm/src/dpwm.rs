@@ -42,6 +42,9 @@ pub struct Dpwm {
     ball_track: bool,
     /// The course's line is reflected at the paddles' faces too (`model.ball_bounce`).
     ball_bounce: bool,
+    /// Predictions draw the ball whole where its presence is at least this (0: as trained,
+    /// `model.ball_sharp`).
+    ball_sharp: f32,
     /// The observation layout (`C, H, W`; a state is `dim, 1, 1`), so `forward` needs no config.
     obs_channels: usize,
     obs_height: usize,
@@ -80,6 +83,7 @@ impl Dpwm {
             ball: c.ball.then(|| Ball::new(c.latent, c.ball_track, device)),
             ball_track: c.ball_track,
             ball_bounce: c.ball_bounce,
+            ball_sharp: c.ball_sharp,
             obs_channels,
             obs_height,
             obs_width,
@@ -114,6 +118,13 @@ impl Dpwm {
     /// (`model.ball_bounce`), its weights as they were (a warm start).
     pub fn bouncing(mut self) -> Self {
         self.ball_bounce = true;
+        self
+    }
+
+    /// This model drawing its predictions' ball whole from presence `sharp` on (0: as trained;
+    /// `model.ball_sharp`), its weights as they were.
+    pub fn sharp(mut self, sharp: f32) -> Self {
+        self.ball_sharp = sharp;
         self
     }
 
@@ -247,14 +258,14 @@ impl Dpwm {
     /// The prediction from `s = encode(o_t)` and `z_a` (row `i` at horizon `ks[i]`): `D(g(s,
     /// z_a))`, or the residual forms; with the skip path `s` is `[E(o_t), u]` and `D` reads `u`.
     pub(crate) fn predict_from(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize]) -> Tensor<2> {
-        self.predict_guessing(s, z, ks).0
+        self.predict_guessing(s, z, ks, true).0
     }
 
     /// The loss of the prediction from `s` and `z` against `target`: the squared error, plus the
     /// ball head's against the true ball where the target carries its labels.
     fn scored(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize], mut target: Target) -> Tensor<1> {
         let labels = target.ball.take();
-        let (pred, guess) = self.predict_guessing(s, z, ks);
+        let (pred, guess) = self.predict_guessing(s, z, ks, false);
         let loss = target.loss(pred);
         match (labels, guess) {
             (Some(labels), Some(guess)) => {
@@ -265,12 +276,14 @@ impl Dpwm {
     }
 
     /// [`Dpwm::predict_from`] and, with a ball head, its guess `[π, υ, ξ]` (`crate::ball`). `s`
-    /// has a row for each of `z`'s, or one row for all of them (`g` takes it as it is).
+    /// has a row for each of `z`'s, or one row for all of them (`g` takes it as it is). A
+    /// `prediction` (not a loss) draws the ball whole with `ball_sharp`.
     fn predict_guessing(
         &self,
         s: Tensor<2>,
         z: Tensor<2>,
         ks: &[usize],
+        prediction: bool,
     ) -> (Tensor<2>, Option<Tensor<2>>) {
         if self.residual {
             let (width, dim) = (s.dims()[1], self.obs_channels);
@@ -321,7 +334,9 @@ impl Dpwm {
         match &self.ball {
             Some(ball) => {
                 let guess = ball.guess(s_next, course);
-                let frame = ball.draw(frame, guess.clone(), self.obs_height, self.obs_width);
+                let sharp = (prediction && self.ball_sharp > 0.0).then_some(self.ball_sharp);
+                let (h, w) = (self.obs_height, self.obs_width);
+                let frame = ball.draw(frame, guess.clone(), h, w, sharp);
                 (frame, Some(guess))
             }
             None => (frame, None),

@@ -38,7 +38,8 @@ impl Network {
     /// path given `to`'s, closed ([`Dpwm::with_skip`], drawn from `seed`), one without a ball head
     /// given one, or one whose head does not read the ball's course given `to`'s that does: a
     /// new head, closed ([`Dpwm::with_ball`]); a head that reads the course keeps its weights
-    /// given `to`'s bouncing line ([`Dpwm::bouncing`]). `None` where `to` is another model.
+    /// given `to`'s bouncing line ([`Dpwm::bouncing`]), and any head `to`'s way of drawing its
+    /// ball ([`Dpwm::sharp`]). `None` where `to` is another model.
     pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
         let mut read_as = from.clone();
         let (mut widen, mut skip, mut ball, mut bounce) = (None, None, None, false);
@@ -65,6 +66,9 @@ impl Network {
                 a.ball_bounce = true;
                 bounce = true;
             }
+            if a.ball && b.ball {
+                a.ball_sharp = b.ball_sharp;
+            }
         }
         if &read_as != to {
             return None;
@@ -82,6 +86,9 @@ impl Network {
                 }
                 if bounce {
                     d = d.bouncing();
+                }
+                if let ModelConfig::Dpwm(c) = to {
+                    d = d.sharp(c.ball_sharp);
                 }
                 Network::Dpwm(d)
             }

@@ -75,7 +75,7 @@ fn predicts_alike(a: &Model, b: &Model, obs: &[f32], rng: &mut Rng) {
 fn the_drawn_ball_is_found_where_the_head_guessed_it_and_labelled_there() {
     let head = Ball::new(8, false, &device());
     for (row, col) in [(40.5, 77.5), (3.5, 150.5), (120.0, 20.0)] {
-        let frame = head.draw(court(), guess_at(12.0, row, col), H, W);
+        let frame = head.draw(court(), guess_at(12.0, row, col), H, W, None);
         let found = locate(&rgb(frame.clone()), W)
             .ball
             .expect("a ball is drawn");
@@ -87,16 +87,24 @@ fn the_drawn_ball_is_found_where_the_head_guessed_it_and_labelled_there() {
         let at: Vec<f32> = labels.centre.into_data().try_into_vec().unwrap();
         assert_eq!((at[0], at[1]), found);
         // An absent ball (σ(π) small) draws nothing the objects count.
-        let faint = head.draw(court(), guess_at(-4.0, row, col), H, W);
+        let faint = head.draw(court(), guess_at(-4.0, row, col), H, W, None);
         assert_eq!(locate(&rgb(faint.clone()), W).ball, None);
         let none = Labels::of_frames(&faint, H, W, 1.0).present;
         assert_eq!(none.into_data().try_into_vec::<f32>().unwrap(), [0.0]);
+        // Drawn sharp (`model.ball_sharp`), that faint ball (p = σ(−4) ≈ 0.018) is drawn whole
+        // from presence 0.01 on, as the sure one is, and not at all from 0.02 on.
+        let whole = head.draw(court(), guess_at(-4.0, row, col), H, W, Some(0.01));
+        let sure = head.draw(court(), guess_at(40.0, row, col), H, W, None);
+        assert_eq!(rgb(whole), rgb(sure));
+        let gone = head.draw(court(), guess_at(-4.0, row, col), H, W, Some(0.02));
+        assert_eq!(rgb(gone), rgb(court()));
     }
 }
 
 #[test]
 fn the_head_loss_counts_presence_and_the_distance_in_cells() {
-    let frame = Ball::new(8, false, &device()).draw(court(), guess_at(12.0, 60.5, 90.5), H, W);
+    let frame =
+        Ball::new(8, false, &device()).draw(court(), guess_at(12.0, 60.5, 90.5), H, W, None);
     let loss = |g: Tensor<2>, w: f64| {
         let l = Labels::of_frames(&frame, H, W, w).loss(g, H, W);
         l.into_scalar::<f32>()
@@ -145,7 +153,7 @@ fn a_closed_head_leaves_the_frames_as_they_were_and_is_saved_with_the_model() {
 fn two_frames(before: Option<(f32, f32)>, now: Option<(f32, f32)>) -> Tensor<2> {
     let head = Ball::new(8, false, &device());
     let frame = |at: Option<(f32, f32)>| match at {
-        Some((r, c)) => head.draw(court(), guess_at(12.0, r, c), H, W),
+        Some((r, c)) => head.draw(court(), guess_at(12.0, r, c), H, W, None),
         None => court(),
     };
     Tensor::cat(vec![frame(before), frame(now)], 1)
@@ -289,4 +297,24 @@ fn a_head_grown_to_read_the_course_starts_closed_and_is_saved_with_it() {
     assert_eq!(bounces.tensor_shapes(), tracked.tensor_shapes());
     let saved = Model::from_bytes(&bounces.to_bytes().unwrap(), &device()).unwrap();
     assert_eq!(saved.meta.config, bounces.meta.config);
+    // Drawing the ball sharp is a model's own way of drawing: any head takes it, and only a
+    // presence in (0, 1).
+    let mut sharp = bounces.meta.config.clone();
+    let ModelConfig::Dpwm(d) = &mut sharp else {
+        unreachable!()
+    };
+    d.ball_sharp = 0.3;
+    let grown = bounces
+        .network
+        .clone()
+        .grown_to(&bounces.meta.config, &sharp, 3);
+    assert!(grown.is_some());
+    for bad in [1.0, -0.1, f32::NAN] {
+        let ModelConfig::Dpwm(d) = &mut sharp else {
+            unreachable!()
+        };
+        d.ball_sharp = bad;
+        let err = Model::new(sharp.clone(), "pong", 3, &device()).unwrap_err();
+        assert!(err.to_string().contains("ball_sharp"), "{err}");
+    }
 }

@@ -58,6 +58,10 @@ pub(super) fn is_zero(n: &usize) -> bool {
     *n == 0
 }
 
+pub(super) fn is_zero_f32(x: &f32) -> bool {
+    *x == 0.0
+}
+
 pub(super) fn is_false(b: &bool) -> bool {
     !*b
 }

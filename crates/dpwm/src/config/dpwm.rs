@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::check::{
-    MAX_HORIZON, bad, check_dropout, depth, is_false, is_one, is_zero, unknown_preset, width,
-    within,
+    MAX_HORIZON, bad, check_dropout, depth, is_false, is_one, is_zero, is_zero_f32, unknown_preset,
+    width, within,
 };
 use super::env::{ActionSpace, ObsSpace};
 use crate::error::Result;
@@ -168,6 +168,12 @@ pub struct DpwmConfig {
     /// ball; the head learns the misses.
     #[serde(default, skip_serializing_if = "is_false")]
     pub ball_bounce: bool,
+    /// Beyond the paper (0: off), with `ball`: in predictions (not in training, whose loss
+    /// reads the soft ball) the ball is drawn whole where the head's presence `p ≥ ball_sharp`
+    /// and not at all below — the frame's likeliest ball rather than its expected one, which
+    /// the squared error prefers faint where the ball's place is unsure.
+    #[serde(default, skip_serializing_if = "is_zero_f32")]
+    pub ball_sharp: f32,
 }
 
 fn paper_latent() -> usize {
@@ -196,6 +202,7 @@ impl DpwmConfig {
             ball: false,
             ball_track: false,
             ball_bounce: false,
+            ball_sharp: 0.0,
         }
     }
 
@@ -282,6 +289,12 @@ impl DpwmConfig {
             return bad(
                 "ball_track needs ball = true and frames >= 2 (the ball's velocity)".into(),
             );
+        }
+        if c.ball_sharp != 0.0 && !(c.ball && c.ball_sharp > 0.0 && c.ball_sharp < 1.0) {
+            return bad(format!(
+                "ball_sharp = {} needs ball = true and a presence in (0, 1) (0: off)",
+                c.ball_sharp
+            ));
         }
         if c.ball_bounce && !c.ball_track {
             return bad("ball_bounce needs ball_track = true (the line it reflects)".into());
