@@ -288,6 +288,7 @@ PONG_BALL = [
     ("track-w4", "a new head reading the ball's course, λ = 4, 5000 steps from the λ = 1 row above (`dpwm-track-w4.toml`)"),
     ("track-w1-more", "the course's λ = 1 row (shipped), + 5000 steps as it is (`dpwm-track-w1-more.toml`)"),
     ("bounce-w1", "the course's λ = 1 row (shipped), its line also turned at the paddles' faces, + 5000 steps (`dpwm-bounce-w1.toml`)"),
+    ("bounce-w1-sharp30", "the turned line's row drawing its ball whole from presence 0.3 on (`model.ball_sharp = 0.3`, the same weights)"),
     ("bounce-w1-then-w1", "the turned line's row, + 5000 steps, λ = 1 (`dpwm-bounce-w1-then-w1.toml`)"),
     ("bounce-w1-then-w2", "the turned line's row, + 5000 steps, λ = 2 (`dpwm-bounce-w1-then-w2.toml`)"),
 ]
