@@ -366,7 +366,8 @@ def pong_shipped():
 # `dpwm play` runs (docs/results/pong/play/): the model's stem and label; each file is
 # `{stem}-{script}.json`, or `{stem}-{script}-every{N}.json` re-anchored every N steps (else 64).
 PONG_PLAY = [("shipped", "before (2026-12-20)"), ("ball", "ball head (2026-12-21)"),
-             ("track", "ball's course (shipped 2026-12-21, evening)")]
+             ("track", "ball's course (shipped 2026-12-21, evening)"),
+             ("bounce", "the line turned at the paddles, λ = 2 (shipped 2026-12-21, night)")]
 
 
 def pong_play(split=""):
