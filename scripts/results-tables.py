@@ -324,6 +324,7 @@ PONG_SHIPPED = [
     ("737ee1b", "2026-12-20", "skip path, 6000 steps more"),
     ("3096554", "2026-12-21", "ball head, λ = 1"),
     ("e219090", "2026-12-21", "ball head reading the ball's course"),
+    ("77d989c", "2026-12-21", "the course's line turned at the paddles, λ = 2"),
 ]
 # Paper Tab. 5, DPWM_{K=100}, pixel MSE at the K it reports.
 PAPER_PONG = {1: 1.18e-4, 16: 5.55e-4, 100: 5.94e-4, 200: 5.59e-4, 400: 5.98e-4}

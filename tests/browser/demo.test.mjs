@@ -96,8 +96,8 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   assert.equal(await page.getAttribute("body", "data-game-anchors"), "0");
   // Autoplay: the paddle chases the imagined ball (dpwm::objects::chase) in the default mode. The
   // ball must be drawn and moving, step after step, for the first 10 steps (the model shipped
-  // before 2026-12-21's ball_track lost it after three; docs/results.md: it still goes after ~16,
-  // through the opponent's paddle, where issue 42 wants 100).
+  // before 2026-12-21's ball_track lost it after three; docs/results.md: the model shipped now
+  // keeps it moving for ~27, where issue 42 wants 100).
   await page.selectOption("#game-mode", "anchor");
   await page.check("#game-auto");
   await page.click("#game-reset");
