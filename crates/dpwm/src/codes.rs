@@ -68,17 +68,8 @@ impl Model {
         codes: &EncodedActions,
         ks: &[usize],
     ) -> Result<Vec<f32>> {
-        for (by, fingerprint) in [
-            (&encoded.name, encoded.fingerprint),
-            (&codes.name, codes.fingerprint),
-        ] {
-            if fingerprint != self.fingerprint() {
-                return Err(Error::OtherModel {
-                    encoded_by: by.clone(),
-                    this: self.name(),
-                });
-            }
-        }
+        self.computed_by_this(encoded.fingerprint, &encoded.name)?;
+        self.computed_by_this(codes.fingerprint, &codes.name)?;
         if encoded.len() != 1 {
             return Err(Error::Shape {
                 what: "encoded observations".into(),

@@ -172,12 +172,7 @@ impl Model {
 
     /// [`Model::predict`] from encoded observations: one per sequence, or one shared by all.
     pub fn predict_encoded(&self, encoded: &Encoded, actions: &[&[f32]]) -> Result<Vec<f32>> {
-        if encoded.fingerprint != self.fingerprint() {
-            return Err(Error::OtherModel {
-                encoded_by: encoded.name.clone(),
-                this: self.name(),
-            });
-        }
+        self.computed_by_this(encoded.fingerprint, &encoded.name)?;
         let batch = self.actions(actions, false)?;
         let b = actions.len();
         let s = match encoded.len() {
@@ -247,6 +242,17 @@ impl Model {
         let batch = self.actions(actions, false)?;
         check_len("observations", obs.len(), actions.len() * self.obs_len())?;
         Ok((self.observations(obs, actions.len())?, batch))
+    }
+
+    /// Refuses what another model (`fingerprint`, `name`) encoded.
+    pub(crate) fn computed_by_this(&self, fingerprint: u64, name: &str) -> Result<()> {
+        match fingerprint == self.fingerprint() {
+            true => Ok(()),
+            false => Err(Error::OtherModel {
+                encoded_by: name.to_string(),
+                this: self.name(),
+            }),
+        }
     }
 
     /// At least one sequence, validated, as a batch (`ActionBatch::new` refuses an empty one),
