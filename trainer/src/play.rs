@@ -129,6 +129,9 @@ pub struct Play {
     pub every: usize,
     pub starts: Vec<(usize, usize)>,
     pub at: Vec<Found>,
+    /// Per start, the most steps in a row at which the imagined ball was found in a new place,
+    /// counted as the page counts it (its "moving for N steps"; issue 42's bar is 100).
+    pub longest_moving: Vec<usize>,
 }
 
 /// At step `t`, the shares (of the starts) with the agent's paddle, the opponent's, both (a
@@ -173,6 +176,7 @@ pub fn play(
     let per_episode = n.div_ceil(data.eval.len());
     let mut starts = vec![];
     let mut found: Vec<[usize; 5]> = vec![[0; 5]; ts.len()];
+    let mut longest = vec![];
     for i in 0..n {
         let ep = &data.eval[i % data.eval.len()];
         ensure!(
@@ -206,6 +210,17 @@ pub fn play(
                 .collect();
             locate(&rgb, width)
         };
+        let mut last = locate(&input[input.len() - frame..], width).ball;
+        let (mut run, mut best) = (0, 0);
+        for t in 1..=steps {
+            let now = objects(t).ball;
+            run = match (now, last) {
+                (Some(a), Some(b)) if a != b => run + 1,
+                _ => 0,
+            };
+            (best, last) = (best.max(run), now);
+        }
+        longest.push(best);
         for (f, &t) in found.iter_mut().zip(ts) {
             let o = objects(t);
             let paddle = |p: &Option<dpwm::objects::Paddle>| {
@@ -240,6 +255,7 @@ pub fn play(
         every,
         starts,
         at,
+        longest_moving: longest,
     })
 }
 
@@ -261,6 +277,15 @@ impl Play {
                 pct(f.ball_moving)
             );
         }
+        let mut l = self.longest_moving.clone();
+        l.sort_unstable();
+        let reached = l.iter().filter(|&&n| n >= 100).count();
+        s += &format!(
+            "\nThe ball moving, most steps in a row: median {} over {} starts, largest {}; 100 or more in {reached}.\n",
+            l[l.len() / 2],
+            l.len(),
+            l[l.len() - 1]
+        );
         s
     }
 

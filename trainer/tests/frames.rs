@@ -174,6 +174,13 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
             .flat_map(share)
             .all(|v| (0.0..=1.0).contains(&v))
     );
+    // The longest moving streak of each start fits in its steps, and a 10-step moving ball at
+    // t = 20 is a streak of at least 9 moves.
+    assert_eq!(p.longest_moving.len(), 3);
+    assert!(p.longest_moving.iter().all(|&n| n <= 20));
+    let moving = p.at[1].ball_moving * 3.0;
+    assert!(p.longest_moving.iter().filter(|&&n| n >= 9).count() as f64 >= moving);
+    assert!(p.table().contains("most steps in a row"));
     assert!(std::fs::read(&shot).unwrap().starts_with(b"\x89PNG"));
     let e = play::play(&moved.model, &data, (3, 60, 8), Script::Up, &[10], None);
     assert!(e.unwrap_err().to_string().contains("longer than 60 steps"));

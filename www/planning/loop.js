@@ -5,11 +5,10 @@
 // at random; dm_control's reward (the package's taskReward) on each state.
 
 /**
- * The page's planner settings, for every planning mode: the planner's defaults (docs/planning.md)
- * but 48 plans per iteration instead of 64, chosen for speed on the validation seeds (MPC over the
- * page's DPWM returned 208.0 ± 39.7 there against 214.4 ± 47.5 at the defaults).
+ * The page's planner settings, for every planning mode: the planner's defaults (docs/planning.md:
+ * 64 plans × 2 iterations of 15 steps), which decide ≥ 10 times a second on 2 Web Workers.
  */
-export const SETTINGS = { samples: 48 };
+export const SETTINGS = {};
 
 /** How actions are chosen: MPC over a learned model, or uniform at random. */
 export const MODES = {

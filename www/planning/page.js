@@ -18,9 +18,9 @@ const WORKERS = Number(query.get("workers") ?? Math.min(4, navigator.hardwareCon
 // The models' numerics: fast (multiply-adds where the engine has relaxed SIMD), as `dpwm plan`
 // runs natively, or `?numerics=exact` (the package's default: the same bits on every target).
 const NUMERICS = query.get("numerics") ?? "fast";
-// The planner's settings: the page's (loop.js), or `?samples=N` plans per iteration (the
-// planner's own default is 64).
-const SAMPLES = Number(query.get("samples") ?? SETTINGS.samples);
+// The planner's settings: the page's (loop.js: the planner's defaults), or `?samples=N` plans per
+// iteration instead of 64.
+const PLANNER = query.has("samples") ? { ...SETTINGS, samples: Number(query.get("samples")) } : SETTINGS;
 
 async function bytes(url) {
   const r = await fetch(url);
@@ -109,8 +109,7 @@ async function main() {
     episode?.free();
     pool?.terminate();
     pool = null;
-    const settings = { ...SETTINGS, samples: SAMPLES };
-    episode = new Episode({ cheetah, dpwm: pkg, model: models[mode] ?? null, mode, seed: seed++, settings });
+    episode = new Episode({ cheetah, dpwm: pkg, model: models[mode] ?? null, mode, seed: seed++, settings: PLANNER });
     const p = episode.planner?.settings;
     if (p) $("settings").textContent = `${p.samples} plans × ${p.iterations} iterations of ${p.horizon} steps`;
     if (workers > 0 && mode in models) {
