@@ -315,6 +315,14 @@ export class WorldModel {
      */
     predict(obs: Observation, actions: Actions): Prediction;
     /**
+     * Draws a Pong model's predicted ball whole where its head's presence reaches `sharp`, not
+     * at all below (0: as trained, the squared error's faint hedge; `model.ball_sharp`):
+     * for play, where a visitor wants a ball rather than the error's best guess. Refused by
+     * name for a model without a ball head or `sharp` outside `[0, 1)`. An encoding made
+     * before is refused after (this model's fingerprint changes with it).
+     */
+    setBallSharp(sharp: number): void;
+    /**
      * Sets `numerics`: `"fast"` or `"exact"`.
      */
     setNumerics(mode: Numerics): void;
@@ -329,6 +337,12 @@ export class WorldModel {
      */
     readonly numerics: Numerics;
 }
+
+/**
+ * Whether this frame shows the ball in flight, away from the walls (`dpwm::objects::in_flight`):
+ * where two such frames give the ball's velocity, the Pong page's play re-anchors early.
+ */
+export function ballInFlight(frame: Uint8Array | Uint8ClampedArray, height: number, width: number): boolean;
 
 /**
  * The action (ALE Pong's: 0 no-op, 2 up, 3 down) that moves the agent's paddle towards the ball
@@ -372,6 +386,7 @@ export interface InitOutput {
     readonly __wbg_encodedobservation_free: (a: number, b: number) => void;
     readonly __wbg_planner_free: (a: number, b: number) => void;
     readonly __wbg_worldmodel_free: (a: number, b: number) => void;
+    readonly ballInFlight: (a: unknown, b: number, c: number) => [number, number, number];
     readonly chaseBall: (a: unknown, b: number, c: number) => [number, number, number];
     readonly compareObjects: (a: unknown, b: unknown, c: number, d: number) => [number, number, number];
     readonly encodedactions_length: (a: number) => number;
@@ -400,6 +415,7 @@ export interface InitOutput {
     readonly worldmodel_predictEncoded: (a: number, b: number, c: unknown) => [number, number, number];
     readonly worldmodel_predictHorizons: (a: number, b: unknown, c: unknown, d: number, e: number) => [number, number, number];
     readonly worldmodel_predictPrefixes: (a: number, b: unknown, c: unknown) => [number, number, number];
+    readonly worldmodel_setBallSharp: (a: number, b: unknown) => [number, number];
     readonly worldmodel_setNumerics: (a: number, b: unknown) => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;
     readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;

@@ -393,6 +393,20 @@ export class WorldModel {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
+     * Draws a Pong model's predicted ball whole where its head's presence reaches `sharp`, not
+     * at all below (0: as trained, the squared error's faint hedge; `model.ball_sharp`):
+     * for play, where a visitor wants a ball rather than the error's best guess. Refused by
+     * name for a model without a ball head or `sharp` outside `[0, 1)`. An encoding made
+     * before is refused after (this model's fingerprint changes with it).
+     * @param {number} sharp
+     */
+    setBallSharp(sharp) {
+        const ret = wasm.worldmodel_setBallSharp(handle(this, WorldModel), sharp);
+        if (ret[1]) {
+            throw takeFromExternrefTable0(ret[0]);
+        }
+    }
+    /**
      * Sets `numerics`: `"fast"` or `"exact"`.
      * @param {Numerics} mode
      */
@@ -404,6 +418,22 @@ export class WorldModel {
     }
 }
 if (Symbol.dispose) WorldModel.prototype[Symbol.dispose] = WorldModel.prototype.free;
+
+/**
+ * Whether this frame shows the ball in flight, away from the walls (`dpwm::objects::in_flight`):
+ * where two such frames give the ball's velocity, the Pong page's play re-anchors early.
+ * @param {Uint8Array | Uint8ClampedArray} frame
+ * @param {number} height
+ * @param {number} width
+ * @returns {boolean}
+ */
+export function ballInFlight(frame, height, width) {
+    const ret = wasm.ballInFlight(frame, height, width);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return ret[0] !== 0;
+}
 
 /**
  * The action (ALE Pong's: 0 no-op, 2 up, 3 down) that moves the agent's paddle towards the ball

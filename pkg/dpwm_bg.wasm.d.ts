@@ -5,6 +5,7 @@ export const __wbg_encodedactions_free: (a: number, b: number) => void;
 export const __wbg_encodedobservation_free: (a: number, b: number) => void;
 export const __wbg_planner_free: (a: number, b: number) => void;
 export const __wbg_worldmodel_free: (a: number, b: number) => void;
+export const ballInFlight: (a: any, b: number, c: number) => [number, number, number];
 export const chaseBall: (a: any, b: number, c: number) => [number, number, number];
 export const compareObjects: (a: any, b: any, c: number, d: number) => [number, number, number];
 export const encodedactions_length: (a: number) => number;
@@ -33,6 +34,7 @@ export const worldmodel_predictCoded: (a: number, b: number, c: number, d: numbe
 export const worldmodel_predictEncoded: (a: number, b: number, c: any) => [number, number, number];
 export const worldmodel_predictHorizons: (a: number, b: any, c: any, d: number, e: number) => [number, number, number];
 export const worldmodel_predictPrefixes: (a: number, b: any, c: any) => [number, number, number];
+export const worldmodel_setBallSharp: (a: number, b: any) => [number, number];
 export const worldmodel_setNumerics: (a: number, b: any) => [number, number];
 export const __wbindgen_malloc: (a: number, b: number) => number;
 export const __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;

@@ -365,10 +365,30 @@ def pong_shipped():
 
 
 # `dpwm play` runs (docs/results/pong/play/): the model's stem and label; each file is
-# `{stem}-{script}.json`, or `{stem}-{script}-every{N}.json` re-anchored every N steps (else 64).
+# `{stem}-{script}.json`, or `{stem}-{script}-every{N}.json` re-anchored every N steps (else 64),
+# or `{stem}-{script}-early16.json` with the page's play rule since the twelfth session.
 PONG_PLAY = [("shipped", "before (2026-12-20)"), ("ball", "ball head (2026-12-21)"),
              ("track", "ball's course (shipped 2026-12-21, evening)"),
              ("bounce", "the line turned at the paddles, λ = 2 (shipped 2026-12-21, night)")]
+
+
+def play_rule(r):
+    """A play.json's re-anchoring rule and way of drawing the ball, as the tables write it."""
+    rule = r.get("rule", {"every": r.get("every"), "early": 0})
+    text = f"every {rule['every']}" + (f", early after {rule['early']}" if rule["early"] else "")
+    return text + (f", ball whole at p ≥ {r['ball_sharp']:g}" if r.get("ball_sharp") else "")
+
+
+def play_streaks(r):
+    """Longest moving streak (median / largest / starts ≥ 100) and longest flat one (median / largest)."""
+    if "longest_flat" not in r:
+        return ["–", "–"]
+    med = lambda v: sorted(v)[len(v) // 2]
+    m, f = r["longest_moving"], r["longest_flat"]
+    return [f"{med(m)} / {max(m)} / {sum(n >= 100 for n in m)}", f"{med(f)} / {max(f)}"]
+
+
+PLAY_HEAD = ["most steps moving: median / largest / starts ≥ 100", "flat: median / largest"]
 
 
 def pong_play(split=""):
@@ -376,16 +396,27 @@ def pong_play(split=""):
     body, r = [], None
     for stem, label in PONG_PLAY:
         for script in ("recorded", "up-down", "up", "chase"):
-            for every in (64, 32, 16, 8, 4):
-                name = f"{stem}-{script}" + ("" if every == 64 else f"-every{every}") + split
-                path = ROOT / "docs" / "results" / "pong" / "play" / f"{name}.json"
+            for suffix in ("", "-every32", "-every16", "-every8", "-every4", "-early16"):
+                path = ROOT / "docs" / "results" / "pong" / "play" / f"{stem}-{script}{suffix}{split}.json"
                 if not path.exists():
                     continue
                 r = json.loads(path.read_text())
                 cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball']:.0f} · {100 * f['ball_moving']:.0f} %"
-                body.append([label, f"`{script}`", str(r["every"]), *(cell(f) for f in r["at"])])
-    head = ["model", "script", "re-anchored every", *(f"t = {f['t']}: both paddles · ball · ball moving" for f in r["at"])]
-    return rows(head, ["---", "---", "---:", *["---:"] * len(r["at"])], body)
+                body.append([label, f"`{script}`", play_rule(r), *(cell(f) for f in r["at"]), *play_streaks(r)])
+    head = ["model", "script", "re-anchored", *(f"t = {f['t']}: both paddles · ball · ball moving" for f in r["at"]), *PLAY_HEAD]
+    return rows(head, ["---", "---", "---", *["---:"] * (len(r["at"]) + 2)], body)
+
+
+def pong_play_rules():
+    """The play rules tried on the validation starts with the chasing player (`scripts/pong-play-rules.sh`)."""
+    body, r = [], None
+    for path in sorted((ROOT / "docs" / "results" / "pong" / "play" / "rules").glob("*.val.json"),
+                       key=lambda p: [int(x) if x.isdigit() else x for x in re.split(r"(\d+)", p.name)]):
+        r = json.loads(path.read_text())
+        cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball_moving']:.0f} %"
+        body.append([play_rule(r), *(cell(f) for f in r["at"]), *play_streaks(r)])
+    head = ["re-anchored (chase, validation starts)", *(f"t = {f['t']}: both paddles · ball moving" for f in r["at"]), *PLAY_HEAD]
+    return rows(head, ["---", *["---:"] * (len(r["at"]) + 2)], body)
 
 
 def planning():
@@ -400,7 +431,7 @@ TABLES = {
                         "dmc-ablation-second": ablation_second, "pong-shipped": pong_shipped,
                         "pong-ball-val": lambda: pong_ball(".val"),
                         "pong-ball": lambda: pong_ball(""), "pong-play": pong_play,
-                        "pong-play-val": lambda: pong_play(".val")},
+                        "pong-play-val": lambda: pong_play(".val"), "pong-play-rules": pong_play_rules},
     "docs/planning.md": {"planning-cheetah-run": planning},
 }
 

@@ -1,8 +1,11 @@
 // The Pong demo: loads the npm package (./pkg, built by `make demo`), the trained weights and a
 // held-out episode slice (./assets), then replays and plays the episode inside the model.
-import init, { WorldModel, compareObjects, locateObjects, chaseBall } from "./pkg/dpwm.js";
+import init, { WorldModel, compareObjects, locateObjects, chaseBall, ballInFlight } from "./pkg/dpwm.js";
 
 const $ = (id) => document.getElementById(id);
+// Play draws the ball whole where the model's presence reaches this (model.ball_sharp), chosen
+// with the early re-anchoring on validation starts (docs/results.md).
+const SHARP = 0.3;
 
 async function bytes(url) {
   const res = await fetch(url);
@@ -136,12 +139,20 @@ async function main() {
   show(1);
 
   // Play: the held action is appended every frame; the model imagines from the start frame and
-  // the actions since. Re-anchoring makes its own frame the start every N steps.
+  // the actions since. Re-anchoring makes its own frame the start every N steps, or already after
+  // `early` where its last two frames show the ball in flight (away from the walls, where they
+  // give its velocity; docs/results.md). Play has its own model, which can draw its ball whole
+  // (setBallSharp) where the replay draws what the squared error prefers.
   // `recent`: the last `reads` frames (RGBA), the input a re-anchoring encodes.
+  const player = WorldModel.fromBytes(weights);
+  const hasBall = Boolean(model.info.config.ball);
+  $("game-sharp").disabled = !hasBall;
   const first = () => Array.from({ length: reads }, (_, i) => rgba(input0.subarray(i * n, (i + 1) * n)));
-  let played = [], start = s0, anchored = 0, steps = 0, recent = first();
+  let played = [], start = null, s1 = null, anchored = 0, steps = 0, recent = first();
   // The ball the imagined frames show: where, and for how many steps in a row it has moved.
-  let ball = null, moving = 0, longest = 0;
+  // `level`: moves in a row along one row (a flat ball; true Pong's keeps its row for one
+  // crossing at most, ~30 steps), `flat` the most of them.
+  let ball = null, moving = 0, longest = 0, level = 0, flat = 0;
   let held = 0, running = false;
   const gameTick = rate();
   const limit = model.info.maxHorizon;
@@ -158,17 +169,24 @@ async function main() {
     }
   }
   const anchorEvery = () => ($("game-mode").value === "anchor" ? Math.min(Math.max(1, Number($("game-n").value) || 1), limit) : limit);
+  const early = () => ($("game-mode").value === "anchor" ? Math.max(0, Math.floor(Number($("game-early").value) || 0)) : 0);
+  const flying = () => recent.slice(-2).every((f) => ballInFlight(f, h, w));
   function describeMode() {
+    const e = early() ? `, or after ${early()} with the ball in flight` : "";
     $("game-running").textContent = $("game-mode").value === "anchor"
-      ? `re-anchored every ${anchorEvery()} steps (${anchored} anchors so far)`
+      ? `re-anchored every ${anchorEvery()} steps${e} (${anchored} anchors so far)`
       : `one pass from the real o₀ (restarts after ${limit} steps)`;
     document.body.dataset.gameAnchors = String(anchored);
   }
   function reset() {
-    if (start !== s0) start.free();
+    if (hasBall) player.setBallSharp($("game-sharp").checked ? SHARP : 0);
+    if (start && start !== s1) start.free();
+    s1?.free();
+    // The real o_0 as play's model encodes it (an encoding is its model's own).
+    s1 = player.encode(input0);
     played = [];
-    start = s0;
-    anchored = steps = moving = longest = 0;
+    start = s1;
+    anchored = steps = moving = longest = level = flat = 0;
     recent = first();
     ball = locateObjects(recent[reads - 1], h, w).ball;
     showBall();
@@ -178,17 +196,17 @@ async function main() {
   }
   const game = taskLoop(() => {
     if (!running) return false;
-    if (played.length >= anchorEvery()) {
+    if (played.length >= anchorEvery() || (early() && played.length >= early() && flying())) {
       if ($("game-mode").value === "anchor") {
         // The last imagined frames become the start: encoded once, as o_0 is.
         const input = new Uint8ClampedArray(reads * h * w * 4);
         recent.forEach((f, i) => input.set(f, i * f.length));
-        const next = model.encode(input);
-        if (start !== s0) start.free();
+        const next = player.encode(input);
+        if (start !== s1) start.free();
         start = next;
         anchored++;
       } else {
-        start = s0;
+        start = s1;
         steps = 0;
       }
       played = [];
@@ -196,13 +214,15 @@ async function main() {
     played.push($("game-auto").checked ? chaseBall(recent[reads - 1], h, w) : held);
     steps++;
     const t0 = performance.now();
-    const pred = model.predictEncoded(start, Uint8Array.from(played));
+    const pred = player.predictEncoded(start, Uint8Array.from(played));
     $("game-ms").textContent = (performance.now() - t0).toFixed(1);
     recent = [...recent.slice(1), pred];
     draw($("dream"), pred, w, h);
     const now = locateObjects(pred, h, w).ball;
     moving = now && ball && (now[0] !== ball[0] || now[1] !== ball[1]) ? moving + 1 : 0;
     longest = Math.max(longest, moving);
+    level = now && ball && now[0] === ball[0] && now[1] !== ball[1] ? level + 1 : 0;
+    flat = Math.max(flat, level);
     ball = now;
     showBall();
     $("game-t").textContent = steps;
@@ -214,10 +234,12 @@ async function main() {
       ? `at row ${ball[0].toFixed(1)}, column ${ball[1].toFixed(1)} (moving for ${moving} steps)`
       : "not drawn";
     $("game-ball-longest").textContent = longest;
+    $("game-ball-flat").textContent = flat;
+    document.body.dataset.gameBallFlat = String(flat);
     document.body.dataset.gameBall = JSON.stringify(ball);
     document.body.dataset.gameBallLongest = String(longest);
   }
-  for (const id of ["game-mode", "game-n"]) $(id).addEventListener("change", reset);
+  for (const id of ["game-mode", "game-n", "game-early", "game-sharp"]) $(id).addEventListener("change", reset);
   $("game-toggle").addEventListener("click", () => {
     running = !running;
     $("game-toggle").textContent = running ? "pause" : "start";

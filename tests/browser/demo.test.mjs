@@ -3,8 +3,8 @@
 // prediction's (www/assets/episode.json, written by `dpwm episode`), and a broken weights file
 // gives a clear message; and in exact mode the package in the page gives the native exact
 // outputs' bits for every golden fixture (tests/golden/). Saves screenshots (target/browser/demo-t{1,16,100}.png, demo.png,
-// demo-play.png after 3 s of re-anchored play holding ↑, demo-autoplay-t{10,25,50,100}.png of
-// autoplay, where the imagined ball must keep moving for its first 10 steps) and reports the
+// demo-play.png after 3 s of re-anchored play holding ↑, demo-autoplay-t{10,25,50,100,200,400}.png
+// of autoplay, where the imagined ball must keep moving for 100 steps in a row) and reports the
 // predicted frames per second.
 // Needs Debian's /usr/bin/chromium (or $CHROMIUM) and www/pkg (`make www/pkg`).
 import { test, before, after } from "node:test";
@@ -83,10 +83,11 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   const gameFps = Number(await page.textContent("#game-fps"));
   const steps = Number(await page.textContent("#game-t"));
   await page.screenshot({ path: new URL("demo-play.png", shots).pathname, fullPage: true });
-  // The default mode re-anchors every 64 steps (docs/results.md), and says so; the one-pass mode still runs.
+  // The default mode re-anchors every 64 steps, or after 16 where the ball is in flight
+  // (docs/results.md), and says so; the one-pass mode still runs.
   const anchors = Number(await page.getAttribute("body", "data-game-anchors"));
-  assert.match(await page.textContent("#game-running"), /re-anchored every 64 steps/);
-  assert.equal(anchors, Math.floor((steps - 1) / 64), `${anchors} anchors after ${steps} steps`);
+  assert.match(await page.textContent("#game-running"), /re-anchored every 64 steps, or after 16 with the ball in flight/);
+  assert.ok(anchors >= Math.floor((steps - 1) / 64) && anchors <= Math.floor((steps - 1) / 16), `${anchors} anchors after ${steps} steps`);
   await page.selectOption("#game-mode", "once");
   assert.match(await page.textContent("#game-running"), /one pass from the real o₀/);
   await page.click("#game-toggle");
@@ -94,15 +95,15 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   await page.click("#game-toggle");
   assert.ok(Number(await page.textContent("#game-t")) > 0);
   assert.equal(await page.getAttribute("body", "data-game-anchors"), "0");
-  // Autoplay: the paddle chases the imagined ball (dpwm::objects::chase) in the default mode. The
-  // ball must be drawn and moving, step after step, for the first 10 steps (the model shipped
-  // before 2026-12-21's ball_track lost it after three; docs/results.md: the model shipped now
-  // keeps it moving for ~27, where issue 42 wants 100).
+  // Autoplay: the paddle chases the imagined ball (dpwm::objects::chase) in the default mode
+  // (re-anchored every 64 steps, or after 16 where the ball is in flight, the ball drawn whole).
+  // Over 400 steps the ball must be drawn and moving, step after step, for 100 steps in a row
+  // (issue 42; 27 with the rule before, docs/results.md).
   await page.selectOption("#game-mode", "anchor");
   await page.check("#game-auto");
   await page.click("#game-reset");
   await page.click("#game-toggle");
-  for (const at of [10, 25, 50, 100]) {
+  for (const at of [10, 25, 50, 100, 200, 400]) {
     await page.waitForFunction((n) => Number(document.getElementById("game-t").textContent) >= n, at, { timeout: 60_000 });
     await page.click("#game-toggle"); // paused for the picture (its step is on it)
     await page.locator("#game").screenshot({ path: new URL(`demo-autoplay-t${at}.png`, shots).pathname });
@@ -110,8 +111,9 @@ test("the page predicts like native at t = 1, 16 and 100: pixel MSE and Pong's o
   }
   await page.click("#game-toggle");
   const longest = Number(await page.getAttribute("body", "data-game-ball-longest"));
-  t.diagnostic(`autoplay: ${await page.textContent("#game-t")} steps, the ball ${await page.textContent("#game-ball")}; moving for ${longest} steps in a row at most`);
-  assert.ok(longest >= 10, `the imagined ball moved for ${longest} steps in a row at most`);
+  const flat = Number(await page.getAttribute("body", "data-game-ball-flat"));
+  t.diagnostic(`autoplay: ${await page.textContent("#game-t")} steps, the ball ${await page.textContent("#game-ball")}; moving for ${longest} steps in a row at most, ${flat} along one row`);
+  assert.ok(longest >= 100, `the imagined ball moved for ${longest} steps in a row at most`);
   t.diagnostic(`replay ${fps.toFixed(1)} predicted frames/s (last prediction ${ms} ms; ${paints} paints in 1 s); play mode ${gameFps.toFixed(1)} frames/s over ${steps} steps`);
   assert.ok(fps > 0 && gameFps > 0 && steps > 0);
   assert.ok(paints >= 10, `the page painted ${paints} times in 1 s while replaying`);

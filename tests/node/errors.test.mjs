@@ -2,7 +2,7 @@
 import { readFileSync } from "node:fs";
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { WorldModel, compareObjects, locateObjects, chaseBall } from "./setup.mjs";
+import { WorldModel, compareObjects, locateObjects, chaseBall, ballInFlight } from "./setup.mjs";
 import { fixture, scaledDiff } from "./fixtures.mjs";
 
 const state = await fixture("state-dpwm");
@@ -148,4 +148,31 @@ test("locateObjects and chaseBall: the ball and the paddles where a frame draws 
   paint([106, 110], [60, 62], [236, 236, 236]);
   assert.equal(chaseBall(frame, 160, 160), 0);
   rejects(() => chaseBall(new Uint8Array(5), 160, 160), /frame: expected a 160×160 RGB or RGBA frame/);
+  // In flight: the ball found at least 6 rows from the top and bottom rows (its centre 107.5 here).
+  assert.equal(ballInFlight(frame, 160, 160), true);
+  paint([106, 110], [60, 62], [144, 72, 17]);
+  assert.equal(ballInFlight(frame, 160, 160), false, "no ball");
+  paint([2, 6], [60, 62], [236, 236, 236]);
+  assert.equal(ballInFlight(frame, 160, 160), false, "at the top wall (centre 3.5)");
+  rejects(() => ballInFlight(new Uint8Array(5), 160, 160), /frame: expected a 160×160 RGB or RGBA frame/);
+});
+
+test("setBallSharp: the ball drawn whole or as trained, refused by name for a bad presence or a model without a ball head", async () => {
+  const ball = await fixture("ball-dpwm");
+  const soft = WorldModel.fromBytes(ball.weights);
+  const model = WorldModel.fromBytes(ball.weights);
+  const a = ball.io["actions.K7"];
+  const before = model.predict(ball.io.obs, a);
+  const encoded = model.encode(ball.io.obs);
+  model.setBallSharp(0.3);
+  assert.equal(model.info.config.ball_sharp, Math.fround(0.3));
+  // An encoding is its model's own: one made before the change is refused after it.
+  rejects(() => model.predictEncoded(encoded, a), /another model/);
+  model.setBallSharp(0);
+  assert.deepEqual(model.predict(ball.io.obs, a), soft.predict(ball.io.obs, a));
+  for (const bad of [1, -0.5, NaN, "0.3", null]) {
+    rejects(() => model.setBallSharp(bad), /setBallSharp: .*(ball_sharp|expected a number)/);
+  }
+  assert.deepEqual(model.predict(ball.io.obs, a), before, "the model is as it was");
+  rejects(() => pixelModel.setBallSharp(0.3), /setBallSharp: .*ball_sharp .*needs ball = true/);
 });

@@ -1,19 +1,20 @@
 //! Play as the demo page runs it (`dpwm play`): from several held-out start frames, a script of
 //! actions played into the model ([`Script`]: the episode's own recorded actions, a person's
-//! keys held up and down in turn, or a player chasing the imagined ball), re-anchored every `every` steps on its own last frames; at a few times `t`, which of Pong's objects the imagined frame still shows
+//! keys held up and down in turn, or a player chasing the imagined ball), re-anchored on its own
+//! last frames by the page's [`Rule`]; at a few times `t`, which of Pong's objects the imagined frame still shows
 //! (`dpwm::objects::locate`). No truth is compared: the question is whether play stays Pong.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail, ensure};
 use burn::tensor::Device;
-use dpwm::objects::{chase, locate, locate_bytes};
+use dpwm::objects::{chase, in_flight, locate, locate_bytes};
 use dpwm::{Model, Numerics, ObsSpace};
 use serde::Serialize;
 
 use crate::checkpoint::write_atomic;
 use crate::data::{Dataset, Frames};
-use crate::episode::{predict_slice, write_pictures};
+use crate::episode::write_pictures;
 
 /// `dpwm play`'s arguments.
 #[derive(Debug, clap::Args)]
@@ -30,6 +31,14 @@ pub struct PlayArgs {
     /// Re-anchor every N steps (the page's default: 64).
     #[arg(long, default_value_t = 64)]
     pub every: usize,
+    /// Re-anchor early, after N steps, where the last two imagined frames show the ball in
+    /// flight (the page's play: 16); 0: never early.
+    #[arg(long, default_value_t = 0)]
+    pub early: usize,
+    /// Draw the predicted ball whole from this presence on (`model.ball_sharp`; the page's
+    /// play: 0.3); 0: as the weights say.
+    #[arg(long)]
+    pub ball_sharp: Option<f32>,
     #[arg(long, value_enum, default_value = "recorded")]
     pub script: Script,
     /// The times at which the objects are counted.
@@ -50,12 +59,19 @@ pub struct PlayArgs {
 pub fn command(args: &PlayArgs) -> Result<Play> {
     let mut model = Model::load(&args.weights, &Device::flex())?;
     model.set_numerics(args.numerics)?;
+    if let Some(sharp) = args.ball_sharp {
+        model.set_ball_sharp(sharp)?;
+    }
     let data = Dataset::load(&args.data)?;
-    let sizes = (args.starts, args.steps, args.every);
+    let rule = Rule {
+        every: args.every,
+        early: args.early,
+    };
     let play = play(
         &model,
         &data,
-        sizes,
+        (args.starts, args.steps),
+        rule,
         args.script,
         &args.at,
         args.pictures.as_deref(),
@@ -80,26 +96,34 @@ pub enum Script {
 }
 
 impl Script {
-    fn actions(self, recorded: &[f32]) -> Vec<f32> {
+    /// The action at step `t`, the recorded one `recorded`, the last frame's objects `last`.
+    fn action(self, t: usize, recorded: f32, last: &dpwm::objects::Places) -> f32 {
         match self {
-            Script::Recorded => recorded.to_vec(),
-            Script::UpDown => (0..recorded.len())
-                .map(|i| [2.0, 3.0][(i / 40) % 2])
-                .collect(),
-            Script::Up => vec![2.0; recorded.len()],
-            Script::Chase => unreachable!("chasing reads the imagined frames: `chasing`"),
+            Script::Recorded => recorded,
+            Script::UpDown => [2.0, 3.0][(t / 40) % 2],
+            Script::Up => 2.0,
+            Script::Chase => chase(last) as f32,
         }
     }
 }
 
-/// `steps` frames of play from `start` (the model's input frames, RGB), re-anchored every
-/// `every` steps on its own last frames as [`predict_slice`] is, each action chosen by
-/// `dpwm::objects::chase` from the frame before it, one step at a time as the page plays.
-fn chasing(
+/// When play re-anchors on its own last frames: every `every` steps, and with `early > 0`
+/// already after `early` steps where the last two frames show the ball in flight
+/// (`dpwm::objects::in_flight`: away from the walls, so that they give its velocity).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Rule {
+    pub every: usize,
+    pub early: usize,
+}
+
+/// `recorded.len()` frames of play from `start` (the model's input frames, RGB), re-anchored on
+/// its own last frames by `rule`, each action `script`'s from the frame before it, one step at a
+/// time as the page plays.
+fn played(
     model: &Model,
     start: &[u8],
-    steps: usize,
-    every: usize,
+    (script, recorded): (Script, &[f32]),
+    rule: Rule,
     height: usize,
     width: usize,
 ) -> Result<Vec<u8>> {
@@ -107,14 +131,21 @@ fn chasing(
     let mut seen = start.to_vec();
     let (mut pred, mut actions) = (vec![], vec![]);
     let mut s = model.encode(&model.observation(dpwm::Observation::U8(start))?)?;
-    for t in 0..steps {
-        if t > 0 && t % every.max(1) == 0 {
-            let anchor = &seen[seen.len() - start.len()..];
+    for (t, &a) in recorded.iter().enumerate() {
+        let n = seen.len();
+        let flying =
+            |f: &[u8]| Ok::<_, anyhow::Error>(in_flight(&locate_bytes(f, height, width)?, height));
+        let early = rule.early > 0
+            && actions.len() >= rule.early
+            && flying(&seen[n - rgb..])?
+            && flying(&seen[n - 2 * rgb..n - rgb])?;
+        if t > 0 && (actions.len() >= rule.every.max(1) || early) {
+            let anchor = &seen[n - start.len()..];
             s = model.encode(&model.observation(dpwm::Observation::U8(anchor))?)?;
             actions.clear();
         }
-        let last = &seen[seen.len() - rgb..];
-        actions.push(chase(&locate_bytes(last, height, width)?) as f32);
+        let last = locate_bytes(&seen[n - rgb..], height, width)?;
+        actions.push(script.action(t, a, &last));
         let frame = model.frames_rgba(&model.predict_encoded(&s, &[&actions])?)?;
         seen.extend(frame.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]));
         pred.extend_from_slice(&frame[..rgba]);
@@ -126,12 +157,18 @@ fn chasing(
 #[derive(Debug, Serialize)]
 pub struct Play {
     pub script: Script,
-    pub every: usize,
+    pub rule: Rule,
+    /// How the model draws its ball (`model.ball_sharp`, `--ball-sharp`; 0: as trained).
+    pub ball_sharp: f32,
     pub starts: Vec<(usize, usize)>,
     pub at: Vec<Found>,
     /// Per start, the most steps in a row at which the imagined ball was found in a new place,
     /// counted as the page counts it (its "moving for N steps"; issue 42's bar is 100).
     pub longest_moving: Vec<usize>,
+    /// Per start, the most moves in a row along one row of pixels (a flat ball): true Pong's
+    /// ball keeps its row for one crossing of the court at most (29–30 steps in the held-out
+    /// episodes), so a long streak of these is a ball bouncing between the paddles flat.
+    pub longest_flat: Vec<usize>,
 }
 
 /// At step `t`, the shares (of the starts) with the agent's paddle, the opponent's, both (a
@@ -154,7 +191,8 @@ pub struct Found {
 pub fn play(
     model: &Model,
     data: &Dataset,
-    (n, steps, every): (usize, usize, usize),
+    (n, steps): (usize, usize),
+    rule: Rule,
     script: Script,
     ts: &[usize],
     pictures: Option<&Path>,
@@ -176,7 +214,7 @@ pub fn play(
     let per_episode = n.div_ceil(data.eval.len());
     let mut starts = vec![];
     let mut found: Vec<[usize; 5]> = vec![[0; 5]; ts.len()];
-    let mut longest = vec![];
+    let (mut longest, mut flats) = (vec![], vec![]);
     for i in 0..n {
         let ep = &data.eval[i % data.eval.len()];
         ensure!(
@@ -189,15 +227,8 @@ pub fn play(
             bail!("frames must be stored as bytes")
         };
         let input = &all[(start - before) * frame..(start + 1) * frame];
-        let pred = match script {
-            Script::Chase => chasing(model, input, steps, every, height, width)?,
-            _ => predict_slice(
-                model,
-                input,
-                &script.actions(&ep.actions[start..start + steps]),
-                every,
-            )?,
-        };
+        let recorded = &ep.actions[start..start + steps];
+        let pred = played(model, input, (script, recorded), rule, height, width)?;
         if let (Some(path), 0) = (pictures, i) {
             let truth = |t: usize| &all[(start + t) * frame..(start + t + 1) * frame];
             write_pictures(path, ts, truth, &pred, height, width)?;
@@ -211,16 +242,22 @@ pub fn play(
             locate(&rgb, width)
         };
         let mut last = locate(&input[input.len() - frame..], width).ball;
-        let (mut run, mut best) = (0, 0);
+        let (mut run, mut best, mut level, mut flat) = (0, 0, 0, 0);
         for t in 1..=steps {
             let now = objects(t).ball;
             run = match (now, last) {
                 (Some(a), Some(b)) if a != b => run + 1,
                 _ => 0,
             };
-            (best, last) = (best.max(run), now);
+            // A move along one row: true Pong's ball keeps its row for one crossing at most.
+            level = match (now, last) {
+                (Some(a), Some(b)) if a.0 == b.0 && a.1 != b.1 => level + 1,
+                _ => 0,
+            };
+            (best, flat, last) = (best.max(run), flat.max(level), now);
         }
         longest.push(best);
+        flats.push(flat);
         for (f, &t) in found.iter_mut().zip(ts) {
             let o = objects(t);
             let paddle = |p: &Option<dpwm::objects::Paddle>| {
@@ -252,10 +289,15 @@ pub fn play(
         .collect();
     Ok(Play {
         script,
-        every,
+        rule,
+        ball_sharp: match model.config() {
+            dpwm::ModelConfig::Dpwm(c) => c.ball_sharp,
+            _ => 0.0,
+        },
         starts,
         at,
         longest_moving: longest,
+        longest_flat: flats,
     })
 }
 
@@ -277,14 +319,20 @@ impl Play {
                 pct(f.ball_moving)
             );
         }
-        let mut l = self.longest_moving.clone();
-        l.sort_unstable();
+        let sorted = |v: &[usize]| {
+            let mut v = v.to_vec();
+            v.sort_unstable();
+            v
+        };
+        let (l, f) = (sorted(&self.longest_moving), sorted(&self.longest_flat));
         let reached = l.iter().filter(|&&n| n >= 100).count();
         s += &format!(
-            "\nThe ball moving, most steps in a row: median {} over {} starts, largest {}; 100 or more in {reached}.\n",
+            "\nThe ball moving, most steps in a row: median {} over {} starts, largest {}; 100 or more in {reached}. Along one row (flat): median {}, largest {}.\n",
             l[l.len() / 2],
             l.len(),
-            l[l.len() - 1]
+            l[l.len() - 1],
+            f[f.len() / 2],
+            f[f.len() - 1]
         );
         s
     }

@@ -158,10 +158,12 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
 
     // Play as the page runs it: scripted actions, re-anchored on the model's own frames.
     let shot = dir.join("play.png");
+    let rule = play::Rule { every: 8, early: 0 };
     let p = play::play(
         &moved.model,
         &data,
-        (3, 20, 8),
+        (3, 20),
+        play::Rule { every: 8, early: 4 },
         Script::UpDown,
         &[10, 20],
         Some(&shot),
@@ -178,11 +180,13 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
     // t = 20 is a streak of at least 9 moves.
     assert_eq!(p.longest_moving.len(), 3);
     assert!(p.longest_moving.iter().all(|&n| n <= 20));
+    let flat_within = p.longest_flat.iter().zip(&p.longest_moving);
+    assert!(flat_within.into_iter().all(|(f, m)| f <= m));
     let moving = p.at[1].ball_moving * 3.0;
     assert!(p.longest_moving.iter().filter(|&&n| n >= 9).count() as f64 >= moving);
     assert!(p.table().contains("most steps in a row"));
     assert!(std::fs::read(&shot).unwrap().starts_with(b"\x89PNG"));
-    let e = play::play(&moved.model, &data, (3, 60, 8), Script::Up, &[10], None);
+    let e = play::play(&moved.model, &data, (3, 60), rule, Script::Up, &[10], None);
     assert!(e.unwrap_err().to_string().contains("longer than 60 steps"));
     std::fs::remove_dir_all(dir).unwrap();
 }

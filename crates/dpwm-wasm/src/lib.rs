@@ -66,6 +66,20 @@ pub fn chase_ball(
     Ok(dpwm::objects::chase(&places(&frame, height, width)?))
 }
 
+/// Whether this frame shows the ball in flight, away from the walls (`dpwm::objects::in_flight`):
+/// where two such frames give the ball's velocity, the Pong page's play re-anchors early.
+#[wasm_bindgen(js_name = ballInFlight)]
+pub fn ball_in_flight(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | Uint8ClampedArray")] frame: JsValue,
+    height: usize,
+    width: usize,
+) -> Result<bool, JsError> {
+    Ok(dpwm::objects::in_flight(
+        &places(&frame, height, width)?,
+        height,
+    ))
+}
+
 /// Where `dpwm::objects` finds Pong's objects in the frame argument `frame`.
 fn places(frame: &JsValue, height: usize, width: usize) -> Result<Places, JsError> {
     let bytes = frame_bytes(frame, "frame")?;

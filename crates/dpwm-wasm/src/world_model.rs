@@ -151,6 +151,27 @@ impl WorldModel {
         self.model.set_numerics(numerics).map_err(js_err)
     }
 
+    /// Draws a Pong model's predicted ball whole where its head's presence reaches `sharp`, not
+    /// at all below (0: as trained, the squared error's faint hedge; `model.ball_sharp`):
+    /// for play, where a visitor wants a ball rather than the error's best guess. Refused by
+    /// name for a model without a ball head or `sharp` outside `[0, 1)`. An encoding made
+    /// before is refused after (this model's fingerprint changes with it).
+    #[wasm_bindgen(js_name = setBallSharp)]
+    pub fn set_ball_sharp(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] sharp: JsValue,
+    ) -> Result<(), JsError> {
+        let value = sharp.as_f64().filter(|v| v.is_finite()).ok_or_else(|| {
+            JsError::new(&format!(
+                "setBallSharp: expected a number in [0, 1), got {}",
+                js::describe(&sharp)
+            ))
+        })?;
+        self.model
+            .set_ball_sharp(value as f32)
+            .map_err(|e| JsError::new(&format!("setBallSharp: {e}")))
+    }
+
     /// The model's metadata as a plain object.
     #[wasm_bindgen(getter, unchecked_return_type = "ModelInfo")]
     pub fn info(&self) -> Result<JsValue, JsError> {

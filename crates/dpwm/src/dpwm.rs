@@ -121,11 +121,10 @@ impl Dpwm {
         self
     }
 
-    /// This model drawing its predictions' ball whole from presence `sharp` on (0: as trained;
+    /// Draws its predictions' ball whole from presence `sharp` on (0: as trained;
     /// `model.ball_sharp`), its weights as they were.
-    pub fn sharp(mut self, sharp: f32) -> Self {
+    pub fn set_sharp(&mut self, sharp: f32) {
         self.ball_sharp = sharp;
-        self
     }
 
     fn obs_space(&self) -> ObsSpace {

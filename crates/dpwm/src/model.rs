@@ -90,6 +90,28 @@ impl Model {
         self.numerics
     }
 
+    /// Draws a Pong model's predicted ball whole where its head's presence reaches `sharp`, not at
+    /// all below (`model.ball_sharp`; 0: as trained, the frames' squared error's faint hedge).
+    /// Needs no weights; refused by name for a model without a ball head or a presence outside
+    /// `(0, 1)`. Its [`Model::fingerprint`] is then that of the file it would save.
+    pub fn set_ball_sharp(&mut self, sharp: f32) -> Result<()> {
+        let ModelConfig::Dpwm(c) = &self.meta.config else {
+            return Err(Error::Config(format!(
+                "ball_sharp is a DPWM option; this is a {} model",
+                self.meta.kind
+            )));
+        };
+        let mut c = c.clone();
+        c.ball_sharp = sharp;
+        c.validate()?;
+        if let Network::Dpwm(d) = &mut self.network {
+            d.set_sharp(sharp);
+        }
+        self.meta.config = ModelConfig::Dpwm(c);
+        self.fingerprint = OnceLock::new();
+        Ok(())
+    }
+
     /// A hash of the weights file this model is ([`Model::to_bytes`]): the same for a copy of
     /// the same file, different for other weights. Computed on first use, from the weights as
     /// they are then.

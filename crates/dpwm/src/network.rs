@@ -39,7 +39,7 @@ impl Network {
     /// given one, or one whose head does not read the ball's course given `to`'s that does: a
     /// new head, closed ([`Dpwm::with_ball`]); a head that reads the course keeps its weights
     /// given `to`'s bouncing line ([`Dpwm::bouncing`]), and any head `to`'s way of drawing its
-    /// ball ([`Dpwm::sharp`]). `None` where `to` is another model.
+    /// ball ([`Dpwm::set_sharp`]). `None` where `to` is another model.
     pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
         let mut read_as = from.clone();
         let (mut widen, mut skip, mut ball, mut bounce) = (None, None, None, false);
@@ -88,7 +88,7 @@ impl Network {
                     d = d.bouncing();
                 }
                 if let ModelConfig::Dpwm(c) = to {
-                    d = d.sharp(c.ball_sharp);
+                    d.set_sharp(c.ball_sharp);
                 }
                 Network::Dpwm(d)
             }

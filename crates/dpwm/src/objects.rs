@@ -223,6 +223,17 @@ pub fn chase(p: &Places) -> u8 {
     }
 }
 
+/// How far (rows) from the frame's top and bottom rows a ball must be for [`in_flight`].
+pub const WALL_MARGIN: f32 = 6.0;
+
+/// Whether the frame shows the ball away from the walls, where two frames give its velocity:
+/// at the top or bottom row the ball is clipped and two frames can straddle its bounce (a true
+/// one at 8 rows a step reads as 1). Play re-anchors early on two such frames.
+pub fn in_flight(p: &Places, height: usize) -> bool {
+    p.ball
+        .is_some_and(|[row, _]| row >= WALL_MARGIN && row <= height as f32 - 1.0 - WALL_MARGIN)
+}
+
 /// `v`, a `height × width` RGB or RGBA frame (the channels from its length), as RGB bytes.
 fn rgb_bytes(what: &str, v: &[u8], height: usize, width: usize) -> crate::error::Result<Vec<u8>> {
     let plane = height.checked_mul(width).filter(|&p| p > 0);

@@ -318,3 +318,37 @@ fn a_head_grown_to_read_the_course_starts_closed_and_is_saved_with_it() {
         assert!(err.to_string().contains("ball_sharp"), "{err}");
     }
 }
+
+#[test]
+fn a_model_set_to_draw_its_ball_sharp_predicts_as_the_file_that_says_so_and_refuses_by_name() {
+    let mut rng = Rng::new(6);
+    let obs: Vec<f32> = (0..2 * 3 * H * W).map(|_| rng.uniform() as f32).collect();
+    let a = discrete(&mut rng, 9, 4);
+    let soft = Model::new(pong(true), "pong", 3, &device()).unwrap();
+    let mut sharp = Model::from_bytes(&soft.to_bytes().unwrap(), &device()).unwrap();
+    sharp.set_ball_sharp(0.3).unwrap();
+    assert_eq!(dpwm_config(sharp.config()).ball_sharp, 0.3);
+    assert_ne!(sharp.fingerprint(), soft.fingerprint());
+    // As a file written with the option: the same frames, and not the soft ones.
+    let saved = Model::from_bytes(&sharp.to_bytes().unwrap(), &device()).unwrap();
+    let p = sharp.predict(&obs, &[&a]).unwrap();
+    assert_eq!(p, saved.predict(&obs, &[&a]).unwrap());
+    assert_ne!(p, soft.predict(&obs, &[&a]).unwrap());
+    // Back to 0: as trained.
+    sharp.set_ball_sharp(0.0).unwrap();
+    assert_eq!(
+        sharp.predict(&obs, &[&a]).unwrap(),
+        soft.predict(&obs, &[&a]).unwrap()
+    );
+    for bad in [1.0, -0.2, f32::NAN] {
+        let err = sharp.set_ball_sharp(bad).unwrap_err().to_string();
+        assert!(err.contains("ball_sharp"), "{err}");
+    }
+    assert_eq!(dpwm_config(sharp.config()).ball_sharp, 0.0);
+    let mut headless = Model::new(pong(false), "pong", 3, &device()).unwrap();
+    let err = headless.set_ball_sharp(0.3).unwrap_err().to_string();
+    assert!(
+        err.contains("ball_sharp") && err.contains("ball = true"),
+        "{err}"
+    );
+}

@@ -2,7 +2,7 @@
 //! is not (a centred smear scores as badly as a missing object), a shifted one by its shift.
 
 use dpwm::objects::{
-    AGENT, BACKGROUND, BALL, OPPONENT, chase, compare, locate, locate_bytes, weight,
+    AGENT, BACKGROUND, BALL, OPPONENT, chase, compare, in_flight, locate, locate_bytes, weight,
 };
 
 const W: usize = 160;
@@ -123,4 +123,17 @@ fn the_chasing_player_sends_the_paddle_after_the_ball_and_waits_without_one() {
         locate_bytes(&rgb, W, W).unwrap()
     );
     assert!(locate_bytes(&rgb[1..], W, W).is_err());
+}
+
+#[test]
+fn the_ball_is_in_flight_away_from_the_walls_only() {
+    // A 4-row ball painted from row r has its centre at r + 1.5.
+    let flying = |r: usize| in_flight(&locate_bytes(&scene(60, 100, (r, 80)), W, W).unwrap(), W);
+    assert!(!flying(0) && !flying(4), "at the top wall");
+    assert!(flying(5) && flying(80) && flying(151));
+    assert!(!flying(152) && !flying(156), "at the bottom wall");
+    assert!(
+        !in_flight(&locate_bytes(&frame(), W, W).unwrap(), W),
+        "no ball"
+    );
 }
