@@ -133,18 +133,20 @@ fn played(
     let mut s = model.encode(&model.observation(dpwm::Observation::U8(start))?)?;
     for (t, &a) in recorded.iter().enumerate() {
         let n = seen.len();
-        let flying =
-            |f: &[u8]| Ok::<_, anyhow::Error>(in_flight(&locate_bytes(f, height, width)?, height));
+        // The last frame's objects, located once: the early rule and the script read them.
+        let last = locate_bytes(&seen[n - rgb..], height, width)?;
         let early = rule.early > 0
             && actions.len() >= rule.early
-            && flying(&seen[n - rgb..])?
-            && flying(&seen[n - 2 * rgb..n - rgb])?;
+            && in_flight(&last, height)
+            && in_flight(
+                &locate_bytes(&seen[n - 2 * rgb..n - rgb], height, width)?,
+                height,
+            );
         if t > 0 && (actions.len() >= rule.every.max(1) || early) {
             let anchor = &seen[n - start.len()..];
             s = model.encode(&model.observation(dpwm::Observation::U8(anchor))?)?;
             actions.clear();
         }
-        let last = locate_bytes(&seen[n - rgb..], height, width)?;
         actions.push(script.action(t, a, &last));
         let frame = model.frames_rgba(&model.predict_encoded(&s, &[&actions])?)?;
         seen.extend(frame.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]));
