@@ -376,6 +376,7 @@ def play_rule(r):
     """A play.json's re-anchoring rule and way of drawing the ball, as the tables write it."""
     rule = r.get("rule", {"every": r.get("every"), "early": 0})
     text = f"every {rule['every']}" + (f", early after {rule['early']}" if rule["early"] else "")
+    text += f", on its frames snapped at w > {rule['snap']:g}" if rule.get("snap") else ""
     return text + (f", ball whole at p ≥ {r['ball_sharp']:g}" if r.get("ball_sharp") else "")
 
 
@@ -388,7 +389,17 @@ def play_streaks(r):
     return [f"{med(m)} / {max(m)} / {sum(n >= 100 for n in m)}", f"{med(f)} / {max(f)}"]
 
 
-PLAY_HEAD = ["most steps moving: median / largest / starts ≥ 100", "flat: median / largest"]
+def play_steps(r, key="over_steps"):
+    """Over every step: both paddles · ball, and the opponent with / without the ball drawn."""
+    if key not in r:
+        return "–"
+    o = r[key]
+    return (f"{100 * o['both_paddles']:.0f} · {100 * o['ball']:.0f} % · "
+            f"{100 * o['opponent_with_ball']:.0f} / {100 * o['opponent_without_ball']:.0f} %")
+
+
+PLAY_HEAD = ["most steps moving: median / largest / starts ≥ 100", "flat: median / largest",
+             "every step: both paddles · ball · opponent with / without ball"]
 
 
 def pong_play(split=""):
@@ -402,9 +413,10 @@ def pong_play(split=""):
                     continue
                 r = json.loads(path.read_text())
                 cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball']:.0f} · {100 * f['ball_moving']:.0f} %"
-                body.append([label, f"`{script}`", play_rule(r), *(cell(f) for f in r["at"]), *play_streaks(r)])
+                body.append([label, f"`{script}`", play_rule(r), *(cell(f) for f in r["at"]), *play_streaks(r),
+                             play_steps(r)])
     head = ["model", "script", "re-anchored", *(f"t = {f['t']}: both paddles · ball · ball moving" for f in r["at"]), *PLAY_HEAD]
-    return rows(head, ["---", "---", "---", *["---:"] * (len(r["at"]) + 2)], body)
+    return rows(head, ["---", "---", "---", *["---:"] * (len(r["at"]) + 3)], body)
 
 
 def pong_play_rules():
@@ -414,9 +426,11 @@ def pong_play_rules():
                        key=lambda p: [int(x) if x.isdigit() else x for x in re.split(r"(\d+)", p.name)]):
         r = json.loads(path.read_text())
         cell = lambda f: f"{100 * f['both_paddles']:.0f} · {100 * f['ball_moving']:.0f} %"
-        body.append([play_rule(r), *(cell(f) for f in r["at"]), *play_streaks(r)])
+        body.append([play_rule(r), *(cell(f) for f in r["at"]), *play_streaks(r), play_steps(r)])
+    body.append(["true Pong: the recorded episodes' own frames at those steps", *["–"] * (len(r["at"]) + 2),
+                 play_steps(r, "recorded_over_steps")])
     head = ["re-anchored (chase, validation starts)", *(f"t = {f['t']}: both paddles · ball moving" for f in r["at"]), *PLAY_HEAD]
-    return rows(head, ["---", *["---:"] * (len(r["at"]) + 2)], body)
+    return rows(head, ["---", *["---:"] * (len(r["at"]) + 3)], body)
 
 
 def planning():

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail, ensure};
 use burn::tensor::Device;
-use dpwm::objects::{chase, in_flight, locate, locate_bytes};
+use dpwm::objects::{Objects, chase, in_flight, locate, locate_bytes, snap};
 use dpwm::{Model, Numerics, ObsSpace};
 use serde::Serialize;
 
@@ -39,6 +39,10 @@ pub struct PlayArgs {
     /// play: 0.3); 0: as the weights say.
     #[arg(long)]
     pub ball_sharp: Option<f32>,
+    /// Re-anchor on the last frames snapped to Pong's colours where an object's weight exceeds
+    /// this (`dpwm::objects::snap`: the objects whole, fainter smears gone) rather than as drawn.
+    #[arg(long)]
+    pub snap: Option<f32>,
     #[arg(long, value_enum, default_value = "recorded")]
     pub script: Script,
     /// The times at which the objects are counted.
@@ -66,6 +70,7 @@ pub fn command(args: &PlayArgs) -> Result<Play> {
     let rule = Rule {
         every: args.every,
         early: args.early,
+        snap: args.snap,
     };
     let play = play(
         &model,
@@ -109,11 +114,13 @@ impl Script {
 
 /// When play re-anchors on its own last frames: every `every` steps, and with `early > 0`
 /// already after `early` steps where the last two frames show the ball in flight
-/// (`dpwm::objects::in_flight`: away from the walls, so that they give its velocity).
+/// (`dpwm::objects::in_flight`: away from the walls, so that they give its velocity); with
+/// `snap`, on those frames snapped to Pong's colours (`dpwm::objects::snap`).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Rule {
     pub every: usize,
     pub early: usize,
+    pub snap: Option<f32>,
 }
 
 /// `recorded.len()` frames of play from `start` (the model's input frames, RGB), re-anchored on
@@ -143,8 +150,11 @@ fn played(
                 height,
             );
         if t > 0 && (actions.len() >= rule.every.max(1) || early) {
-            let anchor = &seen[n - start.len()..];
-            s = model.encode(&model.observation(dpwm::Observation::U8(anchor))?)?;
+            let anchor = match rule.snap {
+                Some(at) => snap(&seen[n - start.len()..], width, at),
+                None => seen[n - start.len()..].to_vec(),
+            };
+            s = model.encode(&model.observation(dpwm::Observation::U8(&anchor))?)?;
             actions.clear();
         }
         actions.push(script.action(t, a, &last));
@@ -171,6 +181,55 @@ pub struct Play {
     /// ball keeps its row for one crossing of the court at most (29–30 steps in the held-out
     /// episodes), so a long streak of these is a ball bouncing between the paddles flat.
     pub longest_flat: Vec<usize>,
+    /// Over every step of every start, not only at the `at` times.
+    pub over_steps: Steps,
+    /// The same of the recorded episodes' own frames at those steps: true Pong.
+    pub recorded_over_steps: Steps,
+}
+
+/// Shares over every step of every start: both paddles found, the ball found, and the
+/// opponent's paddle found at the steps where the imagined frame shows the ball and where it
+/// does not (the opponent follows the ball: once no ball is drawn, it goes too).
+#[derive(Clone, Debug, Serialize)]
+pub struct Steps {
+    pub both_paddles: f64,
+    pub ball: f64,
+    pub opponent_with_ball: f64,
+    pub opponent_without_ball: f64,
+}
+
+/// The counts behind [`Steps`]: frames; with both paddles; with the ball; with the ball and the
+/// opponent; without the ball; without the ball and with the opponent.
+#[derive(Default)]
+struct Tally([usize; 6]);
+
+impl Tally {
+    fn count(&mut self, o: &Objects) {
+        let [frames, both, ball, ball_opp, none, none_opp] = &mut self.0;
+        let opponent = paddle(&o.opponent) as usize;
+        *frames += 1;
+        *both += paddle(&o.agent) as usize * opponent;
+        match o.ball {
+            Some(_) => (*ball, *ball_opp) = (*ball + 1, *ball_opp + opponent),
+            None => (*none, *none_opp) = (*none + 1, *none_opp + opponent),
+        }
+    }
+
+    fn shares(&self) -> Steps {
+        let [frames, both, ball, ball_opp, none, none_opp] = self.0;
+        let of = |c: usize, all: usize| c as f64 / all.max(1) as f64;
+        Steps {
+            both_paddles: of(both, frames),
+            ball: of(ball, frames),
+            opponent_with_ball: of(ball_opp, ball),
+            opponent_without_ball: of(none_opp, none),
+        }
+    }
+}
+
+/// A paddle drawn as one: 4 to 24 rows over weight ½ (a true one has 16; a smear does not count).
+fn paddle(p: &Option<dpwm::objects::Paddle>) -> bool {
+    p.as_ref().is_some_and(|p| (4..=24).contains(&p.rows.len()))
 }
 
 /// At step `t`, the shares (of the starts) with the agent's paddle, the opponent's, both (a
@@ -217,6 +276,7 @@ pub fn play(
     let mut starts = vec![];
     let mut found: Vec<[usize; 5]> = vec![[0; 5]; ts.len()];
     let (mut longest, mut flats) = (vec![], vec![]);
+    let (mut every, mut truth) = (Tally::default(), Tally::default());
     for i in 0..n {
         let ep = &data.eval[i % data.eval.len()];
         ensure!(
@@ -235,18 +295,22 @@ pub fn play(
             let truth = |t: usize| &all[(start + t) * frame..(start + t + 1) * frame];
             write_pictures(path, ts, truth, &pred, height, width)?;
         }
-        let objects = |t: usize| {
-            let rgba = &pred[(t - 1) * height * width * 4..t * height * width * 4];
-            let rgb: Vec<u8> = rgba
-                .chunks_exact(4)
-                .flat_map(|p| [p[0], p[1], p[2]])
-                .collect();
-            locate(&rgb, width)
-        };
+        // The imagined frames' objects, `seen[t − 1]` at step `t`.
+        let seen: Vec<Objects> = pred
+            .chunks_exact(height * width * 4)
+            .map(|rgba| {
+                let rgb: Vec<u8> = rgba
+                    .chunks_exact(4)
+                    .flat_map(|p| [p[0], p[1], p[2]])
+                    .collect();
+                locate(&rgb, width)
+            })
+            .collect();
+        let objects = |t: usize| &seen[t - 1];
         let mut last = locate(&input[input.len() - frame..], width).ball;
         let (mut run, mut best, mut level, mut flat) = (0, 0, 0, 0);
-        for t in 1..=steps {
-            let now = objects(t).ball;
+        for o in &seen {
+            let now = o.ball;
             run = match (now, last) {
                 (Some(a), Some(b)) if a != b => run + 1,
                 _ => 0,
@@ -257,14 +321,18 @@ pub fn play(
                 _ => 0,
             };
             (best, flat, last) = (best.max(run), flat.max(level), now);
+            every.count(o);
+        }
+        for t in 1..=steps {
+            truth.count(&locate(
+                &all[(start + t) * frame..(start + t + 1) * frame],
+                width,
+            ));
         }
         longest.push(best);
         flats.push(flat);
         for (f, &t) in found.iter_mut().zip(ts) {
             let o = objects(t);
-            let paddle = |p: &Option<dpwm::objects::Paddle>| {
-                p.as_ref().is_some_and(|p| (4..=24).contains(&p.rows.len()))
-            };
             let (agent, opponent) = (paddle(&o.agent), paddle(&o.opponent));
             let balls: Vec<_> = (t - 9..=t).map(|u| objects(u).ball).collect();
             let moving =
@@ -300,6 +368,8 @@ pub fn play(
         at,
         longest_moving: longest,
         longest_flat: flats,
+        over_steps: every.shares(),
+        recorded_over_steps: truth.shares(),
     })
 }
 
@@ -336,6 +406,18 @@ impl Play {
             f[f.len() / 2],
             f[f.len() - 1]
         );
+        for (what, o) in [
+            ("imagined", &self.over_steps),
+            ("recorded", &self.recorded_over_steps),
+        ] {
+            s += &format!(
+                "Over every step, {what}: both paddles {}, the ball {}; the opponent in {} of the steps with the ball, {} without.\n",
+                pct(o.both_paddles),
+                pct(o.ball),
+                pct(o.opponent_with_ball),
+                pct(o.opponent_without_ball)
+            );
+        }
         s
     }
 

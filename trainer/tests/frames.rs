@@ -158,12 +158,20 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
 
     // Play as the page runs it: scripted actions, re-anchored on the model's own frames.
     let shot = dir.join("play.png");
-    let rule = play::Rule { every: 8, early: 0 };
+    let rule = play::Rule {
+        every: 8,
+        early: 0,
+        snap: None,
+    };
     let p = play::play(
         &moved.model,
         &data,
         (3, 20),
-        play::Rule { every: 8, early: 4 },
+        play::Rule {
+            every: 8,
+            early: 4,
+            snap: Some(0.5),
+        },
         Script::UpDown,
         &[10, 20],
         Some(&shot),
@@ -184,7 +192,20 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
     assert!(flat_within.into_iter().all(|(f, m)| f <= m));
     let moving = p.at[1].ball_moving * 3.0;
     assert!(p.longest_moving.iter().filter(|&&n| n >= 9).count() as f64 >= moving);
-    assert!(p.table().contains("most steps in a row"));
+    // Over every step, the imagined frames and the recorded ones: shares, and the opponent
+    // counted once at each step, with the ball or without.
+    for o in [&p.over_steps, &p.recorded_over_steps] {
+        let v = [
+            o.both_paddles,
+            o.ball,
+            o.opponent_with_ball,
+            o.opponent_without_ball,
+        ];
+        assert!(v.iter().all(|v| (0.0..=1.0).contains(v)), "{o:?}");
+        let opponent = o.ball * o.opponent_with_ball + (1.0 - o.ball) * o.opponent_without_ball;
+        assert!(o.both_paddles <= opponent + 1e-9, "{o:?}");
+    }
+    assert!(p.table().contains("most steps in a row") && p.table().contains("recorded: both"));
     assert!(std::fs::read(&shot).unwrap().starts_with(b"\x89PNG"));
     let e = play::play(&moved.model, &data, (3, 60), rule, Script::Up, &[10], None);
     assert!(e.unwrap_err().to_string().contains("longer than 60 steps"));

@@ -267,3 +267,31 @@ pub fn compare_bytes(
     );
     Ok(compare(&pred, &truth, width).into())
 }
+
+/// An `H×W×3` RGB frame as Pong draws it: each pixel the colour of the object it counts for
+/// ([`weight`] over `at`, the largest where two do; a paddle only in its columns), every other
+/// pixel the background. A frame the model imagined keeps its objects whole and loses its fainter
+/// smears: a candidate for what play re-anchors on (`dpwm play --snap`), so that a ghost is not
+/// fed back as if drawn.
+pub fn snap(rgb: &[u8], width: usize, at: f32) -> Vec<u8> {
+    rgb.chunks_exact(3)
+        .enumerate()
+        .flat_map(|(i, px)| {
+            // Each paddle in its own columns, as `locate` finds it: elsewhere a faint ball would
+            // weigh more as the opponent's colour than as its own.
+            let column = i % width;
+            let colours = [
+                AGENT_COLUMNS.contains(&column).then_some(AGENT),
+                OPPONENT_COLUMNS.contains(&column).then_some(OPPONENT),
+                Some(BALL),
+            ];
+            colours
+                .into_iter()
+                .flatten()
+                .map(|c| (weight(px, c), c))
+                .filter(|(w, _)| *w > at)
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .map_or(BACKGROUND, |(_, c)| c)
+        })
+        .collect()
+}

@@ -2,7 +2,8 @@
 //! is not (a centred smear scores as badly as a missing object), a shifted one by its shift.
 
 use dpwm::objects::{
-    AGENT, BACKGROUND, BALL, OPPONENT, chase, compare, in_flight, locate, locate_bytes, weight,
+    AGENT, BACKGROUND, BALL, OPPONENT, chase, compare, in_flight, locate, locate_bytes, snap,
+    weight,
 };
 
 const W: usize = 160;
@@ -136,4 +137,28 @@ fn the_ball_is_in_flight_away_from_the_walls_only() {
         !in_flight(&locate_bytes(&frame(), W, W).unwrap(), W),
         "no ball"
     );
+}
+
+#[test]
+fn a_snapped_frame_keeps_its_objects_whole_and_drops_what_is_fainter() {
+    let truth = scene(40, 90, (70, 80));
+    // A drawn frame is its own snap.
+    assert_eq!(snap(&truth, W, 0.5), truth);
+    // The paddles at two thirds of their colours, a ghost ball at a quarter of its own.
+    let blend = |c: [u8; 3], w: f32| -> [u8; 3] {
+        std::array::from_fn(|i| {
+            let (b, c) = (BACKGROUND[i] as f32, c[i] as f32);
+            (b + w * (c - b)).round() as u8
+        })
+    };
+    let mut drawn = frame();
+    paint(&mut drawn, 40..56, 140..144, blend(AGENT, 0.67));
+    paint(&mut drawn, 90..106, 16..20, blend(OPPONENT, 0.67));
+    paint(&mut drawn, 70..74, 80..82, blend(BALL, 0.25));
+    let mut paddles = frame();
+    paint(&mut paddles, 40..56, 140..144, AGENT);
+    paint(&mut paddles, 90..106, 16..20, OPPONENT);
+    assert_eq!(snap(&drawn, W, 0.5), paddles);
+    // Below the ghost's weight, the ghost is drawn whole too.
+    assert_eq!(snap(&drawn, W, 0.2), truth);
 }

@@ -1,0 +1,55 @@
+"""Pong's serves in recorded episodes (docs/results.md, "Over every step"): after each point the
+ball is gone for a number of steps, then served from the court's centre. Objects are found as
+`dpwm::objects` finds them (a pixel's weight on the line from the background to the colour, an
+object the pixels over ½; a paddle 4 to 24 rows in its columns).
+
+    .venv/bin/python scripts/pong-serves.py data/pong-val [data/pong ...]
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+
+BACKGROUND = np.array([144, 72, 17.0])
+OPPONENT, BALL = np.array([213, 130, 74.0]), np.array([236, 236, 236.0])
+
+
+def weight(px, colour):
+    d, p = colour - BACKGROUND, px - BACKGROUND
+    dd = (d * d).sum()
+    w = np.clip((p * d).sum(-1) / dd, 0, 1)
+    off = ((p - w[..., None] * d) ** 2).sum(-1)
+    return np.where(off > dd / 9, 0, w)
+
+
+def serves(obs):
+    """Per point (a gap of ≥ 10 steps without the ball, not the episode's start): its length,
+    where the ball is served and its first step, and whether the opponent is found in the gap."""
+    ball = weight(obs, BALL) > 0.5
+    rows = (weight(obs[:, :, 16:20], OPPONENT).mean(2) > 0.5).sum(1)
+    opponent = (rows >= 4) & (rows <= 24)
+    present = ball.any((1, 2))
+    out, gap = [], 0
+    for t in range(1, len(obs) - 1):
+        if not present[t]:
+            gap += 1
+            continue
+        if gap >= 10 and t - gap > 1:
+            centre = lambda u: np.argwhere(ball[u]).mean(0)
+            at = centre(t)
+            out.append((gap, at, centre(t + 1) - at, opponent[t - gap:t].mean()))
+        gap = 0
+    return out
+
+
+for data in sys.argv[1:]:
+    found = [s for f in sorted(Path(data).glob("*/ep_*.npz")) for s in serves(np.load(f)["obs"].astype(np.float32))]
+    gaps = np.array([s[0] for s in found])
+    at = np.array([s[1] for s in found])
+    step = np.abs(np.array([s[2] for s in found]))
+    opp = np.array([s[3] for s in found])
+    print(f"{data}: {len(found)} points; the ball gone for {gaps.min()}–{gaps.max()} steps "
+          f"(median {int(np.median(gaps))}), served at rows {at[:, 0].min():.1f}–{at[:, 0].max():.1f}, "
+          f"columns {at[:, 1].min():.1f}–{at[:, 1].max():.1f}, moving |Δrow|, |Δcolumn| = "
+          f"{np.median(step[:, 0]):.0f}, {np.median(step[:, 1]):.0f} px a step (median); "
+          f"the opponent's paddle found in {100 * opp.mean():.0f} % of the steps without the ball")
