@@ -1,7 +1,7 @@
 """Pong's serves in recorded episodes (docs/results.md, "Over every step"): after each point the
-ball is gone for a number of steps, then served from the court's centre. Objects are found as
-`dpwm::objects` finds them (a pixel's weight on the line from the background to the colour, an
-object the pixels over ½; a paddle 4 to 24 rows in its columns).
+ball is gone for a number of steps, then served from the court's centre. Recorded frames hold
+the game's colours exactly, so objects are found by them (as scripts/pong-ball.py finds the ball;
+a paddle, as `dpwm::objects` counts one, is 4 to 24 rows of its colour in its columns).
 
     .venv/bin/python scripts/pong-serves.py data/pong-val [data/pong ...]
 """
@@ -10,23 +10,14 @@ from pathlib import Path
 
 import numpy as np
 
-BACKGROUND = np.array([144, 72, 17.0])
-OPPONENT, BALL = np.array([213, 130, 74.0]), np.array([236, 236, 236.0])
-
-
-def weight(px, colour):
-    d, p = colour - BACKGROUND, px - BACKGROUND
-    dd = (d * d).sum()
-    w = np.clip((p * d).sum(-1) / dd, 0, 1)
-    off = ((p - w[..., None] * d) ** 2).sum(-1)
-    return np.where(off > dd / 9, 0, w)
+OPPONENT, BALL = np.array([213, 130, 74], np.uint8), np.array([236, 236, 236], np.uint8)
 
 
 def serves(obs):
     """Per point (a gap of ≥ 10 steps without the ball, not the episode's start): its length,
     where the ball is served and its first step, and whether the opponent is found in the gap."""
-    ball = weight(obs, BALL) > 0.5
-    rows = (weight(obs[:, :, 16:20], OPPONENT).mean(2) > 0.5).sum(1)
+    ball = np.all(obs == BALL, axis=-1)
+    rows = (np.all(obs[:, :, 16:20] == OPPONENT, axis=-1).mean(2) > 0.5).sum(1)
     opponent = (rows >= 4) & (rows <= 24)
     present = ball.any((1, 2))
     out, gap = [], 0
@@ -43,7 +34,7 @@ def serves(obs):
 
 
 for data in sys.argv[1:]:
-    found = [s for f in sorted(Path(data).glob("*/ep_*.npz")) for s in serves(np.load(f)["obs"].astype(np.float32))]
+    found = [s for f in sorted(Path(data).glob("*/ep_*.npz")) for s in serves(np.load(f)["obs"])]
     gaps = np.array([s[0] for s in found])
     at = np.array([s[1] for s in found])
     step = np.abs(np.array([s[2] for s in found]))
