@@ -277,7 +277,7 @@ function showMeta(info, episode) {
     "frames it reads": info.frames,
     "skip path E → D": skipPath(info.config),
     "ball head (draws the ball it guesses)": info.config.ball
-      ? (info.config.ball_track ? `yes, reading the ball's course in the two frames${info.config.ball_bounce ? " (its straight line turned at the walls and the paddles)" : ""}` : "yes")
+      ? (info.config.ball_track ? `yes, reading the ball's course in the two frames${info.config.ball_bounce ? " (its straight line turned at the walls and the paddles)" : ""}${info.config.ball_serve ? ", served from the centre when none is shown" : ""}` : "yes")
       : "no",
     "K_max (training)": info.kMax,
     "training steps": info.provenance.steps,

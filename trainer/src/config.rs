@@ -48,6 +48,7 @@ pub struct ModelSpec {
     pub ball: Option<bool>,
     pub ball_track: Option<bool>,
     pub ball_bounce: Option<bool>,
+    pub ball_serve: Option<bool>,
     pub ball_sharp: Option<f32>,
 }
 
@@ -255,6 +256,7 @@ impl RunConfig {
                 d.ball = m.ball.unwrap_or(d.ball);
                 d.ball_track = m.ball_track.unwrap_or(d.ball_track);
                 d.ball_bounce = m.ball_bounce.unwrap_or(d.ball_bounce);
+                d.ball_serve = m.ball_serve.unwrap_or(d.ball_serve);
                 d.ball_sharp = m.ball_sharp.unwrap_or(d.ball_sharp);
                 let a = &mut d.action_encoder;
                 a.horizon_code = m.horizon_code.unwrap_or(a.horizon_code);
@@ -273,10 +275,11 @@ impl RunConfig {
                 || m.ball.is_some()
                 || m.ball_track.is_some()
                 || m.ball_bounce.is_some()
+                || m.ball_serve.is_some()
                 || m.ball_sharp.is_some() =>
             {
                 bail!(
-                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball, model.ball_track, model.ball_bounce and model.ball_sharp are DPWM options"
+                    "model.residual, model.residual_gate, model.horizon_code, model.last_token, model.causal, model.dropout, model.frames, model.skip, model.ball, model.ball_track, model.ball_bounce, model.ball_serve and model.ball_sharp are DPWM options"
                 )
             }
             _ => {}

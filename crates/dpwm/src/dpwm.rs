@@ -40,8 +40,9 @@ pub struct Dpwm {
     pub ball: Option<Ball>,
     /// The encoding ends in the ball's course `b` and the head reads it (`model.ball_track`).
     ball_track: bool,
-    /// The course's line is reflected at the paddles' faces too (`model.ball_bounce`).
-    ball_bounce: bool,
+    /// How the course's line runs (`model.ball_bounce`, `model.ball_serve`).
+    #[module(skip)]
+    line: track::Line,
     /// Predictions draw the ball whole where its presence is at least this (0: as trained,
     /// `model.ball_sharp`).
     ball_sharp: f32,
@@ -53,6 +54,14 @@ pub struct Dpwm {
     residual: bool,
     /// `x̂_{t+K} = σ(3 + γ) ⊙ x_t + Δ`, `[Δ, γ] = g(…)`.
     residual_gate: bool,
+}
+
+/// How `c`'s course runs its line (`model.ball_bounce`, `model.ball_serve`).
+fn line_of(c: &DpwmConfig) -> track::Line {
+    track::Line {
+        bounce: c.ball_bounce,
+        serve: c.ball_serve,
+    }
 }
 
 impl Dpwm {
@@ -82,7 +91,7 @@ impl Dpwm {
             skip_block: c.skip,
             ball: c.ball.then(|| Ball::new(c.latent, c.ball_track, device)),
             ball_track: c.ball_track,
-            ball_bounce: c.ball_bounce,
+            line: line_of(c),
             ball_sharp: c.ball_sharp,
             obs_channels,
             obs_height,
@@ -110,14 +119,14 @@ impl Dpwm {
         let head = Ball::new(c.latent, c.ball_track, &device);
         self.ball = Some(crate::init::reinit(head, seed).closed());
         self.ball_track = c.ball_track;
-        self.ball_bounce = c.ball_bounce;
+        self.line = line_of(c);
         self
     }
 
-    /// This model with its ball head reading the line reflected at the paddles' faces too
-    /// (`model.ball_bounce`), its weights as they were (a warm start).
-    pub fn bouncing(mut self) -> Self {
-        self.ball_bounce = true;
+    /// This model with its ball head reading the line run as `line` says (`model.ball_bounce`,
+    /// `model.ball_serve`), its weights as they were (a warm start).
+    pub fn with_line(mut self, line: track::Line) -> Self {
+        self.line = line;
         self
     }
 
@@ -309,7 +318,7 @@ impl Dpwm {
                 let width = s.dims()[1] - track::OBSERVED;
                 let b = s.clone().narrow(1, width, track::OBSERVED);
                 let (h, w) = (self.obs_height, self.obs_width);
-                let c = track::course(b, ks, h, w, self.ball_bounce);
+                let c = track::course(b, ks, h, w, self.line);
                 (s.narrow(1, 0, width), Some(c))
             }
             false => (s, None),

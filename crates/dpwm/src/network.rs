@@ -9,6 +9,7 @@ use crate::dpwm::Dpwm;
 use crate::error::{Error, Result};
 use crate::init::reinit;
 use crate::input::ActionBatch;
+use crate::track;
 use crate::world_model::{Target, WorldModel};
 
 /// Most parameters a network may have (2^27, 512 MiB of f32: within wasm's 4 GiB with room for
@@ -42,7 +43,7 @@ impl Network {
     /// ball ([`Dpwm::set_sharp`]). `None` where `to` is another model.
     pub fn grown_to(self, from: &ModelConfig, to: &ModelConfig, seed: u64) -> Option<Self> {
         let mut read_as = from.clone();
-        let (mut widen, mut skip, mut ball, mut bounce) = (None, None, None, false);
+        let (mut widen, mut skip, mut ball, mut line) = (None, None, None, None);
         if let (ModelConfig::Dpwm(a), ModelConfig::Dpwm(b)) = (&mut read_as, to) {
             if a.frames == 1 && b.frames > 1 {
                 a.frames = b.frames;
@@ -60,11 +61,19 @@ impl Network {
             if a.ball && !a.ball_track && b.ball_track {
                 a.ball_track = true;
                 a.ball_bounce = b.ball_bounce;
+                a.ball_serve = b.ball_serve;
                 ball = Some(b);
             }
-            if a.ball_track && !a.ball_bounce && b.ball_bounce {
-                a.ball_bounce = true;
-                bounce = true;
+            // The line's options turn on over the same weights; a model's never turn off.
+            if a.ball_track && b.ball_track {
+                let on = (a.ball_bounce || b.ball_bounce, a.ball_serve || b.ball_serve);
+                if on != (a.ball_bounce, a.ball_serve) {
+                    (a.ball_bounce, a.ball_serve) = on;
+                    line = Some(track::Line {
+                        bounce: on.0,
+                        serve: on.1,
+                    });
+                }
             }
             if a.ball && b.ball {
                 a.ball_sharp = b.ball_sharp;
@@ -84,8 +93,8 @@ impl Network {
                 if let Some(c) = ball {
                     d = d.with_ball(c, seed.wrapping_add(1));
                 }
-                if bounce {
-                    d = d.bouncing();
+                if let Some(line) = line {
+                    d = d.with_line(line);
                 }
                 if let ModelConfig::Dpwm(c) = to {
                     d.set_sharp(c.ball_sharp);

@@ -11,7 +11,9 @@
 //! rest (bounces off paddles, serves) from `ŝ_{t+K}`, which carries the paddles: its position
 //! logits are offsets from the straight line's (`Course::line`). With `model.ball_bounce` the
 //! line's column is reflected at the paddles' faces ([`FACES`]) instead, as if each paddle
-//! returned the ball: the head then learns the misses.
+//! returned the ball: the head then learns the misses. With `model.ball_serve` the line of a
+//! frame without the ball starts at the court's centre ([`SERVE`]), where Pong serves it, rather
+//! than at the corner `p_t = 0`: the head then learns when the serve comes and where it goes.
 
 use burn::tensor::{Device, Tensor, TensorData};
 
@@ -27,6 +29,18 @@ const SPEED: f32 = 8.0;
 /// Where the ball's centre turns at the paddles' faces in a 160-wide Pong frame (columns; the
 /// opponent's paddle on the left, the agent's on the right), scaled to the frame's width.
 pub const FACES: [f32; 2] = [20.5, 139.5];
+/// Where Pong serves the ball in a 160 × 160 frame (row, column): the median of its centre at the
+/// serves of `data/pong` (178; rows 77.5–85.5, columns 75.5–83.5: `scripts/pong-serves.py`).
+pub const SERVE: [f32; 2] = [80.0, 78.5];
+
+/// How the straight line runs beyond the walls: reflected at the paddles' faces too
+/// (`model.ball_bounce`), and from the serve's place where the last frame shows no ball
+/// (`model.ball_serve`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Line {
+    pub bounce: bool,
+    pub serve: bool,
+}
 
 /// The ball's centre in one `3·H·W` frame (CHW, `[0, 1]`), as [`locate_ball`] finds it in the
 /// frame's RGB bytes.
@@ -76,9 +90,9 @@ pub struct Course {
     pub line: Tensor<2>,
 }
 
-/// The [`Course`] of `b: [N, OBSERVED]` with row `i` at horizon `ks[i]`; with `bounce` the
-/// line's column reflected into the paddles' faces ([`FACES`]).
-pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize, bounce: bool) -> Course {
+/// The [`Course`] of `b: [N, OBSERVED]` with row `i` at horizon `ks[i]`, its straight line run
+/// as `line` says ([`Line`]).
+pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize, line: Line) -> Course {
     let n = b.dims()[0];
     assert_eq!(ks.len(), n, "one horizon per row");
     let device: Device = b.device();
@@ -88,11 +102,14 @@ pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize, bounce: b
         let l = l.clamp(0.5 / size, 1.0 - 0.5 / size);
         libm::logf(l / (1.0 - l))
     };
-    let (mut features, mut line) = (Vec::with_capacity(n * FEATURES), Vec::with_capacity(n * 3));
+    let (mut features, mut logits) = (Vec::with_capacity(n * FEATURES), Vec::with_capacity(n * 3));
     for (b, &k) in values.chunks_exact(OBSERVED).zip(ks) {
         let k = k as f32;
-        let (y, x) = (b[2] * h + k * (b[4] * SPEED), b[3] * w + k * (b[5] * SPEED));
-        let x = match bounce {
+        let (y, x) = match line.serve && b[0] == 0.0 {
+            true => (SERVE[0] * h / 160.0, SERVE[1] * w / 160.0),
+            false => (b[2] * h + k * (b[4] * SPEED), b[3] * w + k * (b[5] * SPEED)),
+        };
+        let x = match line.bounce {
             true => {
                 let [left, right] = FACES.map(|f| f * w / 160.0);
                 left + fold(x - left, right - left)
@@ -102,11 +119,11 @@ pub fn course(b: Tensor<2>, ks: &[usize], height: usize, width: usize, bounce: b
         let (ly, lx) = (fold(y, h - 1.0) / h, x / w);
         features.extend_from_slice(b);
         features.extend([ly, lx, libm::logf(k) / 8.0]);
-        line.extend([0.0, logit(ly, h), logit(lx, w)]);
+        logits.extend([0.0, logit(ly, h), logit(lx, w)]);
     }
     Course {
         features: Tensor::from_data(TensorData::new(features, [n, FEATURES]), &device),
-        line: Tensor::from_data(TensorData::new(line, [n, 3]), &device),
+        line: Tensor::from_data(TensorData::new(logits, [n, 3]), &device),
     }
 }
 

@@ -9,7 +9,7 @@ use common::*;
 use dpwm::ball::{Ball, Labels};
 use dpwm::objects::{BACKGROUND, locate};
 use dpwm::rng::Rng;
-use dpwm::track;
+use dpwm::track::{self, Line};
 use dpwm::{DpwmConfig, Model, ModelConfig, Network};
 
 const H: usize = 160;
@@ -179,7 +179,13 @@ fn the_course_is_where_the_two_frames_show_the_ball_and_its_straight_line() {
     assert_eq!(row(b.clone()), want);
     // At K = 10 the straight line is 10 steps of the velocity on; at K = 100 its row is
     // reflected at the bottom row and again at the top, its column clamped at 2W.
-    let course = track::course(b.clone().repeat_dim(0, 2), &[10, 100], H, W, false);
+    let course = track::course(
+        b.clone().repeat_dim(0, 2),
+        &[10, 100],
+        H,
+        W,
+        Line::default(),
+    );
     let c = row(course.features.clone());
     let (k10, k100) = c.split_at(track::FEATURES);
     let line = [
@@ -196,7 +202,11 @@ fn the_course_is_where_the_two_frames_show_the_ball_and_its_straight_line() {
     // Reflected at the paddles' faces (columns 20.5 and 139.5) too, the column at K = 100 turns
     // off the right face, the left one, the right one again and ends between them; at K = 10
     // the line meets no paddle and the rows are the same.
-    let bounced_course = track::course(b.repeat_dim(0, 2), &[10, 100], H, W, true);
+    let bounce = Line {
+        bounce: true,
+        serve: false,
+    };
+    let bounced_course = track::course(b.repeat_dim(0, 2), &[10, 100], H, W, bounce);
     let f = row(bounced_course.features);
     assert_eq!(f[..track::FEATURES], *k10);
     let (x100, span) = (x + 100.0 * vx - 20.5, 119.0);
@@ -222,8 +232,22 @@ fn the_course_is_where_the_two_frames_show_the_ball_and_its_straight_line() {
     // A ball that only the last frame shows has no velocity; none at all, no course.
     let b = row(track::observed(&two_frames(None, Some((44.5, 66.5))), H, W));
     assert_eq!(b, [1.0, 0.0, y / 160.0, x / 160.0, 0.0, 0.0]);
-    let b = row(track::observed(&two_frames(None, None), H, W));
-    assert_eq!(b, [0.0; 6]);
+    let none = track::observed(&two_frames(None, None), H, W);
+    assert_eq!(row(none.clone()), [0.0; 6]);
+    // Serving, a frame without the ball starts the line at the serve's place at every K (and
+    // the bounce keeps it, between the faces); a frame with the ball runs it as before.
+    let serve = Line {
+        bounce: true,
+        serve: true,
+    };
+    let both = Tensor::cat(vec![none.clone(), none, track::observed(&frames, H, W)], 0);
+    let f = row(track::course(both.clone(), &[1, 100, 100], H, W, serve).features);
+    let at = [track::SERVE[0] / 160.0, track::SERVE[1] / 160.0];
+    assert!(max_abs_diff(&f[6..8], &at) < 1e-6, "{f:?}");
+    let k100 = &f[track::FEATURES..2 * track::FEATURES];
+    assert!(max_abs_diff(&k100[6..8], &at) < 1e-6, "{f:?}");
+    let seen = track::course(both.narrow(0, 2, 1), &[100], H, W, bounce);
+    assert_eq!(f[2 * track::FEATURES..], *row(seen.features));
 }
 
 #[test]
@@ -297,6 +321,29 @@ fn a_head_grown_to_read_the_course_starts_closed_and_is_saved_with_it() {
     assert_eq!(bounces.tensor_shapes(), tracked.tensor_shapes());
     let saved = Model::from_bytes(&bounces.to_bytes().unwrap(), &device()).unwrap();
     assert_eq!(saved.meta.config, bounces.meta.config);
+    // So does the serving line; it needs the course, and a line's options never turn off.
+    let mut serving = bounces.meta.config.clone();
+    let ModelConfig::Dpwm(d) = &mut serving else {
+        unreachable!()
+    };
+    d.ball_serve = true;
+    let grown = bounces
+        .network
+        .clone()
+        .grown_to(&bounces.meta.config, &serving, 3);
+    assert!(grown.is_some());
+    let back = grown.unwrap().grown_to(&serving, &bounces.meta.config, 3);
+    assert!(back.is_none());
+    let ModelConfig::Dpwm(d) = &mut serving else {
+        unreachable!()
+    };
+    d.ball_track = false;
+    d.ball_bounce = false;
+    let err = Model::new(serving, "pong", 3, &device()).unwrap_err();
+    assert!(
+        err.to_string().contains("ball_serve needs ball_track"),
+        "{err}"
+    );
     // Drawing the ball sharp is a model's own way of drawing: any head takes it, and only a
     // presence in (0, 1).
     let mut sharp = bounces.meta.config.clone();

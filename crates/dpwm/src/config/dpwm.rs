@@ -168,6 +168,11 @@ pub struct DpwmConfig {
     /// ball; the head learns the misses.
     #[serde(default, skip_serializing_if = "is_false")]
     pub ball_bounce: bool,
+    /// Beyond the paper (off by default), with `ball_track`: where the last input frame shows no
+    /// ball, the straight line starts at the court's centre (`crate::track::SERVE`), where Pong
+    /// serves it; the head learns when and where to.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub ball_serve: bool,
     /// Beyond the paper (0: off), with `ball`: in predictions (not in training, whose loss
     /// reads the soft ball) the ball is drawn whole where the head's presence `p ≥ ball_sharp`
     /// and not at all below — the frame's likeliest ball rather than its expected one, which
@@ -202,6 +207,7 @@ impl DpwmConfig {
             ball: false,
             ball_track: false,
             ball_bounce: false,
+            ball_serve: false,
             ball_sharp: 0.0,
         }
     }
@@ -298,6 +304,9 @@ impl DpwmConfig {
         }
         if c.ball_bounce && !c.ball_track {
             return bad("ball_bounce needs ball_track = true (the line it reflects)".into());
+        }
+        if c.ball_serve && !c.ball_track {
+            return bad("ball_serve needs ball_track = true (the line it starts)".into());
         }
         if let ObsSpace::Pixels { height, width, .. } = c.obs {
             let p = &c.pixel_codec;
