@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Play's re-anchoring rules for the shipped Pong model (docs/results.md, "Play that stays Pong"):
 # candidates on the validation starts with the chasing player (where the page's rule is chosen),
-# then the rule before and the chosen one with every script on the held-out starts. Each run is
-# skipped when its JSON exists (with the shares over every step); two at a time, one thread each.
+# then the rule before and the chosen one with every script on the held-out starts; and the
+# sixth round's models (runs/pong-dpwm-NAME/, trained by their configs) with both rules. Each run
+# is skipped when its JSON exists (with the shares over every step); two at a time, one thread each.
 #
 #   bash scripts/pong-play-rules.sh
 set -euo pipefail
@@ -14,35 +15,42 @@ W=www/assets/pong.safetensors
 OUT=docs/results/pong/play
 mkdir -p "$OUT/rules"
 
-# name data script [dpwm play flags]
+# name weights data script [dpwm play flags]
 runs() {
   # Candidates (validation starts, chase): how often, how early, how the ball is drawn.
   for r in "64 0 0" "64 0 0.2" "64 0 0.3" "64 0 0.5" "32 0 0.3" "16 0 0.3" \
     "64 8 0.3" "64 12 0.3" "64 16 0.3" "64 24 0.3" "64 16 0" "64 16 0.4" "64 16 0.15"; do
     set -- $r
-    echo "rules/every$1-early$2-sharp$3.val data/pong-val chase --every $1 --early $2 --ball-sharp $3"
+    echo "rules/every$1-early$2-sharp$3.val $W data/pong-val chase --every $1 --early $2 --ball-sharp $3"
   done
   # The chosen rule re-anchored on its frames snapped to Pong's colours (objects over 0.1 … 0.5).
   for a in 0.1 0.25 0.5; do
-    echo "rules/every64-early16-sharp0.3-snap$a.val data/pong-val chase --early 16 --ball-sharp 0.3 --snap $a"
+    echo "rules/every64-early16-sharp0.3-snap$a.val $W data/pong-val chase --early 16 --ball-sharp 0.3 --snap $a"
   done
   # The rule before (every 64) and the chosen one, every script, held-out and validation starts.
   for s in recorded up-down up chase; do
-    echo "bounce-$s data/pong $s"
-    echo "bounce-$s-early16 data/pong $s --early 16 --ball-sharp 0.3"
+    echo "bounce-$s $W data/pong $s"
+    echo "bounce-$s-early16 $W data/pong $s --early 16 --ball-sharp 0.3"
   done
   for s in up-down chase; do
-    echo "bounce-$s.val data/pong-val $s"
-    echo "bounce-$s-early16.val data/pong-val $s --early 16 --ball-sharp 0.3"
+    echo "bounce-$s.val $W data/pong-val $s"
+    echo "bounce-$s-early16.val $W data/pong-val $s --early 16 --ball-sharp 0.3"
+  done
+  # The sixth round (issue 42): the serving line and its control, validation starts.
+  for m in serve bounce-more; do
+    for s in up-down chase; do
+      echo "$m-$s.val runs/pong-dpwm-$m/model.safetensors data/pong-val $s"
+      echo "$m-$s-early16.val runs/pong-dpwm-$m/model.safetensors data/pong-val $s --early 16 --ball-sharp 0.3"
+    done
   done
 }
-one() { # name data script flags...
-  local name=$1 data=$2 script=$3
-  shift 3
+one() { # name weights data script flags...
+  local name=$1 weights=$2 data=$3 script=$4
+  shift 4
   [ -f "$OUT/$name.json" ] && grep -q recorded_over_steps "$OUT/$name.json" && return 0
-  "$DPWM" play --weights "$W" --data "$data" --starts 16 --script "$script" --out "$OUT/$name.json" "$@" |
+  "$DPWM" play --weights "$weights" --data "$data" --starts 16 --script "$script" --out "$OUT/$name.json" "$@" |
     tail -1 | sed "s#^#$name: #"
 }
 export -f one
-export DPWM W OUT
+export DPWM OUT
 runs | xargs -P 2 -L 1 bash -c 'one "$@"' _

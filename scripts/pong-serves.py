@@ -15,7 +15,8 @@ OPPONENT, BALL = np.array([213, 130, 74], np.uint8), np.array([236, 236, 236], n
 
 def serves(obs):
     """Per point (a gap of ≥ 10 steps without the ball, not the episode's start): its length,
-    where the ball is served and its first step, and whether the opponent is found in the gap."""
+    where the ball is served and its first step, whether the opponent is found in the gap, and
+    whether the serve goes towards the side the ball left by."""
     ball = np.all(obs == BALL, axis=-1)
     rows = (np.all(obs[:, :, 16:20] == OPPONENT, axis=-1).mean(2) > 0.5).sum(1)
     opponent = (rows >= 4) & (rows <= 24)
@@ -28,7 +29,9 @@ def serves(obs):
         if gap >= 10 and t - gap > 1:
             centre = lambda u: np.argwhere(ball[u]).mean(0)
             at = centre(t)
-            out.append((gap, at, centre(t + 1) - at, opponent[t - gap:t].mean()))
+            step = centre(t + 1) - at
+            left_by = np.sign(centre(t - gap - 1)[1] - obs.shape[2] / 2)
+            out.append((gap, at, step, opponent[t - gap:t].mean(), np.sign(step[1]) == left_by))
         gap = 0
     return out
 
@@ -39,8 +42,12 @@ for data in sys.argv[1:]:
     at = np.array([s[1] for s in found])
     step = np.abs(np.array([s[2] for s in found]))
     opp = np.array([s[3] for s in found])
+    towards = np.array([s[4] for s in found])
     print(f"{data}: {len(found)} points; the ball gone for {gaps.min()}–{gaps.max()} steps "
           f"(median {int(np.median(gaps))}), served at rows {at[:, 0].min():.1f}–{at[:, 0].max():.1f}, "
-          f"columns {at[:, 1].min():.1f}–{at[:, 1].max():.1f}, moving |Δrow|, |Δcolumn| = "
+          f"columns {at[:, 1].min():.1f}–{at[:, 1].max():.1f} (median {np.median(at[:, 0]):.1f}, "
+          f"{np.median(at[:, 1]):.1f}: `dpwm::track::SERVE`), moving |Δrow|, |Δcolumn| = "
           f"{np.median(step[:, 0]):.0f}, {np.median(step[:, 1]):.0f} px a step (median); "
-          f"the opponent's paddle found in {100 * opp.mean():.0f} % of the steps without the ball")
+          f"the opponent's paddle found in {100 * opp.mean():.0f} % of the steps without the ball; "
+          f"served towards the side the ball left by in {towards.sum()} of {len(found)}, upwards in "
+          f"{(np.array([s[2][0] for s in found]) < 0).sum()}")

@@ -291,6 +291,8 @@ PONG_BALL = [
     ("bounce-w1-sharp30", "the turned line's row drawing its ball whole from presence 0.3 on (`model.ball_sharp = 0.3`, the same weights)"),
     ("bounce-w1-then-w1", "the turned line's row, + 5000 steps, λ = 1 (`dpwm-bounce-w1-then-w1.toml`)"),
     ("bounce-w1-then-w2", "the turned line's row, + 5000 steps, λ = 2 (`dpwm-bounce-w1-then-w2.toml`)"),
+    ("bounce-more", "the λ = 2 row (shipped), + 5000 steps as it is (`dpwm-bounce-more.toml`)"),
+    ("serve", "the λ = 2 row (shipped), its line served from the centre, + 5000 steps (`dpwm-serve.toml`)"),
 ]
 
 
@@ -369,7 +371,9 @@ def pong_shipped():
 # or `{stem}-{script}-early16.json` with the page's play rule since the twelfth session.
 PONG_PLAY = [("shipped", "before (2026-12-20)"), ("ball", "ball head (2026-12-21)"),
              ("track", "ball's course (shipped 2026-12-21, evening)"),
-             ("bounce", "the line turned at the paddles, λ = 2 (shipped 2026-12-21, night)")]
+             ("bounce", "the line turned at the paddles, λ = 2 (shipped 2026-12-21, night)"),
+             ("bounce-more", "the same, + 5000 steps (sixth round's control)"),
+             ("serve", "the same, served from the centre, + 5000 steps (sixth round)")]
 
 
 def play_rule(r):

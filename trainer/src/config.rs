@@ -96,6 +96,10 @@ pub struct TrainConfig {
     /// With `model.ball` (beyond the paper; 0 by default): the weight `λ` of the ball head's loss
     /// against the ball located in each true frame (`dpwm::ball::Labels`).
     pub ball_weight: f64,
+    /// With `ball_weight` and `model.ball_serve` (beyond the paper; off by default): where the
+    /// last input frame shows no ball, the head's distance is to the nearest mirror image of the
+    /// true ball about the serve's place (`dpwm::ball::Labels`), so that it picks a serve's way.
+    pub ball_mirror: bool,
     /// With `model.ball` (beyond the paper; 1 by default): the ball head's learning rate as a
     /// multiple of `lr` (a head grown onto a trained model starts far from where it goes).
     pub ball_lr_scale: f64,
@@ -121,6 +125,7 @@ impl Default for TrainConfig {
             init_normalizer: false,
             change_weight: 0.0,
             ball_weight: 0.0,
+            ball_mirror: false,
             ball_lr_scale: 1.0,
         }
     }

@@ -206,7 +206,11 @@ fn part(
     let weight = (change > 0.0).then(|| change_weight(obs.clone(), target.clone(), change));
     let ball = match space {
         dpwm::ObsSpace::Pixels { height, width, .. } if t.ball_weight > 0.0 => {
-            Some(Labels::of_frames(&target, height, width, t.ball_weight))
+            let labels = Labels::of_frames(&target, height, width, t.ball_weight);
+            Some(Labels {
+                mirror: t.ball_mirror,
+                ..labels
+            })
         }
         _ => None,
     };
@@ -246,6 +250,12 @@ pub fn train(
     let ball_head = matches!(&model_config, dpwm::ModelConfig::Dpwm(c) if c.ball);
     if t.ball_weight > 0.0 && !ball_head {
         anyhow::bail!("train.ball_weight weighs the ball head's loss: it needs model.ball = true");
+    }
+    let serving = matches!(&model_config, dpwm::ModelConfig::Dpwm(c) if c.ball_serve);
+    if t.ball_mirror && !(serving && t.ball_weight > 0.0) {
+        anyhow::bail!(
+            "train.ball_mirror mirrors the ball head's serves: it needs model.ball_serve = true and train.ball_weight > 0"
+        );
     }
     if t.ball_lr_scale != 1.0 && !ball_head {
         anyhow::bail!(

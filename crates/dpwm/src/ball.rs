@@ -18,7 +18,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::fused;
 use crate::objects::BALL;
-use crate::track::{Course, FEATURES, ball_in};
+use crate::track::{Course, FEATURES, SERVE, ball_in};
 
 // `draw` takes the ball's colour as one value for R, G and B.
 const _: () = assert!(BALL[0] == BALL[1] && BALL[1] == BALL[2]);
@@ -114,12 +114,14 @@ impl Ball {
 }
 
 /// Where the ball is in true frames, the auxiliary loss's labels: per row, present (1 / 0) and
-/// its centre in pixels, with the loss's weight `λ`.
+/// its centre in pixels, with the loss's weight `λ`; with `mirror`, a serve's distance is to the
+/// nearest mirror image (`train.ball_mirror`).
 #[derive(Clone, Debug)]
 pub struct Labels {
     pub present: Tensor<2>,
     pub centre: Tensor<2>,
     pub weight: f64,
+    pub mirror: bool,
 }
 
 impl Labels {
@@ -150,22 +152,43 @@ impl Labels {
             present: Tensor::from_data(TensorData::new(present, [n, 1]), &device),
             centre: Tensor::from_data(TensorData::new(centre, [n, 2]), &device),
             weight,
+            mirror: false,
         }
     }
 
     /// `λ Σ_rows [BCE(π, present) + present · (|y − y*| + |x − x*|) / 8]` for `guess: [N, 3]`
-    /// of frames `height × width`, `[1]`.
-    pub fn loss(self, guess: Tensor<2>, height: usize, width: usize) -> Tensor<1> {
+    /// of frames `height × width`, `[1]`; with `mirror` and `unseen: [N, 1]` (1 where the last
+    /// input frame shows no ball), those rows' distances along each axis are to the nearer of
+    /// `y*` and `2 c_y − y*` (and `x*`, `2 c_x − x*`), `c` the serve's place.
+    pub fn loss(
+        self,
+        guess: Tensor<2>,
+        height: usize,
+        width: usize,
+        unseen: Option<Tensor<2>>,
+    ) -> Tensor<1> {
         let logit = guess.clone().narrow(1, 0, 1);
         // BCE with logits, stable: max(π, 0) − π·t + log(1 + e^{−|π|}).
         let bce = logit.clone().clamp_min(0.0) - logit.clone() * self.present.clone()
             + logit.abs().neg().exp().log1p();
+        let guess_device = guess.device();
         let scale = Tensor::<2>::from_data(
             TensorData::new(vec![height as f32, width as f32], [1, 2]),
-            &guess.device(),
+            &guess_device,
         );
-        let at = fused::sigmoid(guess.narrow(1, 1, 2)) * scale;
-        let off = (at - self.centre).abs().sum_dim(1) * self.present / CELL;
+        let at = fused::sigmoid(guess.narrow(1, 1, 2)) * scale.clone();
+        let off = (at.clone() - self.centre.clone()).abs();
+        let off = match unseen.filter(|_| self.mirror) {
+            Some(unseen) => {
+                let serve = SERVE.map(|v| v / 160.0).to_vec();
+                let c = scale * Tensor::from_data(TensorData::new(serve, [1, 2]), &guess_device);
+                let image = (self.centre.neg() + c * 2.0 - at).abs();
+                let nearer = off.clone().min_pair(image);
+                off.clone() + (nearer - off) * unseen.repeat_dim(1, 2)
+            }
+            None => off,
+        };
+        let off = off.sum_dim(1) * self.present / CELL;
         (bce + off).sum() * self.weight
     }
 }

@@ -56,6 +56,18 @@ pub struct Dpwm {
     residual_gate: bool,
 }
 
+/// `[rows, 1]`: 1 where the last input frame of `s`'s rows (one, or one per row) shows no ball,
+/// the course's `π_t = 0` at the end of the encoding (`crate::track`).
+fn unseen_ball(s: &Tensor<2>, rows: usize) -> Tensor<2> {
+    let width = s.dims()[1] - track::OBSERVED;
+    let seen = s.clone().narrow(1, width, 1);
+    let seen = match seen.dims()[0] {
+        1 if rows > 1 => seen.repeat_dim(0, rows),
+        _ => seen,
+    };
+    seen.neg() + 1.0
+}
+
 /// How `c`'s course runs its line (`model.ball_bounce`, `model.ball_serve`).
 fn line_of(c: &DpwmConfig) -> track::Line {
     track::Line {
@@ -273,11 +285,12 @@ impl Dpwm {
     /// ball head's against the true ball where the target carries its labels.
     fn scored(&self, s: Tensor<2>, z: Tensor<2>, ks: &[usize], mut target: Target) -> Tensor<1> {
         let labels = target.ball.take();
+        let unseen = (self.line.serve).then(|| unseen_ball(&s, z.dims()[0]));
         let (pred, guess) = self.predict_guessing(s, z, ks, false);
         let loss = target.loss(pred);
         match (labels, guess) {
             (Some(labels), Some(guess)) => {
-                loss + labels.loss(guess, self.obs_height, self.obs_width)
+                loss + labels.loss(guess, self.obs_height, self.obs_width, unseen)
             }
             _ => loss,
         }

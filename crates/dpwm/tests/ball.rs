@@ -106,7 +106,7 @@ fn the_head_loss_counts_presence_and_the_distance_in_cells() {
     let frame =
         Ball::new(8, false, &device()).draw(court(), guess_at(12.0, 60.5, 90.5), H, W, None);
     let loss = |g: Tensor<2>, w: f64| {
-        let l = Labels::of_frames(&frame, H, W, w).loss(g, H, W);
+        let l = Labels::of_frames(&frame, H, W, w).loss(g, H, W, None);
         l.into_scalar::<f32>()
     };
     assert!(loss(guess_at(20.0, 60.5, 90.5), 1.0) < 1e-4);
@@ -114,6 +114,25 @@ fn the_head_loss_counts_presence_and_the_distance_in_cells() {
     assert!((loss(guess_at(20.0, 60.5, 98.5), 3.0) - 3.0).abs() < 1e-3);
     // A confident "no ball" where there is one costs the cross-entropy, ≈ |π|.
     assert!((loss(guess_at(-20.0, 60.5, 90.5), 1.0) - 20.0).abs() < 1e-3);
+    // Mirrored (a serve: the input showed no ball), a guess at the true ball's image about the
+    // serve's place costs nothing, along either axis; unmirrored rows and labels cost as before.
+    let image = |v: f32, c: f32| 2.0 * c - v;
+    let (ry, rx) = (image(60.5, track::SERVE[0]), image(90.5, track::SERVE[1]));
+    let mirrored = |g: Tensor<2>, unseen: f32| {
+        let labels = Labels {
+            mirror: true,
+            ..Labels::of_frames(&frame, H, W, 1.0)
+        };
+        let unseen = Tensor::from_data(TensorData::new(vec![unseen], [1, 1]), &device());
+        labels.loss(g, H, W, Some(unseen)).into_scalar::<f32>()
+    };
+    for g in [(ry, rx), (60.5, rx), (ry, 90.5), (60.5, 90.5)] {
+        assert!(mirrored(guess_at(20.0, g.0, g.1), 1.0) < 1e-3, "{g:?}");
+    }
+    let far = loss(guess_at(20.0, ry, rx), 1.0);
+    assert!(far > 1.0 && (mirrored(guess_at(20.0, ry, rx), 0.0) - far).abs() < 1e-4);
+    // 8 px from the image is one cell, as from the ball.
+    assert!((mirrored(guess_at(20.0, ry, rx + 8.0), 1.0) - 1.0).abs() < 1e-3);
 }
 
 #[test]
