@@ -61,6 +61,7 @@ export interface DpwmConfig {
     ball?: boolean;
     ball_track?: boolean;
     ball_bounce?: boolean;
+    ball_serve?: boolean;
     ball_sharp?: number;
 }
 /** The one-step MLP baseline. */

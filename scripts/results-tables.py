@@ -293,6 +293,8 @@ PONG_BALL = [
     ("bounce-w1-then-w2", "the turned line's row, + 5000 steps, λ = 2 (`dpwm-bounce-w1-then-w2.toml`)"),
     ("bounce-more", "the λ = 2 row (shipped), + 5000 steps as it is (`dpwm-bounce-more.toml`)"),
     ("serve", "the λ = 2 row (shipped), its line served from the centre, + 5000 steps (`dpwm-serve.toml`)"),
+    ("serve-more", "the served row, + 5000 steps as it is (`dpwm-serve-more.toml`)"),
+    ("serve-mirror", "the served row, + 5000 steps, serves scored against their nearest mirror image (`dpwm-serve-mirror.toml`)"),
 ]
 
 
@@ -373,7 +375,9 @@ PONG_PLAY = [("shipped", "before (2026-12-20)"), ("ball", "ball head (2026-12-21
              ("track", "ball's course (shipped 2026-12-21, evening)"),
              ("bounce", "the line turned at the paddles, λ = 2 (shipped 2026-12-21, night)"),
              ("bounce-more", "the same, + 5000 steps (sixth round's control)"),
-             ("serve", "the same, served from the centre, + 5000 steps (sixth round)")]
+             ("serve", "the same, served from the centre, + 5000 steps (sixth round)"),
+             ("serve-more", "served, + 5000 steps more (the mirror's control)"),
+             ("serve-mirror", "served, + 5000 steps, serves against their nearest mirror image")]
 
 
 def play_rule(r):
