@@ -4,8 +4,8 @@
 # page's rule is chosen), then the rule before and the chosen one with every script on the
 # held-out starts; and the sixth round's models (runs/pong-dpwm-NAME/, trained by their configs)
 # with both rules, and on 32 validation starts with the page's. 16 starts unless a line says.
-# Each run is skipped when its JSON exists (with the shares over every step); two at a time, one
-# thread each.
+# Each run is skipped when its JSON exists (with the shares over every step, the ball moving as
+# Pong's among them); two at a time, one thread each.
 #
 #   bash scripts/pong-play-rules.sh
 set -euo pipefail
@@ -67,7 +67,7 @@ runs() {
 one() { # name weights data script flags...
   local name=$1 weights=$2 data=$3 script=$4
   shift 4
-  [ -f "$OUT/$name.json" ] && grep -q recorded_over_steps "$OUT/$name.json" && return 0
+  [ -f "$OUT/$name.json" ] && grep -q ball_as_pong "$OUT/$name.json" && return 0
   case " $* " in *" --starts "*) ;; *) set -- --starts 16 "$@" ;; esac
   "$DPWM" play --weights "$weights" --data "$data" --script "$script" --out "$OUT/$name.json" "$@" |
     tail -1 | sed "s#^#$name: #"

@@ -398,16 +398,18 @@ def play_streaks(r):
 
 
 def play_steps(r, key="over_steps"):
-    """Over every step: both paddles · ball, and the opponent with / without the ball drawn."""
+    """Over every step: both paddles · ball · ball moving as Pong's, and the opponent with /
+    without the ball drawn (the ball as Pong's only where the run counted it)."""
     if key not in r:
         return "–"
     o = r[key]
-    return (f"{100 * o['both_paddles']:.0f} · {100 * o['ball']:.0f} % · "
+    pong = f"{100 * o['ball_as_pong']:.0f}" if "ball_as_pong" in o else "–"
+    return (f"{100 * o['both_paddles']:.0f} · {100 * o['ball']:.0f} · {pong} % · "
             f"{100 * o['opponent_with_ball']:.0f} / {100 * o['opponent_without_ball']:.0f} %")
 
 
 PLAY_HEAD = ["most steps moving: median / largest / starts ≥ 100", "flat: median / largest",
-             "every step: both paddles · ball · opponent with / without ball"]
+             "every step: both paddles · ball · ball moving as Pong's · opponent with / without ball"]
 
 
 def pong_play(split=""):

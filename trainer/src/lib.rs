@@ -12,6 +12,7 @@ pub mod optim;
 pub mod plan;
 pub mod plan_report;
 pub mod play;
+pub mod play_count;
 pub mod python;
 pub mod report;
 pub mod repro;

@@ -15,6 +15,7 @@ use serde::Serialize;
 use crate::checkpoint::write_atomic;
 use crate::data::{Dataset, Frames};
 use crate::episode::write_pictures;
+use crate::play_count::{Steps, Tally, paddle};
 
 /// `dpwm play`'s arguments.
 #[derive(Debug, clap::Args)]
@@ -187,51 +188,6 @@ pub struct Play {
     pub recorded_over_steps: Steps,
 }
 
-/// Shares over every step of every start: both paddles found, the ball found, and the
-/// opponent's paddle found at the steps where the imagined frame shows the ball and where it
-/// does not (the opponent follows the ball: once no ball is drawn, it goes too).
-#[derive(Clone, Debug, Serialize)]
-pub struct Steps {
-    pub both_paddles: f64,
-    pub ball: f64,
-    pub opponent_with_ball: f64,
-    pub opponent_without_ball: f64,
-}
-
-/// The counts behind [`Steps`]: frames; with both paddles; with the ball; with the ball and the
-/// opponent; without the ball; without the ball and with the opponent.
-#[derive(Default)]
-struct Tally([usize; 6]);
-
-impl Tally {
-    fn count(&mut self, o: &Objects) {
-        let [frames, both, ball, ball_opp, none, none_opp] = &mut self.0;
-        let opponent = paddle(&o.opponent) as usize;
-        *frames += 1;
-        *both += paddle(&o.agent) as usize * opponent;
-        match o.ball {
-            Some(_) => (*ball, *ball_opp) = (*ball + 1, *ball_opp + opponent),
-            None => (*none, *none_opp) = (*none + 1, *none_opp + opponent),
-        }
-    }
-
-    fn shares(&self) -> Steps {
-        let [frames, both, ball, ball_opp, none, none_opp] = self.0;
-        let of = |c: usize, all: usize| c as f64 / all.max(1) as f64;
-        Steps {
-            both_paddles: of(both, frames),
-            ball: of(ball, frames),
-            opponent_with_ball: of(ball_opp, ball),
-            opponent_without_ball: of(none_opp, none),
-        }
-    }
-}
-
-/// A paddle drawn as one: 4 to 24 rows over weight ½ (a true one has 16; a smear does not count).
-fn paddle(p: &Option<dpwm::objects::Paddle>) -> bool {
-    p.as_ref().is_some_and(|p| (4..=24).contains(&p.rows.len()))
-}
-
 /// At step `t`, the shares (of the starts) with the agent's paddle, the opponent's, both (a
 /// paddle drawn as one: 4 to 24 rows over weight ½, a true one has 16; a smear does not count),
 /// and the ball; and with the ball at every step of `t − 9 ..= t` in a different place each step
@@ -320,14 +276,15 @@ pub fn play(
                 (Some(a), Some(b)) if a.0 == b.0 && a.1 != b.1 => level + 1,
                 _ => 0,
             };
+            every.count(o, last, height);
             (best, flat, last) = (best.max(run), flat.max(level), now);
-            every.count(o);
         }
+        let recorded = |t: usize| locate(&all[(start + t) * frame..(start + t + 1) * frame], width);
+        let mut before = recorded(0).ball;
         for t in 1..=steps {
-            truth.count(&locate(
-                &all[(start + t) * frame..(start + t + 1) * frame],
-                width,
-            ));
+            let o = recorded(t);
+            truth.count(&o, before, height);
+            before = o.ball;
         }
         longest.push(best);
         flats.push(flat);
@@ -411,9 +368,10 @@ impl Play {
             ("recorded", &self.recorded_over_steps),
         ] {
             s += &format!(
-                "Over every step, {what}: both paddles {}, the ball {}; the opponent in {} of the steps with the ball, {} without.\n",
+                "Over every step, {what}: both paddles {}, the ball {} (moving as Pong's {}); the opponent in {} of the steps with the ball, {} without.\n",
                 pct(o.both_paddles),
                 pct(o.ball),
+                pct(o.ball_as_pong),
                 pct(o.opponent_with_ball),
                 pct(o.opponent_without_ball)
             );

@@ -204,6 +204,7 @@ fn a_two_frame_model_reads_the_frame_before_and_starts_from_a_one_frame_one() {
         assert!(v.iter().all(|v| (0.0..=1.0).contains(v)), "{o:?}");
         let opponent = o.ball * o.opponent_with_ball + (1.0 - o.ball) * o.opponent_without_ball;
         assert!(o.both_paddles <= opponent + 1e-9, "{o:?}");
+        assert!((0.0..=o.ball).contains(&o.ball_as_pong), "{o:?}");
     }
     assert!(p.table().contains("most steps in a row") && p.table().contains("recorded: both"));
     assert!(std::fs::read(&shot).unwrap().starts_with(b"\x89PNG"));
@@ -280,7 +281,8 @@ fn a_run_with_a_skip_path_starts_from_a_model_without_one() {
 
 /// `train.init` from a two-frame model into a run with a ball head (`model.ball`, the demo's
 /// issue-42 fine-tune): step 0 predicts as the init, the head's loss joins the squared error
-/// with its weight, and the weight without a head is refused by name.
+/// with its weight, and the weight without a head is refused by name; serves scored against
+/// their mirror image train with the serving line and are refused by name without it.
 #[test]
 fn a_run_with_a_ball_head_starts_from_a_model_without_one() {
     let dir = tmp("ball");
@@ -333,5 +335,24 @@ fn a_run_with_a_ball_head_starts_from_a_model_without_one() {
         panic!("a ball weight without a ball head trains");
     };
     assert!(e.to_string().contains("needs model.ball = true"), "{e}");
+    // Serves scored against their mirror image (`train.ball_mirror`) need the serving line.
+    let mut c = run(&data, 2, 2);
+    if let Some(ModelConfig::Dpwm(d)) = &mut c.model.config {
+        (d.ball, d.ball_track) = (true, true);
+    }
+    (c.train.ball_weight, c.train.ball_mirror) = (1.0, true);
+    let Err(e) = train::train(&c, &data, &dir.join("unserved"), &flex(), false, None) else {
+        panic!("a mirror without the serving line trains");
+    };
+    assert!(e.to_string().contains("needs model.ball_serve = true"), "{e}");
+    if let Some(ModelConfig::Dpwm(d)) = &mut c.model.config {
+        d.ball_serve = true;
+    }
+    train::train(&c, &data, &dir.join("mirrored"), &flex(), false, None).unwrap();
+    let csv = std::fs::read_to_string(dir.join("mirrored/metrics.csv")).unwrap();
+    let losses: Vec<f64> = (csv.lines().skip(1))
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!(losses.len() == 2 && losses.iter().all(|l| l.is_finite() && *l > 0.0));
     std::fs::remove_dir_all(dir).unwrap();
 }
