@@ -344,7 +344,10 @@ fn a_run_with_a_ball_head_starts_from_a_model_without_one() {
     let Err(e) = train::train(&c, &data, &dir.join("unserved"), &flex(), false, None) else {
         panic!("a mirror without the serving line trains");
     };
-    assert!(e.to_string().contains("needs model.ball_serve = true"), "{e}");
+    assert!(
+        e.to_string().contains("needs model.ball_serve = true"),
+        "{e}"
+    );
     if let Some(ModelConfig::Dpwm(d)) = &mut c.model.config {
         d.ball_serve = true;
     }
